@@ -1,0 +1,142 @@
+"""Command-line interface: ``hoistdyn run | modes | case`` (the only module that knows about the CLI)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from .case import Case, CaseError, load_case, paper_case, paper_case_text
+
+
+def _case(path: str | None) -> Case:
+    return paper_case() if path is None else load_case(path)
+
+
+def _fmt_pair(v) -> str:
+    return ", ".join(f"{x:.4g}" for x in v)
+
+
+def _print_summary(s: dict) -> None:
+    rows = [
+        ("formulation / solver", f"{s['formulation']} / {s['solver']}, {s['modes']} modes"),
+        ("natural frequencies (Hz)", _fmt_pair(s["frequencies_hz"])),
+        ("lift-off time t1 (s)", f"{s['lift_off_time']:.5g}"),
+        ("carriage displacement at t1 (m)", _fmt_pair(s["carriage_displacement_at_lift_off"])),
+        ("carriage velocity at t1 (m/s)", _fmt_pair(s["carriage_velocity_at_lift_off"])),
+        ("max |carriage displacement| D1, D2 (m)", _fmt_pair(s["max_carriage_displacement"])),
+        (
+            "max |beam deflection| D3 (m)",
+            f"{s['max_beam_deflection']:.4g} at x = {s['max_beam_deflection_position']:.4g} m",
+        ),
+        ("static deflection y_s there (m)", f"{s['static_deflection']:.4g}"),
+        ("max rope force sum F (kN)", f"{s['max_rope_force_sum'] / 1e3:.5g}"),
+        ("phi1 = D3 / y_s (eq. 32)", f"{s['phi1']:.4f}"),
+        ("phi2 = F / (m g) (eq. 33)", f"{s['phi2']:.4f}"),
+        ("payload velocity range (m/s)", _fmt_pair(s["payload_velocity_range"])),
+        (
+            "payload angle range, mean (deg)",
+            f"{_fmt_pair(s['payload_angle_range_deg'])}; {s['payload_angle_mean_deg']:.4g}",
+        ),
+    ]
+    width = max(len(r[0]) for r in rows)
+    print(f"hoistdyn: case '{s['case']}'")
+    for k, v in rows:
+        print(f"  {k:<{width}}  {v}")
+
+
+def _cmd_run(args) -> int:
+    from .simulate import simulate
+
+    case = _case(args.case)
+    result = simulate(case)
+    s = result.summary
+    if args.out:
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "summary.json").write_text(json.dumps(s, indent=2) + "\n")
+        result.to_xarray().to_netcdf(out / "results.nc", engine="scipy")
+    if args.json:
+        print(json.dumps(s))
+    else:
+        _print_summary(s)
+        if args.out:
+            print(f"  wrote {Path(args.out) / 'summary.json'} and {Path(args.out) / 'results.nc'}")
+    return 0
+
+
+def _cmd_modes(args) -> int:
+    from .modes import beam_modes
+
+    case = _case(args.case)
+    m = beam_modes(case, args.n)
+    if args.json:
+        print(
+            json.dumps(
+                {
+                    "frequencies_hz": m.frequencies_hz.tolist(),
+                    "beta": m.beta.tolist(),
+                    "at_carriages": m.at_carriages.T.tolist(),
+                }
+            )
+        )
+        return 0
+    names = " ".join(f"Y(x={x:g})".rjust(12) for x in m.carriage_positions)
+    print(f"mass-loaded beam of case '{case.name}' (carriages as lumped masses, eq. 11, 16)")
+    print(f"  mode   beta/pi  frequency (Hz) {names}")
+    for j in range(m.n):
+        vals = " ".join(f"{v:12.5f}" for v in m.at_carriages[:, j])
+        print(f"  {j + 1:4d} {m.beta[j] / np.pi:9.6f} {m.frequencies_hz[j]:15.6g} {vals}")
+    return 0
+
+
+def _cmd_case(args) -> int:
+    sys.stdout.write(paper_case_text())
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="hoistdyn", description="Uprising dynamics of double-carriage overhead cranes."
+    )
+    sub = p.add_subparsers(dest="command", required=True)
+    r = sub.add_parser("run", help="simulate pre-tensing and lifting; print phi1, phi2 and the peaks")
+    r.add_argument("case", nargs="?", help="TOML case file (default: the built-in paper case)")
+    r.add_argument("--json", action="store_true", help="print only the summary as JSON")
+    r.add_argument("--out", metavar="DIR", help="write summary.json and results.nc (netCDF) to DIR")
+    r.set_defaults(func=_cmd_run)
+    m = sub.add_parser("modes", help="natural frequencies and mode values of the mass-loaded beam")
+    m.add_argument("case", nargs="?")
+    m.add_argument("-n", type=int, default=None, help="number of modes (default: analysis.modes)")
+    m.add_argument("--json", action="store_true")
+    m.set_defaults(func=_cmd_modes)
+    c = sub.add_parser("case", help="print a built-in case file to copy and edit")
+    c.add_argument("name", choices=["paper"])
+    c.set_defaults(func=_cmd_case)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            code = args.func(args)
+        except CaseError as exc:
+            print(f"hoistdyn: error: {exc}", file=sys.stderr)
+            code = 2
+        except ValueError as exc:  # option values the case schema cannot see (e.g. -n 0)
+            print(f"hoistdyn: error: {exc}", file=sys.stderr)
+            code = 2
+    for w in caught:
+        if not issubclass(w.category, DeprecationWarning):
+            print(f"hoistdyn: warning: {w.message}", file=sys.stderr)
+    return code
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,85 @@
+"""Labelled time histories of a simulation as an :class:`xarray.Dataset`."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+import xarray as xr
+
+if TYPE_CHECKING:
+    from .simulate import SimulationResult
+
+
+def output_times(t1: float, t_end: float, step: float) -> np.ndarray:
+    """0, step, ... up to t1, then t1 itself, then t1 + step, ... up to t_end."""
+    pre = np.arange(0.0, t1, step)
+    n = int(np.floor((t_end - t1) / step + 1e-9))
+    lift = t1 + step * np.arange(n + 1)
+    if lift[-1] < t_end - 1e-12:
+        lift = np.append(lift, t_end)
+    return np.concatenate([pre, lift])
+
+
+def to_dataset(result: SimulationResult, positions: int = 81) -> xr.Dataset:
+    traj = result.trajectory
+    case = traj.case
+    t1 = traj.lift_off_time
+    t = output_times(t1, traj.end_time, result.output.step)
+    x = np.union1d(np.linspace(0.0, case.beam.span, positions), traj.modes.carriage_positions)
+    yc, vc = traj.carriage_displacement(t)
+    forces = traj.rope_forces(t)
+    py, pv, th, thd = traj.payload_motion(t)
+    q, _ = traj.generalized(t)
+    lifting = t >= t1
+
+    def var(dims, data, units, long_name):
+        return (dims, data, {"units": units, "long_name": long_name})
+
+    ds = xr.Dataset(
+        {
+            "carriage_displacement": var(
+                ("time", "carriage"), yc, "m", "carriage vertical displacement (up +)"
+            ),
+            "carriage_velocity": var(("time", "carriage"), vc, "m/s", "carriage vertical velocity"),
+            "beam_deflection": var(
+                ("time", "position"), traj.beam_deflection(x, t), "m", "beam deflection y(x, t), eq. 15"
+            ),
+            "rope_force": var(("time", "rope"), forces, "N", "rope force (tension +)"),
+            "rope_force_sum": var(("time",), forces.sum(axis=1), "N", "F1 + F2"),
+            "payload_displacement": var(("time",), py, "m", "payload centre rise y(t), eq. 23"),
+            "payload_velocity": var(("time",), pv, "m/s", "payload centre velocity"),
+            "payload_angle": var(
+                ("time",), np.degrees(th), "deg", "payload rotation theta_c (clockwise +, left end up)"
+            ),
+            "payload_angular_velocity": var(("time",), np.degrees(thd), "deg/s", "payload angular velocity"),
+            "modal_coordinate": var(("time", "mode"), q[:, : traj.modes.n], "1", "q_j(t), eq. 15"),
+            "phase": var(("time",), np.where(lifting, "lifting", "pre-tensing"), "", "phase"),
+        },
+        coords={
+            "time": ("time", t, {"units": "s", "long_name": "time from the start of pre-tensing"}),
+            "lifting_time": (
+                "time",
+                np.where(lifting, t - t1, np.nan),
+                {"units": "s", "long_name": "time since lift-off"},
+            ),
+            "position": ("position", x, {"units": "m", "long_name": "distance from the left support"}),
+            "carriage": ("carriage", np.arange(len(case.carriage))),
+            "rope": (
+                "rope",
+                np.array(case.roped_carriages),
+                {"long_name": "index of the roped carriage (left rope first)"},
+            ),
+            "mode": ("mode", np.arange(1, traj.modes.n + 1)),
+            "frequency": ("mode", traj.modes.frequencies_hz, {"units": "Hz"}),
+        },
+        attrs={
+            "case": case.name,
+            "formulation": case.analysis.formulation,
+            "solver": case.analysis.solver,
+            "lift_off_time": t1,
+            "payload_weight": case.payload.mass * case.analysis.gravity,
+            "source": "hoistdyn",
+        },
+    )
+    return ds

@@ -1,0 +1,75 @@
+"""The command line: exit codes, JSON contract, files written."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+import xarray as xr
+
+from hoistdyn.cli import main
+
+KEYS = [
+    "frequencies_hz",
+    "lift_off_time",
+    "carriage_displacement_at_lift_off",
+    "carriage_velocity_at_lift_off",
+    "max_carriage_displacement",
+    "max_beam_deflection",
+    "max_beam_deflection_position",
+    "max_rope_force_sum",
+    "phi1",
+    "phi2",
+    "payload_velocity_range",
+    "payload_angle_range_deg",
+    "payload_angle_mean_deg",
+]
+
+
+def test_run_json_has_the_contract_keys(capsys, paper_result):
+    assert main(["run", "--json"]) == 0
+    s = json.loads(capsys.readouterr().out)
+    for k in KEYS:
+        assert k in s
+    assert len(s["carriage_displacement_at_lift_off"]) == 2 and len(s["payload_angle_range_deg"]) == 2
+    assert s == json.loads(json.dumps(paper_result.summary))  # same computation, bit for bit
+
+
+def test_run_table_and_out(tmp_path, capsys):
+    assert main(["run", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "phi2" in out and "lift-off time" in out
+    s = json.loads((tmp_path / "summary.json").read_text())
+    ds = xr.open_dataset(tmp_path / "results.nc", engine="scipy")
+    assert ds.attrs["lift_off_time"] == pytest.approx(s["lift_off_time"])
+    assert float(ds.rope_force_sum.max()) <= s["max_rope_force_sum"] * (1 + 1e-12)
+    assert ds.beam_deflection.dims == ("time", "position")
+
+
+def test_bad_file_exits_2_with_one_message(tmp_path):
+    f = tmp_path / "c.toml"
+    text = subprocess.run(
+        [sys.executable, "-m", "hoistdyn.cli", "case", "paper"], capture_output=True, text=True, check=True
+    ).stdout
+    f.write_text(text.replace("span = 19.5", "span = -19.5"))
+    p = subprocess.run([sys.executable, "-m", "hoistdyn.cli", "run", str(f)], capture_output=True, text=True)
+    assert p.returncode == 2
+    assert "beam.span: Input should be greater than 0" in p.stderr
+    assert "Traceback" not in p.stderr and p.stdout == ""
+
+
+def test_typo_exits_2(tmp_path, capsys):
+    f = tmp_path / "c.toml"
+    f.write_text("[beam]\nspan = 1\nmas = 2\n")
+    assert main(["run", str(f)]) == 2
+    err = capsys.readouterr().err
+    assert "beam.mas: unknown key" in err and "payload: required value is missing" in err
+
+
+def test_modes_and_case(capsys):
+    assert main(["modes", "-n", "4", "--json"]) == 0
+    m = json.loads(capsys.readouterr().out)
+    assert len(m["frequencies_hz"]) == 4
+    assert main(["case", "paper"]) == 0
+    assert 'formulation = "consistent"' in capsys.readouterr().out
+    assert main(["modes", "-n", "0"]) == 2
