@@ -79,6 +79,8 @@ class Rope(_Strict):
     elastic_modulus: Positive | None = None
     wire_lay_angle: Angle | None = None
     strand_lay_angle: Angle | None = None
+    #: kg/m; used only by the multibody model's segmented ropes (the analytical ropes are massless)
+    mass_per_length: Positive | None = None
 
     @model_validator(mode="after")
     def _stiffness_or_construction(self) -> Rope:

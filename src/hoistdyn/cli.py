@@ -99,6 +99,84 @@ def _cmd_case(args) -> int:
     return 0
 
 
+def _table(title: str, header: tuple[str, ...], rows: list[tuple]) -> None:
+    widths = [max(len(str(r[i])) for r in [header, *rows]) for i in range(len(header))]
+    print(title)
+    print("  " + "  ".join(str(h).rjust(w) for h, w in zip(header, widths)))
+    for r in rows:
+        print("  " + "  ".join(str(c).rjust(w) for c, w in zip(r, widths)))
+
+
+def _g(v: float) -> str:
+    return f"{v:.5g}"
+
+
+def _print_validation(d: dict) -> None:
+    a, m, e = d["analytical"], d["multibody"], d["relative_error_percent"]
+    print(f"hoistdyn validate: case '{a['case']}'  (multibody: {m['model']})")
+    rows = [
+        (j + 1, f"{fa:.7g}", f"{fm:.7g}", f"{ee:.2g}")
+        for j, (fa, fm, ee) in enumerate(zip(a["frequencies_hz"], m["frequencies_hz"], e["frequencies_hz"]))
+    ]
+    _table(
+        "Eigenfrequencies of the mass-loaded beam (Table 4 analogue)",
+        ("mode", "analytical (Hz)", "multibody (Hz)", "error (%)"),
+        rows,
+    )
+    spec = [
+        ("t1 lift-off time (s)", "lift_off_time", None),
+        ("D1 max |left carriage| (m)", "max_carriage_displacement", 0),
+        ("D2 max |right carriage| (m)", "max_carriage_displacement", 1),
+        ("D3 max |beam deflection| (m)", "max_beam_deflection", None),
+        ("x of D3 (m)", "max_beam_deflection_position", None),
+        ("F max rope force sum (N)", "max_rope_force_sum", None),
+        ("phi1", "phi1", None),
+        ("phi2", "phi2", None),
+        ("payload velocity max (m/s)", "payload_velocity_range", 1),
+        ("payload angle min (deg)", "payload_angle_range_deg", 0),
+        ("payload angle max (deg)", "payload_angle_range_deg", 1),
+        ("payload angle mean (deg)", "payload_angle_mean_deg", None),
+    ]
+    rows = []
+    for label, key, i in spec:
+        pick = (lambda x: x) if i is None else (lambda x, i=i: x[i])
+        rows.append((label, _g(pick(a[key])), _g(pick(m[key])), f"{pick(e[key]):.2g}"))
+    print()
+    _table(
+        "Results (Table 6 analogue; error = 100 |multibody - analytical| / |analytical|)",
+        ("quantity", "analytical", "multibody", "error (%)"),
+        rows,
+    )
+
+
+def _cmd_validate(args) -> int:
+    from .multibody import MultibodyOptions
+    from .validate import validate
+
+    case = _case(args.case)
+    opt = MultibodyOptions(elements=args.elements, step=args.step, rope=args.rope)
+    v = validate(case, opt, progress=not args.json and sys.stderr.isatty() or args.progress)
+    d = v.to_dict()
+    if args.out:
+        from .plots import overlay
+
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "validation.json").write_text(json.dumps(d, indent=2) + "\n")
+        overlay(
+            {"analytical": v.analytical.to_xarray(), "multibody (Exudyn)": v.multibody.to_xarray()},
+            v.analytical.lift_off_time,
+            out,
+        )
+    if args.json:
+        print(json.dumps(d))
+    else:
+        _print_validation(d)
+        if args.out:
+            print(f"  wrote validation.json and overlay_*.png to {args.out}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="hoistdyn", description="Uprising dynamics of double-carriage overhead cranes."
@@ -114,6 +192,24 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("-n", type=int, default=None, help="number of modes (default: analysis.modes)")
     m.add_argument("--json", action="store_true")
     m.set_defaults(func=_cmd_modes)
+    v = sub.add_parser("validate", help="compare with the independent Exudyn multibody model (Tables 4, 6)")
+    v.add_argument("case", nargs="?")
+    v.add_argument(
+        "--json", action="store_true", help="print only {analytical, multibody, relative_error_percent}"
+    )
+    v.add_argument("--out", metavar="DIR", help="write validation.json and overlay plots")
+    v.add_argument(
+        "--rope",
+        choices=["spring", "segments"],
+        default="spring",
+        help="ropes as springs (default) or as chains of ~20 cm ANCF segments (Section 7.1)",
+    )
+    v.add_argument("--elements", type=int, default=48, help="girder elements (>= 40)")
+    v.add_argument("--step", type=float, default=1e-4, help="generalized-alpha time step (s)")
+    v.add_argument(
+        "--progress", action="store_true", help="show the progress bar even when not on a terminal"
+    )
+    v.set_defaults(func=_cmd_validate)
     c = sub.add_parser("case", help="print a built-in case file to copy and edit")
     c.add_argument("name", choices=["paper"])
     c.set_defaults(func=_cmd_case)
