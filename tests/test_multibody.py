@@ -12,9 +12,9 @@ import json
 
 import numpy as np
 import pytest
-from conftest import edit
 
 import hoistdyn as hd
+from conftest import edit
 from hoistdyn.cli import main
 from hoistdyn.multibody import MultibodyOptions, girder_mesh, multibody_frequencies, simulate_multibody
 from hoistdyn.validate import validate

@@ -158,7 +158,7 @@ def multibody_frequencies(case: Case, n: int, opt: MultibodyOptions | None = Non
 
 
 def static_deflection_multibody(case: Case, x: float, opt: MultibodyOptions | None = None) -> float:
-    """|y_s| at the girder node nearest ``x`` under the rope forces of the payload hanging at rest (static solve)."""
+    """|y_s| at the girder node nearest ``x`` under the hanging payload's rope forces (static solve)."""
     exu, ii = _exudyn()
     opt = opt or MultibodyOptions()
     SC = exu.SystemContainer()
@@ -503,7 +503,8 @@ def multibody_summary(r: MultibodyResult) -> dict:
     tl = t[lifting]
     return {
         "case": case.name,
-        "model": f"exudyn {r.options.rope} ropes, {len(r.positions) - 1} girder elements, h = {r.options.step:g} s",
+        "model": f"exudyn {r.options.rope} ropes, {len(r.positions) - 1} girder elements, "
+        f"h = {r.options.step:g} s",
         "frequencies_hz": r.frequencies_hz.tolist(),
         "lift_off_time": t1,
         "carriage_displacement_at_lift_off": at,

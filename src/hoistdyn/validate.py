@@ -1,4 +1,4 @@
-"""Side-by-side comparison of the analytical model with the independent Exudyn model (Tables 4 and 6 analogue)."""
+"""The analytical model beside the independent Exudyn model (the paper's Tables 4 and 6, analogue)."""
 
 from __future__ import annotations
 
@@ -29,7 +29,7 @@ COMPARED = (
 
 
 def relative_error_percent(analytical: dict, multibody: dict) -> dict:
-    """100 |multibody - analytical| / |analytical| per key (element-wise for lists), as the paper's Table 6."""
+    """100 |multibody - analytical| / |analytical| per key (element-wise for lists), as in Table 6."""
     out = {}
     for k in COMPARED:
         a, b = np.asarray(analytical[k], float), np.asarray(multibody[k], float)
