@@ -49,23 +49,68 @@ def _print_summary(s: dict) -> None:
         print(f"  {k:<{width}}  {v}")
 
 
+def _progress(total: int, desc: str):
+    """A progress bar on stderr, shown only on a terminal and only once the work has taken a second."""
+    from tqdm import tqdm
+
+    return tqdm(total=total, desc=desc, delay=1.0, file=sys.stderr, disable=None, leave=False)
+
+
 def _cmd_run(args) -> int:
     from .simulate import simulate
 
     case = _case(args.case)
-    result = simulate(case)
-    s = result.summary
-    if args.out:
-        out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
-        (out / "summary.json").write_text(json.dumps(s, indent=2) + "\n")
-        result.to_xarray().to_netcdf(out / "results.nc", engine="scipy")
+    with _progress(6 if args.out else 2, "hoistdyn run") as bar:
+        result = simulate(case)
+        bar.update()
+        s = result.summary
+        bar.update()
+        if args.out:
+            from .plots import run_images
+            from .report import html_report, modal_convergence
+
+            out = Path(args.out)
+            out.mkdir(parents=True, exist_ok=True)
+            (out / "summary.json").write_text(json.dumps(s, indent=2) + "\n")
+            ds = result.to_xarray()
+            ds.to_netcdf(out / "results.nc", engine="scipy")
+            bar.update()
+            conv = modal_convergence(result)
+            bar.update()
+            images = run_images(result, ds)
+            for name, png in images.items():
+                (out / name).write_bytes(png)
+            bar.update()
+            (out / "report.html").write_text(html_report(result, conv, images), encoding="utf-8")
+            bar.update()
     if args.json:
         print(json.dumps(s))
     else:
         _print_summary(s)
         if args.out:
-            print(f"  wrote {Path(args.out) / 'summary.json'} and {Path(args.out) / 'results.nc'}")
+            print(f"  wrote summary.json, results.nc, report.html and figures to {args.out}")
+    return 0
+
+
+def _cmd_paper(args) -> int:
+    from .paper import compare_with_paper, markdown_table
+
+    cmp = compare_with_paper(multibody=not args.no_multibody, progress=sys.stderr.isatty())
+    table = markdown_table(cmp)
+    if args.out:
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "paper_comparison.json").write_text(json.dumps(cmp.rows(), indent=2) + "\n")
+        (out / "paper_comparison.md").write_text(table + "\n")
+    if args.json:
+        print(json.dumps(cmp.rows()))
+    else:
+        print(
+            "The paper's published values beside hoistdyn on the printed parameters "
+            "(Δ: difference from the published MATLAB value, %)"
+        )
+        print(table)
+        print("Why they differ: see the README, section 'Comparison with the published numbers'.")
     return 0
 
 
@@ -185,7 +230,11 @@ def build_parser() -> argparse.ArgumentParser:
     r = sub.add_parser("run", help="simulate pre-tensing and lifting; print phi1, phi2 and the peaks")
     r.add_argument("case", nargs="?", help="TOML case file (default: the built-in paper case)")
     r.add_argument("--json", action="store_true", help="print only the summary as JSON")
-    r.add_argument("--out", metavar="DIR", help="write summary.json and results.nc (netCDF) to DIR")
+    r.add_argument(
+        "--out",
+        metavar="DIR",
+        help="write summary.json, results.nc (netCDF), PNG figures and report.html to DIR",
+    )
     r.set_defaults(func=_cmd_run)
     m = sub.add_parser("modes", help="natural frequencies and mode values of the mass-loaded beam")
     m.add_argument("case", nargs="?")
@@ -210,6 +259,11 @@ def build_parser() -> argparse.ArgumentParser:
         "--progress", action="store_true", help="show the progress bar even when not on a terminal"
     )
     v.set_defaults(func=_cmd_validate)
+    pp = sub.add_parser("paper", help="the paper's published numbers beside hoistdyn's on the paper case")
+    pp.add_argument("--out", metavar="DIR", help="write paper_comparison.json and paper_comparison.md")
+    pp.add_argument("--json", action="store_true")
+    pp.add_argument("--no-multibody", action="store_true", help="skip the Exudyn model")
+    pp.set_defaults(func=_cmd_paper)
     c = sub.add_parser("case", help="print a built-in case file to copy and edit")
     c.add_argument("name", choices=["paper"])
     c.set_defaults(func=_cmd_case)

@@ -157,8 +157,22 @@ def multibody_frequencies(case: Case, n: int, opt: MultibodyOptions | None = Non
     return f[keep], int(np.sum(~bending[: keep[-1] + 1]))
 
 
+def _hermite(x_nodes: np.ndarray, y: np.ndarray, slope: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Deflection between nodes by the cubic Hermite shape of the ANCF element (nodal y and dy/dx)."""
+    x = np.asarray(x, float)
+    e = np.clip(np.searchsorted(x_nodes, x, side="right") - 1, 0, len(x_nodes) - 2)
+    h = x_nodes[e + 1] - x_nodes[e]
+    s = (x - x_nodes[e]) / h
+    return (
+        (2 * s**3 - 3 * s**2 + 1) * y[e]
+        + (s**3 - 2 * s**2 + s) * h * slope[e]
+        + (-2 * s**3 + 3 * s**2) * y[e + 1]
+        + (s**3 - s**2) * h * slope[e + 1]
+    )
+
+
 def static_deflection_multibody(case: Case, x: float, opt: MultibodyOptions | None = None) -> float:
-    """|y_s| at the girder node nearest ``x`` under the hanging payload's rope forces (static solve)."""
+    """|y_s| at ``x`` under the hanging payload's rope forces, by a static solve of the ANCF girder."""
     exu, ii = _exudyn()
     opt = opt or MultibodyOptions()
     SC = exu.SystemContainer()
@@ -173,9 +187,12 @@ def static_deflection_multibody(case: Case, x: float, opt: MultibodyOptions | No
     ss = exu.SimulationSettings()
     ss.solution.file.write = False
     ss.staticSolver.verboseMode = 0
+    # tighter tolerances stall on the stiff axial terms (as in the dynamic runs)
+    ss.staticSolver.newton.relativeTolerance = opt.relative_tolerance
+    ss.staticSolver.newton.absoluteTolerance = opt.absolute_tolerance
     exu.SolveStatic(mbs, ss)
-    j = int(np.argmin(np.abs(g.x - x)))
-    return abs(float(mbs.GetNodeOutput(g.nodes[j], exu.OutputVariableType.Displacement)[1]))
+    q = np.array([mbs.GetNodeOutput(nd, exu.OutputVariableType.Coordinates) for nd in g.nodes])
+    return abs(float(_hermite(g.x, q[:, 1], q[:, 3] / (1.0 + q[:, 2]), np.array([x]))[0]))
 
 
 @dataclass
@@ -474,17 +491,11 @@ def _max_deflection(r: MultibodyResult) -> tuple[float, float, int]:
     """D3 over nodes and samples, refined between nodes by the cubic Hermite shape of the ANCF element."""
     absd = np.abs(r.beam_deflection)
     it, ix = np.unravel_index(np.argmax(absd), absd.shape)
-    best, xbest = float(absd[it, ix]), float(r.positions[ix])
-    s = np.linspace(0.0, 1.0, 201)
-    h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
-    y, d = r.beam_deflection[it], r.beam_slope[it]
-    for e in (ix - 1, ix):
-        if 0 <= e < len(r.positions) - 1:
-            h = r.positions[e + 1] - r.positions[e]
-            w = np.abs(h00 * y[e] + h10 * h * d[e] + h01 * y[e + 1] + h11 * h * d[e + 1])
-            if w.max() > best:
-                best, xbest = float(w.max()), float(r.positions[e] + h * s[np.argmax(w)])
-    return best, xbest, int(it)
+    lo, hi = r.positions[max(ix - 1, 0)], r.positions[min(ix + 1, len(r.positions) - 1)]
+    xs = np.linspace(lo, hi, 401)
+    w = np.abs(_hermite(r.positions, r.beam_deflection[it], r.beam_slope[it], xs))
+    k = int(np.argmax(w))
+    return float(max(w[k], absd[it, ix])), float(xs[k] if w[k] >= absd[it, ix] else r.positions[ix]), int(it)
 
 
 def multibody_summary(r: MultibodyResult) -> dict:

@@ -1,8 +1,13 @@
-"""Figures (matplotlib, Agg): time histories, envelopes, mode shapes, model overlays."""
+"""Figures (matplotlib, Agg backend): what a crane engineer puts in a design note.
+
+Each ``*_figure`` function returns a :class:`matplotlib.figure.Figure` (so tests can look at its
+artists); :func:`run_images` renders them all as PNG.
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import matplotlib
 
@@ -11,12 +16,164 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
+from .metrics import hanging_rope_forces, static_deflection  # noqa: E402
 
-def _finish(fig, path: Path) -> Path:
+if TYPE_CHECKING:
+    from .simulate import SimulationResult
+
+PAYLOAD = {
+    "payload_displacement": ("payload centre rise y (mm)", 1e3, "Fig. 5"),
+    "payload_velocity": ("payload centre velocity (m/s)", 1.0, "Fig. 6"),
+    "payload_angle": ("payload rotation θc (deg, clockwise +)", 1.0, "Fig. 7"),
+}
+
+
+def _mark_lift_off(ax, t1: float) -> None:
+    ax.axvline(t1, color="k", lw=0.8, ls="--", alpha=0.7, label=f"lift-off t1 = {t1:.4g} s")
+    ax.axvspan(0, t1, color="0.9", zorder=0)
+
+
+def _style(ax, xlabel: str, ylabel: str, title: str | None = None) -> None:
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    if title:
+        ax.set_title(title, fontsize=10)
+    ax.grid(alpha=0.3)
+
+
+def payload_lifting_figure(ds: xr.Dataset, var: str):
+    """One of the paper's Figs. 5-7: a payload quantity against the lifting time."""
+    label, scale, fig_no = PAYLOAD[var]
+    lift = ds.where(ds.phase == "lifting", drop=True)
+    fig, ax = plt.subplots(figsize=(7, 3.6))
+    ax.plot(lift.lifting_time, lift[var] * scale, lw=1.2, label=var.replace("_", " "))
+    if var != "payload_displacement":
+        mean = float(np.trapezoid(lift[var], lift.lifting_time) / float(lift.lifting_time[-1]))
+        ax.axhline(mean * scale, color="C3", lw=0.8, ls=":", label=f"time mean {mean * scale:.3g}")
+    _style(ax, "time since lift-off (s)", label, f"{fig_no} analogue ({ds.attrs['formulation']} formulation)")
+    ax.legend(fontsize=8)
+    return fig
+
+
+def payload_full_figure(ds: xr.Dataset):
+    """Payload rise, velocity and rotation over the whole time, pre-tensing shaded."""
+    fig, axes = plt.subplots(3, 1, figsize=(7, 7), sharex=True)
+    t1 = ds.attrs["lift_off_time"]
+    for ax, (var, (label, scale, _)) in zip(axes, PAYLOAD.items()):
+        ax.plot(ds.time, ds[var] * scale, lw=1.1)
+        _mark_lift_off(ax, t1)
+        _style(ax, "", label)
+    axes[0].legend(fontsize=8, loc="upper left")
+    axes[-1].set_xlabel("time from the start of pre-tensing (s)")
+    return fig
+
+
+def carriage_figure(ds: xr.Dataset):
+    fig, ax = plt.subplots(figsize=(7, 3.6))
+    for c in ds.carriage.values:
+        ax.plot(ds.time, ds.carriage_displacement.sel(carriage=c) * 1e3, lw=1.1, label=f"carriage {int(c)}")
+    _mark_lift_off(ax, ds.attrs["lift_off_time"])
+    _style(
+        ax,
+        "time from the start of pre-tensing (s)",
+        "carriage displacement (mm, up +)",
+        "Carriage displacements",
+    )
+    ax.legend(fontsize=8)
+    return fig
+
+
+def rope_force_figure(ds: xr.Dataset):
+    fig, ax = plt.subplots(figsize=(7, 3.6))
+    for i, r in enumerate(ds.rope.values):
+        ax.plot(ds.time, ds.rope_force.sel(rope=r) / 1e3, lw=1.0, label=f"F{i + 1} (carriage {int(r)})")
+    ax.plot(ds.time, ds.rope_force_sum / 1e3, "k", lw=1.3, label="F1 + F2")
+    w = ds.attrs["payload_weight"] / 1e3
+    ax.axhline(w, color="C3", lw=1.0, ls="-.", label=f"payload weight m g = {w:.4g} kN")
+    _mark_lift_off(ax, ds.attrs["lift_off_time"])
+    _style(ax, "time from the start of pre-tensing (s)", "rope force (kN, tension +)", "Rope forces")
+    ax.legend(fontsize=8)
+    return fig
+
+
+def envelope_figure(result: SimulationResult):
+    """Largest and smallest girder deflection over the time at every x, D3 and the static deflection y_s."""
+    traj, s, case = result.trajectory, result.summary, result.case
+    x = np.linspace(0, case.beam.span, 201)
+    t = np.linspace(0, traj.end_time, int(traj.end_time / traj.search_step()) + 1)
+    y = traj.beam_deflection(x, t) * 1e3
+    loads = hanging_rope_forces(case)
+    ys = np.array([static_deflection(case, xi, loads) for xi in x]) * 1e3
+    fig, ax = plt.subplots(figsize=(7, 3.6))
+    ax.fill_between(x, y.min(axis=0), y.max(axis=0), color="C0", alpha=0.3, label="dynamic envelope")
+    ax.plot(x, ys, "C2--", lw=1.2, label="static deflection y_s (hanging payload)")
+    x3, d3 = s["max_beam_deflection_position"], s["max_beam_deflection"] * 1e3
+    sign = -1.0 if y.min() < -y.max() else 1.0
+    ax.plot([x3], [sign * d3], "rv", label=f"D3 = {d3:.3g} mm at x = {x3:.3g} m")
+    for c in case.carriage:
+        ax.axvline(c.position, color="0.5", lw=0.7, ls=":")
+    _style(
+        ax,
+        "position along the span x (m)",
+        "girder deflection (mm, up +)",
+        f"Deflection envelope, φ1 = D3 / y_s = {s['phi1']:.3f}",
+    )
+    ax.legend(fontsize=8)
+    return fig
+
+
+def mode_shape_figure(result: SimulationResult, n: int | None = None):
+    modes, case = result.modes, result.case
+    n = min(n or modes.n, modes.n)
+    x = np.linspace(0, case.beam.span, 301)
+    Y = modes.shape(x)
+    fig, ax = plt.subplots(figsize=(7, 3.6))
+    for j in range(n):
+        ax.plot(x, Y[:, j], lw=1.2, label=f"mode {j + 1}: {modes.frequencies_hz[j]:.4g} Hz")
+    for i, c in enumerate(case.carriage):
+        ax.axvline(c.position, color="0.4", lw=0.8, ls=":")
+        ax.annotate(f"carriage {i}", (c.position, ax.get_ylim()[1]), fontsize=7, rotation=90, va="top")
+    _style(
+        ax,
+        "position along the span x (m)",
+        "mode shape Y(ξ) (eq. 16 normalised)",
+        "Mode shapes of the mass-loaded girder",
+    )
+    ax.legend(fontsize=8)
+    return fig
+
+
+def png_bytes(fig, dpi: int = 110) -> bytes:
+    """The figure as PNG (and closed)."""
+    import io
+
+    buf = io.BytesIO()
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.savefig(buf, format="png", dpi=dpi)
     plt.close(fig)
+    return buf.getvalue()
+
+
+def save(fig, path: Path) -> Path:
+    Path(path).write_bytes(png_bytes(fig))
     return path
+
+
+def run_figures(result: SimulationResult, ds: xr.Dataset | None = None) -> dict[str, object]:
+    """All figures of ``hoistdyn run --out``, by file name."""
+    ds = result.to_xarray() if ds is None else ds
+    figs = {f"fig{no}_{var}.png": payload_lifting_figure(ds, var) for no, var in zip((5, 6, 7), PAYLOAD)}
+    figs["payload_whole_time.png"] = payload_full_figure(ds)
+    figs["carriage_displacement.png"] = carriage_figure(ds)
+    figs["rope_forces.png"] = rope_force_figure(ds)
+    figs["beam_deflection_envelope.png"] = envelope_figure(result)
+    figs["mode_shapes.png"] = mode_shape_figure(result)
+    return figs
+
+
+def run_images(result: SimulationResult, ds: xr.Dataset | None = None) -> dict[str, bytes]:
+    """All run figures rendered as PNG bytes, by file name."""
+    return {name: png_bytes(fig) for name, fig in run_figures(result, ds).items()}
 
 
 def overlay(datasets: dict[str, xr.Dataset], lift_off_time: float, out: Path) -> list[Path]:
@@ -28,33 +185,17 @@ def overlay(datasets: dict[str, xr.Dataset], lift_off_time: float, out: Path) ->
         ("rope_force_sum", "rope force sum F1 + F2 (kN)", 1e-3, "overlay_rope_force_sum.png"),
         ("payload_angle", "payload rotation θc (deg)", 1.0, "overlay_payload_angle.png"),
     ]
-    styles = ["-", "--", ":", "-."]
     for var, label, scale, name in specs:
         fig, ax = plt.subplots(figsize=(8, 4))
-        for (model, ds), ls in zip(datasets.items(), styles):
+        for (model, ds), ls in zip(datasets.items(), ["-", "--", ":", "-."]):
             da = ds[var] * scale
             if "carriage" in da.dims:
                 for c in da.carriage.values:
                     ax.plot(ds.time, da.sel(carriage=c), ls, lw=1.2, label=f"{model}, carriage {int(c)}")
             else:
                 ax.plot(ds.time, da, ls, lw=1.2, label=model)
-        ax.axvline(lift_off_time, color="k", lw=0.8, alpha=0.6)
-        ax.annotate(" lift-off", (lift_off_time, ax.get_ylim()[1]), va="top", fontsize=8)
-        ax.set_xlabel("time from the start of pre-tensing (s)")
-        ax.set_ylabel(label)
-        ax.grid(alpha=0.3)
+        _mark_lift_off(ax, lift_off_time)
+        _style(ax, "time from the start of pre-tensing (s)", label)
         ax.legend(fontsize=8)
-        paths.append(_finish(fig, out / name))
+        paths.append(save(fig, out / name))
     return paths
-
-
-def time_axis(ds: xr.Dataset, lifting: bool) -> tuple[xr.Dataset, np.ndarray, str]:
-    """The lifting part on the lifting time (as the paper's figures) or everything on the global time."""
-    if lifting:
-        part = (
-            ds.where(ds.phase == "lifting", drop=True)
-            if "phase" in ds
-            else ds.dropna("time", subset=["lifting_time"])
-        )
-        return part, part.lifting_time.values, "time since lift-off (s)"
-    return ds, ds.time.values, "time from the start of pre-tensing (s)"

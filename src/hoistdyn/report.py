@@ -1,0 +1,191 @@
+"""A self-contained HTML report of one run (figures embedded, no network needed)."""
+
+from __future__ import annotations
+
+import base64
+import html
+from typing import TYPE_CHECKING
+
+from .plots import run_images
+
+if TYPE_CHECKING:
+    from .simulate import SimulationResult
+
+UNITS = {
+    "span": "m",
+    "mass": "kg",
+    "elastic_modulus": "Pa",
+    "second_moment": "m⁴",
+    "position": "m",
+    "stiffness": "N/m",
+    "length": "m",
+    "diameter": "m",
+    "rotary_inertia": "kg m²",
+    "centre": "m",
+    "speed": "m/s",
+    "time_step": "s",
+    "duration": "s",
+    "gravity": "m/s²",
+    "wire_lay_angle": "deg",
+    "strand_lay_angle": "deg",
+    "mass_per_length": "kg/m",
+    "h": "m",
+    "h1": "m",
+    "h2": "m",
+    "h3": "m",
+    "h4": "m",
+    "b": "m",
+}
+
+CSS = """body{font-family:system-ui,sans-serif;max-width:60em;margin:2em auto;color:#222}
+table{border-collapse:collapse;margin:0.5em 0 1.5em}td,th{border:1px solid #bbb;padding:0.25em 0.6em}
+th{background:#eee}td.n{text-align:right;font-variant-numeric:tabular-nums}.bad{color:#b00;font-weight:bold}
+.ok{color:#070}img{max-width:100%;border:1px solid #ddd;margin:0.3em 0}"""
+
+
+def _flatten(d, prefix=""):
+    for k, v in d.items():
+        path = f"{prefix}{k}"
+        if isinstance(v, dict):
+            yield from _flatten(v, path + ".")
+        elif isinstance(v, list) and v and isinstance(v[0], dict):
+            for i, item in enumerate(v):
+                yield from _flatten(item, f"{path}[{i}].")
+        else:
+            yield path, v, UNITS.get(k, "")
+
+
+def _table(caption: str, header: list[str], rows: list[list]) -> str:
+    def cell(v):
+        if isinstance(v, float):
+            return f'<td class="n">{v:.6g}</td>'
+        if isinstance(v, tuple):  # (text, css class)
+            return f'<td class="{v[1]}">{html.escape(str(v[0]))}</td>'
+        return f"<td>{html.escape(str(v))}</td>"
+
+    head = "".join(f"<th>{html.escape(h)}</th>" for h in header)
+    body = "".join("<tr>" + "".join(cell(v) for v in r) + "</tr>" for r in rows)
+    return f"<h2>{html.escape(caption)}</h2>\n<table><tr>{head}</tr>{body}</table>\n"
+
+
+def modal_convergence(result: SimulationResult) -> dict:
+    """D3 and F with the case's mode count and with twice as many (at most 50)."""
+    from .simulate import simulate
+
+    n = result.modes.n
+    n2 = min(2 * n, 50)
+    s1 = result.summary
+    s2 = simulate(result.case, modes=n2).summary if n2 > n else s1
+    return {
+        "modes": (n, n2),
+        "max_beam_deflection": (s1["max_beam_deflection"], s2["max_beam_deflection"]),
+        "max_rope_force_sum": (s1["max_rope_force_sum"], s2["max_rope_force_sum"]),
+    }
+
+
+def html_report(
+    result: SimulationResult, convergence: dict | None = None, images: dict[str, bytes] | None = None
+) -> str:
+    """The report as one HTML string; ``images`` are PNG bytes by file name (made if not given)."""
+    s, case = result.summary, result.case
+    a = case.analysis
+    conv = convergence or modal_convergence(result)
+    images = images if images is not None else run_images(result)
+    parts = [
+        f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>hoistdyn: {html.escape(case.name)}</title>"
+        f"<style>{CSS}</style></head><body>",
+        f"<h1>hoistdyn report: {html.escape(case.name)}</h1>",
+        f"<p>Formulation <b>{a.formulation}</b>, solver <b>{a.solver}</b>, {result.modes.n} modes, "
+        f"{a.duration:g} s of lifting after lift-off. Equation and table numbers refer to the paper.</p>",
+    ]
+    parts.append(
+        _table(
+            "Case inputs",
+            ["field", "value", "unit"],
+            [
+                [p, v if not isinstance(v, int | float) else float(v), u]
+                for p, v, u in _flatten(case.model_dump(exclude_none=True))
+            ],
+        )
+    )
+    parts.append(
+        _table(
+            "Eigenfrequencies of the mass-loaded girder (Table 4 analogue)",
+            ["mode", "β", "f (Hz)"],
+            [
+                [j + 1, float(b), float(f)]
+                for j, (b, f) in enumerate(zip(result.modes.beta, result.modes.frequencies_hz))
+            ],
+        )
+    )
+    rows = [
+        [f"y{i + 1}0, carriage {i} displacement", float(y), "m"]
+        for i, y in enumerate(s["carriage_displacement_at_lift_off"])
+    ]
+    rows += [
+        [f"v{i + 1}0, carriage {i} velocity", float(v), "m/s"]
+        for i, v in enumerate(s["carriage_velocity_at_lift_off"])
+    ]
+    rows.append(["t1, end of pre-tensing (eq. 22)", float(s["lift_off_time"]), "s"])
+    parts.append(_table("State at lift-off (Table 5 analogue)", ["quantity", "value", "unit"], rows))
+    rows = [
+        [f"D{i + 1}, max |carriage {i} displacement|", float(d), "m"]
+        for i, d in enumerate(s["max_carriage_displacement"])
+    ]
+    rows += [
+        ["D3, max |girder deflection|", float(s["max_beam_deflection"]), "m"],
+        ["x of D3", float(s["max_beam_deflection_position"]), "m"],
+        ["y_s, static deflection at x of D3", float(s["static_deflection"]), "m"],
+        ["F, max (F1 + F2) while lifting", float(s["max_rope_force_sum"]), "N"],
+        ["φ1 = D3 / y_s (eq. 32)", float(s["phi1"]), ""],
+        ["φ2 = F / (m g) (eq. 33)", float(s["phi2"]), ""],
+        [
+            "payload velocity min / max",
+            f"{s['payload_velocity_range'][0]:.4g} / {s['payload_velocity_range'][1]:.4g}",
+            "m/s",
+        ],
+        [
+            "payload angle min / max / mean",
+            f"{s['payload_angle_range_deg'][0]:.4g} / "
+            f"{s['payload_angle_range_deg'][1]:.4g} / {s['payload_angle_mean_deg']:.4g}",
+            "deg",
+        ],
+    ]
+    parts.append(_table("Results (Table 6 analogue)", ["quantity", "value", "unit"], rows))
+    change = s["rope_length_change"]
+    n1, n2 = conv["modes"]
+    checks = [
+        [
+            "rope length change v0 t / l0 (assumption 4, eq. 30)",
+            f"{100 * change:.2f} %",
+            ("holds (< 5 %)", "ok") if change < 0.05 else ("violated (≥ 5 %)", "bad"),
+        ]
+    ]
+    for key, label in (("max_beam_deflection", "D3"), ("max_rope_force_sum", "F")):
+        v1, v2 = conv[key]
+        rel = abs(v2 / v1 - 1)
+        checks.append(
+            [
+                f"modal convergence of {label}: {n1} → {n2} modes",
+                f"{100 * rel:.3f} %",
+                ("converged (< 1 %)", "ok") if rel < 0.01 else ("add modes (≥ 1 %)", "bad"),
+            ]
+        )
+    slack = min(s["min_rope_force"]) < 0
+    checks.append(
+        [
+            "smallest rope force (ropes are linear springs)",
+            f"{min(s['min_rope_force']):.4g} N",
+            ("a rope would go slack", "bad") if slack else ("ropes stay in tension", "ok"),
+        ]
+    )
+    parts.append(_table("Assumption checks", ["check", "value", "verdict"], checks))
+    parts.append("<h2>Figures</h2>")
+    for name, png in images.items():
+        b64 = base64.b64encode(png).decode("ascii")
+        parts.append(
+            f"<h3>{html.escape(name.removesuffix('.png').replace('_', ' '))}</h3>"
+            f"<img alt='{html.escape(name)}' src='data:image/png;base64,{b64}'>"
+        )
+    parts.append("</body></html>")
+    return "\n".join(parts)

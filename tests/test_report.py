@@ -1,0 +1,141 @@
+"""Figures, the HTML report and the comparison with the paper (issue: figures and report)."""
+
+from html.parser import HTMLParser
+
+import pytest
+
+from hoistdyn.cli import main
+from hoistdyn.paper import PUBLISHED, PaperComparison, markdown_table
+from hoistdyn.plots import run_figures
+from hoistdyn.report import html_report
+
+
+@pytest.fixture(scope="module")
+def figures(paper_result):
+    return run_figures(paper_result)
+
+
+def _texts(ax):
+    return ax.get_xlabel() + " " + ax.get_ylabel() + " " + ax.get_title()
+
+
+def test_every_figure_has_lines_and_labelled_axes(figures):
+    assert len(figures) == 8
+    for name, fig in figures.items():
+        for ax in fig.axes:
+            assert ax.lines or ax.collections, name
+            assert ax.get_ylabel(), name
+        assert any(ax.get_xlabel() for ax in fig.axes), name
+
+
+def test_paper_figures_use_the_lifting_time_and_units(figures, paper_result):
+    for no, unit in ((5, "mm"), (6, "m/s"), (7, "deg")):
+        fig = next(f for n, f in figures.items() if n.startswith(f"fig{no}_"))
+        ax = fig.axes[0]
+        assert "time since lift-off" in ax.get_xlabel() and unit in ax.get_ylabel()
+        t = ax.lines[0].get_xdata()
+        assert t[0] == pytest.approx(0.0, abs=1e-12)
+        assert t[-1] == pytest.approx(paper_result.case.analysis.duration, rel=1e-9)
+
+
+def test_phase_boundary_and_weight_are_marked(figures, paper_result):
+    ax = figures["rope_forces.png"].axes[0]
+    labels = [line.get_label() for line in ax.lines]
+    assert any("lift-off" in s for s in labels) and any("m g" in s for s in labels)
+    assert {"F1 + F2"} <= set(labels)
+    weight = next(line for line in ax.lines if "m g" in line.get_label())
+    assert weight.get_ydata()[0] == pytest.approx(98.1)
+
+
+def test_envelope_shows_d3_and_static_deflection(figures, paper_result):
+    ax = figures["beam_deflection_envelope.png"].axes[0]
+    labels = " ".join(line.get_label() for line in ax.lines)
+    assert "D3" in labels and "static deflection" in labels
+    d3 = next(line for line in ax.lines if line.get_label().startswith("D3"))
+    assert abs(d3.get_ydata()[0]) == pytest.approx(paper_result.summary["max_beam_deflection"] * 1e3)
+
+
+def test_mode_shapes_mark_the_carriages(figures):
+    ax = figures["mode_shapes.png"].axes[0]
+    assert sum("mode" in line.get_label() for line in ax.lines) == 3
+    assert sum("carriage" in t.get_text() for t in ax.texts) == 2
+
+
+class _Tables(HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.h2, self.tables, self.imgs, self._in_h2 = [], 0, [], False
+
+    def handle_starttag(self, tag, attrs):
+        self._in_h2 = tag == "h2"
+        self.tables += tag == "table"
+        if tag == "img":
+            self.imgs.append(dict(attrs)["src"])
+
+    def handle_data(self, data):
+        if self._in_h2:
+            self.h2.append(data)
+            self._in_h2 = False
+
+
+def test_html_report_is_self_contained_with_every_table(paper_result):
+    conv = {"modes": (3, 6), "max_beam_deflection": (1.0, 1.001), "max_rope_force_sum": (1.0, 1.0)}
+    text = html_report(paper_result, conv)
+    p = _Tables()
+    p.feed(text)
+    for title in (
+        "Case inputs",
+        "Table 4 analogue",
+        "Table 5 analogue",
+        "Table 6 analogue",
+        "Assumption checks",
+    ):
+        assert any(title in h for h in p.h2), title
+    assert p.tables == 5
+    assert len(p.imgs) == 8 and all(src.startswith("data:image/png;base64,") for src in p.imgs)
+    assert "http" not in text.replace("data:image", "")
+    assert "φ1" in text and "φ2" in text and "eq. 30" in text and "consistent" in text
+
+
+def test_run_out_writes_report_and_pngs(tmp_path, capsys):
+    assert main(["run", "--out", str(tmp_path)]) == 0
+    names = {p.name for p in tmp_path.iterdir()}
+    assert {
+        "summary.json",
+        "results.nc",
+        "report.html",
+        "fig5_payload_displacement.png",
+        "rope_forces.png",
+        "mode_shapes.png",
+    } <= names
+    for p in tmp_path.glob("*.png"):
+        assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and p.stat().st_size > 10_000
+
+
+def test_paper_table_contains_every_published_value(paper_result):
+    fake = PaperComparison({"consistent": paper_result.summary})
+    table = markdown_table(fake)
+    for label, _, _, matlab, adams, _ in PUBLISHED:
+        assert label in table
+        assert f"{matlab:.4g}" in table
+        if adams is not None:
+            assert f"{adams:.4g}" in table
+    for v in (
+        "10.63",
+        "40.73",
+        "85.66",
+        "10.51",
+        "39.59",
+        "82.15",
+        "0.304",
+        "1.265e+05",
+        "1.198e+05",
+        "9.316",
+    ):
+        assert v in table
+
+
+def test_paper_command(capsys):
+    assert main(["paper", "--no-multibody"]) == 0
+    out = capsys.readouterr().out
+    assert "published MATLAB" in out and "hoistdyn consistent" in out and "hoistdyn paper" in out
