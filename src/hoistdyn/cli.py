@@ -222,6 +222,56 @@ def _cmd_validate(args) -> int:
     return 0
 
 
+def _cmd_sweep(args) -> int:
+    from .sweep import hoisting_class, parse_vary, sweep
+
+    case = _case(args.case)
+    if not args.vary:
+        raise CaseError("give at least one --vary path=start:stop:num")
+    vary = dict(parse_vary(v) for v in args.vary)
+    out = Path(args.out)
+    if out.suffix not in (".parquet", ".csv"):
+        raise CaseError(f"--out {out}: the file must end in .parquet or .csv")
+    total = int(np.prod([len(v) for v in vary.values()]))
+    scheduler, cluster = args.scheduler, None
+    if args.workers:
+        from dask.distributed import Client, LocalCluster
+
+        cluster = LocalCluster(
+            n_workers=args.workers, threads_per_worker=1, processes=True, dashboard_address=None
+        )
+        scheduler = Client(cluster)
+    try:
+        from tqdm import tqdm
+
+        with tqdm(total=total, desc="sweep", unit="case", file=sys.stderr, disable=None, delay=1.0) as bar:
+            df = sweep(case, vary, scheduler=scheduler, progress=bar.update)
+    finally:
+        if cluster is not None:
+            scheduler.close()
+            cluster.close()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    if out.suffix == ".csv":
+        df.to_csv(out, index=False)
+    else:
+        df.to_parquet(out, index=False)
+    bad = int((df["error"] != "").sum())
+    print(f"hoistdyn sweep: {len(df)} cases ({bad} invalid) written to {out}")
+    if "hoist.speed" in vary:
+        from .plots import phi2_speed_figure, save
+
+        others = [p for p in vary if p != "hoist.speed"]
+        fig_path = save(phi2_speed_figure(df, "hoist.speed", others), out.with_name(out.stem + "_phi2.png"))
+        print(f"  phi2 against hoisting speed with the EN 13001-2 classes: {fig_path}")
+        ok = df[df["error"] == ""]
+        for v, g in ok.groupby("hoist.speed"):
+            lo, hi = g["phi2"].min(), g["phi2"].max()
+            cls = hoisting_class(hi, v)
+            rng = f"{lo:.3f}..{hi:.3f}" if hi > lo else f"{hi:.3f}"
+            print(f"  v_h = {v:.4g} m/s: phi2 = {rng} -> EN 13001-2 {cls}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="hoistdyn", description="Uprising dynamics of double-carriage overhead cranes."
@@ -264,6 +314,20 @@ def build_parser() -> argparse.ArgumentParser:
     pp.add_argument("--json", action="store_true")
     pp.add_argument("--no-multibody", action="store_true", help="skip the Exudyn model")
     pp.set_defaults(func=_cmd_paper)
+    sw = sub.add_parser("sweep", help="parameter grid over case fields (batched exact solver, optional Dask)")
+    sw.add_argument("case", nargs="?")
+    sw.add_argument(
+        "--vary",
+        action="append",
+        metavar="PATH=START:STOP:NUM",
+        help="e.g. hoist.speed=0.05:0.5:10 or carriage[1].position=5,5.5,6 (repeatable)",
+    )
+    sw.add_argument("--out", required=True, metavar="FILE", help="results table, .parquet or .csv")
+    sw.add_argument(
+        "--scheduler", metavar="tcp://HOST:PORT", help="run on an existing dask.distributed cluster"
+    )
+    sw.add_argument("--workers", type=int, metavar="N", help="run on a local Dask cluster of N processes")
+    sw.set_defaults(func=_cmd_sweep)
     c = sub.add_parser("case", help="print a built-in case file to copy and edit")
     c.add_argument("name", choices=["paper"])
     c.set_defaults(func=_cmd_case)

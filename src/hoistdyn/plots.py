@@ -199,3 +199,35 @@ def overlay(datasets: dict[str, xr.Dataset], lift_off_time: float, out: Path) ->
         ax.legend(fontsize=8)
         paths.append(save(fig, out / name))
     return paths
+
+
+def phi2_speed_figure(df, speed: str = "hoist.speed", group_by: list[str] | None = None):
+    """phi2 against hoisting speed with the EN 13001-2 lines phi2 = phi2_min + beta2 v_h (HC1-HC4)."""
+    from .sweep import HOISTING_CLASSES, en13001_phi2
+
+    ok = df[df["error"] == ""]
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    v = np.linspace(0.0, max(float(ok[speed].max()), 0.1) * 1.05, 50)
+    for (name, _), ls in zip(HOISTING_CLASSES.items(), ["-", "--", "-.", ":"]):
+        ax.plot(v, en13001_phi2(v, name), "k", ls=ls, lw=0.9, label=f"EN 13001-2 {name}")
+    groups = [((), ok)] if not group_by else list(ok.groupby(group_by))
+    if len(groups) <= 8:
+        for key, g in groups:
+            g = g.sort_values(speed)
+            label = (
+                ", ".join(f"{p} = {k:.4g}" for p, k in zip(group_by or [], np.atleast_1d(key))) or "hoistdyn"
+            )
+            ax.plot(g[speed], g["phi2"], "o-", ms=3, lw=1.2, label=label)
+    else:
+        stats = ok.groupby(speed)["phi2"].agg(["min", "max", "median"])
+        ax.fill_between(
+            stats.index,
+            stats["min"],
+            stats["max"],
+            alpha=0.3,
+            label=f"hoistdyn, range over {len(groups)} combinations of {', '.join(group_by)}",
+        )
+        ax.plot(stats.index, stats["median"], "C0-", lw=1.2, label="hoistdyn, median")
+    _style(ax, "hoisting speed v_h (m/s)", "dynamic factor φ2", "φ2 against hoisting speed")
+    ax.legend(fontsize=7)
+    return fig

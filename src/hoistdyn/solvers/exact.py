@@ -53,8 +53,7 @@ class ExactPhaseSolution:
         hold a root, so no crossing is missed.
         """
         e = self._to_z.T @ c
-        slope = float(e @ self._p1 + d1)
-        lip = abs(slope) + float(np.sum(np.abs(e) * self.frequencies * np.hypot(self._a, self._b)))
+        curv = float(np.sum(np.abs(e) * self.frequencies**2 * np.hypot(self._a, self._b)))
 
         def g(tau):
             return self.states(tau)[0] @ c + d0 + d1 * np.asarray(tau)
@@ -64,7 +63,7 @@ class ExactPhaseSolution:
         while start < tau_max:
             t = start + h * np.arange(513)
             v = g(t)
-            for k in np.flatnonzero((v[1:] >= 0) | (0.5 * (v[:-1] + v[1:] + lip * h) >= 0)):
+            for k in np.flatnonzero((v[1:] >= 0) | (np.maximum(v[:-1], v[1:]) + curv * h**2 / 8 >= 0)):
                 lo, hi = t[k], t[k + 1]
                 if v[k + 1] < 0:  # both ends negative: look for a hidden excursion above zero
                     res = minimize_scalar(

@@ -1,0 +1,291 @@
+"""Design studies: parameter grids, random samples and sensitivities, in-process or on Dask.
+
+Parameter paths name numeric case fields the way they read in the case file, with 0-based
+carriage indices: ``"hoist.speed"``, ``"payload.centre"``, ``"carriage[1].position"``,
+``"carriage[0].rope.stiffness"``, ``"beam.second_moment"``.
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+import re
+import types
+import typing
+from collections.abc import Callable, Iterable, Mapping, Sequence
+
+import numpy as np
+import pandas as pd
+from pydantic import BaseModel
+
+from .case import Case, CaseError, case_from_dict
+
+#: cases per task: the unit of work in-process and on Dask alike, so results are identical
+CHUNK = 250
+#: threads for in-process sweeps (the machine has 2 cores)
+THREADS = max(1, min(4, os.cpu_count() or 1))
+
+_TOKEN = re.compile(r"^([A-Za-z_]\w*)(?:\[(\d+)\])?$")
+
+
+class ParameterPathError(ValueError):
+    """A parameter path that does not name a numeric field of the case."""
+
+
+def _field_model(model: type[BaseModel], name: str):
+    ann = model.model_fields[name].annotation
+    args = typing.get_args(ann)
+    if typing.get_origin(ann) in (typing.Union, types.UnionType):
+        ann = next(a for a in args if a is not type(None))
+        args = typing.get_args(ann)
+    if typing.get_origin(ann) is list:
+        return "list", args[0]
+    if typing.get_origin(ann) is typing.Annotated:
+        ann = args[0]
+    return "value", ann
+
+
+def parse_path(path: str, case: Case) -> list[str | int]:
+    """Split and check ``path`` against the case schema; raises :class:`ParameterPathError`."""
+    keys: list[str | int] = []
+    model: type[BaseModel] | None = Case
+    for part in path.split("."):
+        m = _TOKEN.match(part)
+        if not m or model is None:
+            raise ParameterPathError(f"parameter path '{path}': cannot read '{part}'")
+        name, index = m.group(1), m.group(2)
+        if name not in model.model_fields:
+            raise ParameterPathError(
+                f"parameter path '{path}': '{name}' is not a field here; allowed: "
+                f"{', '.join(model.model_fields)}"
+            )
+        kind, ann = _field_model(model, name)
+        keys.append(name)
+        if kind == "list":
+            if index is None:
+                raise ParameterPathError(f"parameter path '{path}': '{name}' needs an index, e.g. {name}[0]")
+            n = len(getattr(case, name))
+            if int(index) >= n:
+                raise ParameterPathError(f"parameter path '{path}': index {index} out of range ({n} {name}s)")
+            keys.append(int(index))
+        elif index is not None:
+            raise ParameterPathError(f"parameter path '{path}': '{name}' is not a list")
+        if isinstance(ann, type) and issubclass(ann, BaseModel):
+            model = ann
+        else:
+            if ann not in (float, int):
+                raise ParameterPathError(f"parameter path '{path}': '{name}' is not a numeric field")
+            model = None
+    if model is not None:
+        raise ParameterPathError(
+            f"parameter path '{path}' names a table, not a number; pick one of "
+            f"{', '.join(model.model_fields)}"
+        )
+    return keys
+
+
+def _set(data: dict, keys: list[str | int], value) -> None:
+    """Set a nested value, copying only the containers on the path (the rest stays shared)."""
+    node = data
+    for k in keys[:-1]:
+        child = node.get(k, {}) if isinstance(node, dict) else node[k]
+        child = dict(child) if isinstance(child, dict) else list(child)
+        node[k] = child
+        node = child
+    node[keys[-1]] = value
+
+
+def _flatten(summary: dict) -> dict:
+    row = {}
+    for k, v in summary.items():
+        if isinstance(v, list):
+            for i, x in enumerate(v):
+                row[f"{k}_{i + 1}"] = x
+        elif isinstance(v, int | float) and not isinstance(v, bool):
+            row[k] = v
+    return row
+
+
+def run_combinations(
+    base: dict, paths: Sequence[str], keys: Sequence[list], combos: Sequence[tuple]
+) -> pd.DataFrame:
+    """Rows for explicit value combinations (one task; picklable for Dask)."""
+    import warnings
+
+    from .batch import summaries
+
+    cases, rows = [], []
+    for combo in combos:
+        data = dict(base)
+        for k, v in zip(keys, combo):
+            _set(data, k, float(v))  # pydantic takes 3.0 for an int field and refuses 3.5
+        row = dict(zip(paths, combo))
+        try:
+            case = case_from_dict(data)
+            if case.analysis.solver != "exact":
+                raise CaseError('sweeps use the exact solver; set analysis.solver = "exact"')
+            cases.append((len(rows), case))
+            row["error"] = ""
+        except CaseError as exc:
+            row["error"] = str(exc).replace("invalid case:\n  ", "").replace("\n  ", "; ")
+        rows.append(row)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the eq. 30 check is a column here (rope_length_change)
+        try:
+            results = summaries([c for _, c in cases])
+        except (ValueError, RuntimeError) as exc:  # pragma: no cover - a whole batch failing
+            results = [{"error": str(exc)}] * len(cases)
+    for (i, _), s in zip(cases, results):
+        rows[i].update(_flatten(s))
+    return pd.DataFrame(rows)
+
+
+def _client(scheduler):
+    if scheduler is None:
+        return None
+    from dask.distributed import Client
+
+    return scheduler if isinstance(scheduler, Client) else Client(scheduler)
+
+
+def _run(
+    case: Case,
+    paths: Sequence[str],
+    combos: list[tuple],
+    scheduler=None,
+    progress: Callable[[int], None] | None = None,
+) -> pd.DataFrame:
+    keys = [parse_path(p, case) for p in paths]
+    base = case.model_dump(exclude_none=True)
+    chunks = [combos[i : i + CHUNK] for i in range(0, len(combos), CHUNK)]
+    client = _client(scheduler)
+    if client is None:
+        from concurrent.futures import ThreadPoolExecutor
+
+        # NumPy releases the GIL in its array kernels: the chunks run side by side on the cores
+        with ThreadPoolExecutor(max_workers=min(THREADS, max(len(chunks), 1))) as pool:
+            futures = [pool.submit(run_combinations, base, paths, keys, ch) for ch in chunks]
+            frames = []
+            for fut, ch in zip(futures, chunks):
+                frames.append(fut.result())
+                if progress:
+                    progress(len(ch))
+    else:
+        from dask.distributed import as_completed
+
+        futures = {
+            client.submit(run_combinations, base, paths, keys, ch, pure=False): i
+            for i, ch in enumerate(chunks)
+        }
+        done = {}
+        for fut in as_completed(futures):
+            done[futures[fut]] = fut.result()
+            if progress:
+                progress(len(chunks[futures[fut]]))
+        frames = [done[i] for i in range(len(chunks))]
+    df = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=list(paths))
+    cols = list(paths) + [c for c in df.columns if c not in paths and c != "error"] + ["error"]
+    return df[cols]
+
+
+def sweep(
+    case: Case,
+    vary: Mapping[str, Iterable[float]],
+    *,
+    scheduler=None,
+    progress: Callable[[int], None] | None = None,
+) -> pd.DataFrame:
+    """Run the full grid product of ``vary`` (path -> values); one row per combination.
+
+    Columns: one per varied path (named as the path), one per scalar summary quantity of
+    ``hoistdyn run --json`` (lists as ``_1``, ``_2``, ...), and ``error`` (empty, or why the
+    combination is not a valid case). ``scheduler``: a ``dask.distributed.Client`` or its address.
+    """
+    paths = list(vary)
+    for p in paths:
+        parse_path(p, case)
+    combos = list(itertools.product(*[list(np.atleast_1d(np.asarray(vary[p], float))) for p in paths]))
+    return _run(case, paths, combos, scheduler, progress)
+
+
+def sample(
+    case: Case,
+    ranges: Mapping[str, tuple],
+    n: int,
+    seed: int = 0,
+    *,
+    scheduler=None,
+    progress: Callable[[int], None] | None = None,
+) -> pd.DataFrame:
+    """``n`` random cases; ``ranges``: path -> ``("uniform", low, high)`` or ``("normal", mean, std)``."""
+    rng = np.random.default_rng(seed)
+    paths = list(ranges)
+    cols = []
+    for p in paths:
+        parse_path(p, case)
+        dist, a, b = ranges[p]
+        if dist == "uniform":
+            if not a < b:
+                raise ValueError(f"{p}: uniform range needs low < high (got {a}, {b})")
+            cols.append(rng.uniform(a, b, n))
+        elif dist == "normal":
+            if not b > 0:
+                raise ValueError(f"{p}: normal needs std > 0 (got {b})")
+            cols.append(rng.normal(a, b, n))
+        else:
+            raise ValueError(f"{p}: distribution must be 'uniform' or 'normal' (got {dist!r})")
+    return _run(case, paths, list(zip(*cols)), scheduler, progress)
+
+
+def sensitivity(
+    df: pd.DataFrame, inputs: Sequence[str], outputs: Sequence[str] = ("phi2", "max_beam_deflection")
+) -> pd.DataFrame:
+    """Spearman rank correlation of each input with each output (valid rows), strongest first."""
+    from scipy.stats import spearmanr
+
+    ok = df[df["error"] == ""] if "error" in df else df
+    rows = []
+    for i in inputs:
+        row = {"input": i}
+        for o in outputs:
+            row[o] = float(spearmanr(ok[i], ok[o]).statistic)
+        rows.append(row)
+    out = pd.DataFrame(rows)
+    return out.reindex(out[list(outputs)].abs().max(axis=1).sort_values(ascending=False).index).reset_index(
+        drop=True
+    )
+
+
+#: EN 13001-2 hoisting classes: (beta2 [s/m], phi2_min); phi2 = phi2_min + beta2 v_h
+HOISTING_CLASSES = {"HC1": (0.17, 1.05), "HC2": (0.34, 1.10), "HC3": (0.51, 1.15), "HC4": (0.68, 1.20)}
+
+
+def en13001_phi2(speed: float | np.ndarray, hoisting_class: str):
+    beta2, phi2_min = HOISTING_CLASSES[hoisting_class]
+    return phi2_min + beta2 * np.asarray(speed)
+
+
+def hoisting_class(phi2: float, speed: float) -> str:
+    """The lowest EN 13001-2 class whose phi2 at this hoisting speed covers ``phi2`` ("above HC4" if none)."""
+    for name in HOISTING_CLASSES:
+        if phi2 <= en13001_phi2(speed, name):
+            return name
+    return "above HC4"
+
+
+def parse_vary(text: str) -> tuple[str, np.ndarray]:
+    """CLI form ``path=start:stop:num`` (inclusive linspace) or ``path=v1,v2,...``."""
+    if "=" not in text:
+        raise ValueError(f"--vary '{text}': expected path=start:stop:num or path=v1,v2,...")
+    path, spec = text.split("=", 1)
+    try:
+        if ":" in spec:
+            a, b, n = spec.split(":")
+            if int(n) < 1:
+                raise ValueError
+            return path.strip(), np.linspace(float(a), float(b), int(n))
+        return path.strip(), np.array([float(v) for v in spec.split(",")])
+    except ValueError:
+        raise ValueError(
+            f"--vary '{text}': values must be start:stop:num (num >= 1) or a comma list"
+        ) from None
