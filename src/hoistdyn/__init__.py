@@ -4,6 +4,7 @@ from .case import Case, CaseError, case_from_dict, load_case, loads_case, paper_
 from .modes import BeamModes, beam_modes
 from .options import RK4, Exact, OutputGrid
 from .simulate import AssumptionWarning, SimulationResult, crane_parameters, simulate
+from .sweep import ParameterPathError, sample, sensitivity, sweep
 
 __all__ = [
     "AssumptionWarning",
@@ -12,6 +13,7 @@ __all__ = [
     "CaseError",
     "Exact",
     "OutputGrid",
+    "ParameterPathError",
     "RK4",
     "SimulationResult",
     "beam_modes",
@@ -21,6 +23,9 @@ __all__ = [
     "loads_case",
     "paper_case",
     "paper_case_text",
+    "sample",
+    "sensitivity",
     "simulate",
+    "sweep",
 ]
 __version__ = "0.1.0"

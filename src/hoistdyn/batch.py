@@ -164,7 +164,7 @@ def extrema(ph: BatchPhase, specs: Sequence[tuple]) -> tuple[NDArray, NDArray]:
     """Largest (sign +1) or smallest (sign -1) value of several functionals on [0, duration].
 
     ``specs``: (e (B, nd), k, d0 (B,), d1 (B,), sign) for f = e . eta^(k) + d0 + d1 tau (d only for k = 0,
-    d1 for k = 1). Returns (tau, value), each (B, number of specs).
+    d1 for k = 1); sign 0 asks for the largest |f|. Returns (tau, value), each (B, number of specs).
     """
     tau = ph.grid()
     Bn = tau.shape[0]
@@ -189,22 +189,24 @@ def extrema(ph: BatchPhase, specs: Sequence[tuple]) -> tuple[NDArray, NDArray]:
             V = V + d0 + d1 * tau[:, None, :]
         else:
             V = V + d1
-        V = sign * V
+        absolute = sign == 0
         nf, nt = V.shape[1], V.shape[2]
-        idx = _top_local_maxima(V.reshape(Bn * nf, nt), CANDIDATES).reshape(Bn, nf, -1)
+        idx = _top_local_maxima(
+            np.where(absolute, np.abs(V), sign * V).reshape(Bn * nf, nt), CANDIDATES
+        ).reshape(Bn, nf, -1)
+        idx = np.concatenate([idx, np.broadcast_to(np.array([0, nt - 1]), (Bn, nf, 2))], axis=2)  # + the ends
         t = np.take_along_axis(np.broadcast_to(tau[:, None, :], V.shape), idx, axis=2)
-
-        fn = (E, k, d0, d1, sign)
+        # maximise s f with s the requested sign, or the sign of f at the candidate for |f|
+        s_c = np.where(absolute, np.sign(np.take_along_axis(V, idx, axis=2)), sign)
+        fn = (E, k, d0, d1, s_c)
         for _ in range(NEWTON_STEPS):  # Newton on f' = 0, each step kept within one grid spacing
             g1, g2 = _values(ph, fn, t, (k + 1, k + 2))
             step = np.where(g2 < 0, -g1 / np.where(g2 < 0, g2, -1.0), 0.0)
             t = np.clip(t + np.clip(step, -h, h), 0.0, tmax)
-        ends = np.broadcast_to(np.stack([tau[:, 0], tau[:, -1]], axis=1)[:, None, :], (Bn, nf, 2))
-        cand = np.concatenate([t, ends], axis=2)
-        (v,) = _values(ph, fn, cand, (k,))
+        (v,) = _values(ph, fn, t, (k,))
         j = np.argmax(v, axis=2)[:, :, None]
-        out_t[:, sel] = np.take_along_axis(cand, j, axis=2)[:, :, 0]
-        out_v[:, sel] = (np.take_along_axis(v, j, axis=2) * sign)[:, :, 0]
+        out_t[:, sel] = np.take_along_axis(t, j, axis=2)[:, :, 0]
+        out_v[:, sel] = np.where(absolute, 1.0, sign)[:, :, 0] * np.take_along_axis(v, j, axis=2)[:, :, 0]
     return out_t, out_v
 
 
@@ -245,11 +247,19 @@ def first_crossing(ph: BatchPhase, c: NDArray, d0: NDArray, d1: NDArray, tau_max
         if np.any(todo & (start > tau_max)):
             raise RuntimeError("no lift-off found")
     a, b = lo, lo + h
-    for _ in range(60):  # bisection to the last bit
-        mid = 0.5 * (a + b)
-        gm = ph.line(mid[:, None], e, 0, d0, d1)[:, 0]
-        a, b = np.where(gm < 0, mid, a), np.where(gm < 0, b, mid)
-    out = 0.5 * (a + b)
+    x = 0.5 * (a + b)
+    for _ in range(60):  # Newton kept inside the shrinking bracket [a, b] (bisection when it leaves)
+        et0, et1 = ph.etas(x[:, None], (0, 1))
+        g0 = np.einsum("bm,bm->b", et0[:, 0], e) + d0 + d1 * x
+        g1 = np.einsum("bm,bm->b", et1[:, 0], e) + d1
+        a, b = np.where(g0 < 0, x, a), np.where(g0 < 0, b, x)
+        nx = x - g0 / np.where(g1 != 0, g1, np.inf)
+        nx = np.where((nx > a) & (nx < b), nx, 0.5 * (a + b))
+        converged = (np.abs(nx - x) <= 1e-15 * x) | (b - a <= 4e-16 * b) | (g0 == 0)
+        x = np.where(g0 == 0, x, nx)
+        if converged.all():
+            break
+    out = x
     if suspicious.any():
         from .solvers.exact import ExactPhaseSolution
 
@@ -352,9 +362,9 @@ def _group_summaries(cases: list[Case], modes: BeamModes) -> list[dict]:
     results = {}
     for name, ph, phases, extra in (("pre", pre, pre_phases, 0), ("lift", lift, lift_phases, 2)):
         specs = []
-        for i in range(ncar):  # carriage displacements, both signs
+        for i in range(ncar):  # largest |carriage displacement|
             e = ph.weights(np.concatenate([span * modes.at_carriages[i], np.zeros(extra)]))
-            specs += [(e, 0, zeros, zeros, 1.0), (e, 0, zeros, zeros, -1.0)]
+            specs.append((e, 0, zeros, zeros, 0.0))
         S = np.stack([p.stretch_matrix for p in phases])
         s0 = np.stack([p.stretch0 for p in phases])
         s1 = np.stack([p.stretch1 for p in phases])
@@ -374,8 +384,8 @@ def _group_summaries(cases: list[Case], modes: BeamModes) -> list[dict]:
             ]
         results[name] = extrema(ph, specs)[1]
     pre_v, lift_v = results["pre"], results["lift"]
-    nc = 2 * ncar
-    dmax = np.maximum(np.abs(pre_v[:, :nc]), np.abs(lift_v[:, :nc])).reshape(B, ncar, 2).max(axis=2)
+    nc = ncar
+    dmax = np.maximum(pre_v[:, :nc], lift_v[:, :nc])
     fmin = np.minimum(pre_v[:, nc : nc + 2], lift_v[:, nc : nc + 2])
     fmax = lift_v[:, nc + 2]
     vel = lift_v[:, nc + 3 : nc + 5]

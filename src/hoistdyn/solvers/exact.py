@@ -48,8 +48,8 @@ class ExactPhaseSolution:
     def first_crossing(self, c: NDArray, d0: float, d1: float, tau_max: float) -> float:
         """First tau > 0 with ``c.z(tau) + d0 + d1 tau = 0``, starting from a negative value.
 
-        Grid scan at 1/32 of the shortest period; an interval with both ends
-        negative is searched too when the Lipschitz bound of the closed form says it could
+        Grid scan at 1/32 of the shortest period; an interval with both ends negative is searched
+        too when the closed form's curvature bound (g <= chord + max|g''| h^2 / 8) says it could
         hold a root, so no crossing is missed.
         """
         e = self._to_z.T @ c
