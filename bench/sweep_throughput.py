@@ -19,7 +19,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
 import hoistdyn as hd  # noqa: E402
-import hoistdyn.sweep as sw  # noqa: E402
+import hoistdyn.sweeps as sw  # noqa: E402
 from _ivp import simulate_ivp  # noqa: E402
 
 VARY = {"hoist.speed": np.linspace(0.05, 0.5, 50), "payload.centre": np.linspace(3.0, 5.0, 40)}

@@ -2,38 +2,15 @@
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
 
 import hoistdyn as hd
 from conftest import edit
 from hoistdyn.core.phases import weight_balance
+from hoistdyn.solvers.ivp import IVPPhaseSolution
 
 
 def _ivp(phase, z0, v0, t_end, event=None):
-    n = phase.ndof
-
-    def rhs(t, y):
-        return np.concatenate([y[n:], phase.acceleration(y[:n], t)])
-
-    events = None
-    if event is not None:
-        c, d0, d1 = event
-
-        def hit(t, y):
-            return c @ y[:n] + d0 + d1 * t
-
-        hit.terminal, hit.direction = True, 1
-        events = hit
-    return solve_ivp(
-        rhs,
-        (0, t_end),
-        np.concatenate([z0, v0]),
-        method="DOP853",
-        rtol=1e-12,
-        atol=1e-16,
-        dense_output=True,
-        events=events,
-    )
+    return IVPPhaseSolution(phase, z0, v0, t_end, rtol=1e-12, atol=1e-16, event=event)
 
 
 @pytest.mark.parametrize("formulation", ["consistent", "paper"])
@@ -44,20 +21,20 @@ def test_exact_equals_scipy_solve_ivp(paper, formulation):
     pre, lift = tr.pretensing, tr.lifting
     n = tr.modes.n
     sol = _ivp(pre.phase, np.zeros(n), np.zeros(n), 5.0, weight_balance(pre.phase, tr.parameters))
-    t1 = sol.t_events[0][0]
+    t1 = sol.duration
     assert t1 == pytest.approx(tr.lift_off_time, rel=1e-10)
     tau = np.linspace(0, t1, 50)
     z, _ = pre.states(tau)
-    ref = sol.sol(tau)[:n].T
+    ref = sol.states(tau)[0]
     np.testing.assert_allclose(z, ref, atol=1e-8 * np.abs(ref).max())
-    y0 = sol.sol(t1)
-    sol2 = _ivp(lift.phase, np.r_[y0[:n], 0, 0], np.r_[y0[n:], 0, 0], 3.0)
+    q1, qd1 = sol.states(t1)
+    sol2 = _ivp(lift.phase, np.r_[q1[0], 0, 0], np.r_[qd1[0], 0, 0], 3.0)
     tau = np.linspace(0, 3.0, 400)
     z, v = lift.states(tau)
-    ref = sol2.sol(tau).T
+    zr, vr = sol2.states(tau)
     for k in range(n + 2):
-        np.testing.assert_allclose(z[:, k], ref[:, k], atol=1e-7 * np.abs(ref[:, k]).max())
-        np.testing.assert_allclose(v[:, k], ref[:, n + 2 + k], atol=1e-7 * np.abs(ref[:, n + 2 + k]).max())
+        np.testing.assert_allclose(z[:, k], zr[:, k], atol=1e-7 * np.abs(zr[:, k]).max())
+        np.testing.assert_allclose(v[:, k], vr[:, k], atol=1e-7 * np.abs(vr[:, k]).max())
 
 
 SCALARS = [

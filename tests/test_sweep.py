@@ -8,7 +8,7 @@ import hoistdyn as hd
 from conftest import edit
 from hoistdyn.batch import summaries
 from hoistdyn.cli import main
-from hoistdyn.sweep import (
+from hoistdyn.sweeps import (
     ParameterPathError,
     en13001_phi2,
     hoisting_class,
@@ -23,7 +23,6 @@ PEAKS = [
     "lift_off_time",
     "max_beam_deflection",
     "max_rope_force_sum",
-    "phi1",
     "phi2",
     "max_carriage_displacement",
     "payload_velocity_range",
@@ -34,14 +33,14 @@ PEAKS = [
 
 def _agree(batch, single):
     """Batch peaks come from Newton on the closed form, single runs from Brent on a fine grid: both are
-    converged, so they agree to ~1e-12; 1e-8 is asked. Positions and the y_s taken there: 1e-6 (the
-    peak is flat in x). The time-mean angle: 1e-5 of the angle range (the single run uses the
+    converged, so they agree to ~1e-12; 1e-8 is asked. The position of D3, and y_s and
+    phi1 = D3 / y_s which are read there: 1e-6 (the peak is flat in x, so its position is only
+    defined to that). The time-mean angle: 1e-5 of the angle range (the single run uses the
     trapezoid rule, the batch the closed-form integral; the mean itself can be near zero)."""
     for k in PEAKS:
         np.testing.assert_allclose(batch[k], single[k], rtol=1e-8, atol=1e-14, err_msg=k)
-    assert batch["max_beam_deflection_position"] == pytest.approx(
-        single["max_beam_deflection_position"], rel=1e-6
-    )
+    for k in ("max_beam_deflection_position", "static_deflection", "phi1"):
+        assert batch[k] == pytest.approx(single[k], rel=1e-6), k
     span = np.ptp(single["payload_angle_range_deg"])
     np.testing.assert_allclose(
         batch["payload_angle_range_deg"], single["payload_angle_range_deg"], atol=1e-8 * span
@@ -71,10 +70,11 @@ def test_sweep_rows_equal_single_runs(paper):
         assert row["payload_angle_range_deg_1"] == pytest.approx(s["payload_angle_range_deg"][0], rel=1e-6)
 
 
-def test_batched_summaries_on_random_cases(paper, rng):
-    """The coarse grid (T/4) plus Newton finds the same peaks as the single-run search on 40 random cases."""
+def test_batched_summaries_on_random_cases(paper):
+    """The coarse grid (T/4) plus Newton finds the same peaks as the single-run search on 60 random cases."""
+    rng = np.random.default_rng(20261213)
     cases = []
-    for _ in range(40):
+    for _ in range(60):
         data = paper.model_dump(exclude_none=True)
         data["hoist"]["speed"] = float(rng.uniform(0.02, 0.6))
         data["payload"].update(
@@ -92,6 +92,25 @@ def test_batched_summaries_on_random_cases(paper, rng):
         warnings.simplefilter("ignore", hd.AssumptionWarning)
         for b, c in zip(summaries(cases), cases):
             _agree(b, hd.simulate(c).summary)
+
+
+def test_peak_at_the_end_of_the_simulated_time(paper):
+    """A case whose largest girder deflection is still growing at the end: the batch must refine x there."""
+    data = paper.model_dump(exclude_none=True)
+    data["hoist"]["speed"] = 0.54509495
+    data["payload"].update(mass=10212.3075, rotary_inertia=29853.2955, centre=4.52894597)
+    data["carriage"][0]["rope"]["stiffness"] = 6046492.76
+    data["carriage"][1]["rope"]["stiffness"] = 4886330.10
+    data["analysis"]["formulation"] = "paper"
+    case = hd.case_from_dict(data)
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", hd.AssumptionWarning)
+        single = hd.simulate(case).summary
+    (batch,) = summaries([case])
+    assert single["max_beam_deflection_time"] == pytest.approx(single["lift_off_time"] + 3.0)  # at the end
+    _agree(batch, single)
 
 
 def test_invalid_combinations_become_error_rows(paper):

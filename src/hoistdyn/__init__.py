@@ -4,7 +4,7 @@ from .case import Case, CaseError, case_from_dict, load_case, loads_case, paper_
 from .modes import BeamModes, beam_modes
 from .options import RK4, Exact, OutputGrid
 from .simulate import AssumptionWarning, SimulationResult, crane_parameters, simulate
-from .sweep import ParameterPathError, sample, sensitivity, sweep
+from .sweeps import ParameterPathError, sample, sensitivity, sweep
 
 __all__ = [
     "AssumptionWarning",

@@ -145,6 +145,11 @@ def _top_local_maxima(v: NDArray, k: int) -> NDArray:
     return top * GRID_PER_PERIOD + np.take_along_axis(inner, top, axis=1)
 
 
+def _ascent(g1: NDArray, g2: NDArray, h) -> NDArray:
+    """Newton step towards a maximum where f'' < 0, else a step of one grid spacing uphill."""
+    return np.where(g2 < 0, -g1 / np.where(g2 < 0, g2, -1.0), np.sign(g1) * h)
+
+
 def _values(ph: BatchPhase, fn: tuple, tt: NDArray, orders: Sequence[int]) -> list[NDArray]:
     """sign * f^(order) at times tt (B, nf, m) for functionals fn = (E (B, nf, nd), k, d0, d1, sign)."""
     E, k, d0, d1, sign = fn
@@ -201,8 +206,7 @@ def extrema(ph: BatchPhase, specs: Sequence[tuple]) -> tuple[NDArray, NDArray]:
         fn = (E, k, d0, d1, s_c)
         for _ in range(NEWTON_STEPS):  # Newton on f' = 0, each step kept within one grid spacing
             g1, g2 = _values(ph, fn, t, (k + 1, k + 2))
-            step = np.where(g2 < 0, -g1 / np.where(g2 < 0, g2, -1.0), 0.0)
-            t = np.clip(t + np.clip(step, -h, h), 0.0, tmax)
+            t = np.clip(t + np.clip(_ascent(g1, g2, h), -h, h), 0.0, tmax)
         (v,) = _values(ph, fn, t, (k,))
         j = np.argmax(v, axis=2)[:, :, None]
         out_t[:, sel] = np.take_along_axis(t, j, axis=2)[:, :, 0]
@@ -310,8 +314,12 @@ def _deflection_peak(phases: list[BatchPhase], modes: BeamModes, span: float, n:
             det = hxx * htt - hxt**2
             ok = (hxx < 0) & (det > 0)
             safe = np.where(ok, det, 1.0)
-            sx = np.where(ok, -(htt * gx - hxt * gt) / safe, 0.0)
-            st = np.where(ok, -(hxx * gt - hxt * gx) / safe, 0.0)
+            # 2-D Newton where the peak is a proper maximum inside the time; elsewhere a 1-D Newton
+            # step where concave, a bounded ascent step where not
+            st = np.where(ok, -(hxx * gt - hxt * gx) / safe, _ascent(gt, htt, h))
+            # where the step would leave [0, duration] the peak is on that edge: Newton in x alone
+            inside = ok & (t + st >= 0.0) & (t + st <= ph.duration[:, None])
+            sx = np.where(inside, -(htt * gx - hxt * gt) / safe, _ascent(gx, hxx, dx))
             xs = np.clip(xs + np.clip(sx, -dx, dx), 0.0, span)
             t = np.clip(t + np.clip(st, -h, h), 0.0, ph.duration[:, None])
         Ed, et = _shape_parts(ph, modes, span, xs, t, (0,))

@@ -56,6 +56,17 @@ def _progress(total: int, desc: str):
     return tqdm(total=total, desc=desc, delay=1.0, file=sys.stderr, disable=None, leave=False)
 
 
+def _emit(args, data, show, wrote: str | None = None) -> int:
+    """``--json``: only the JSON on stdout; otherwise the human table (and what ``--out`` wrote)."""
+    if args.json:
+        print(json.dumps(data))
+    else:
+        show(data)
+        if args.out and wrote:
+            print(f"  wrote {wrote} to {args.out}")
+    return 0
+
+
 def _cmd_run(args) -> int:
     from .simulate import simulate
 
@@ -83,13 +94,7 @@ def _cmd_run(args) -> int:
             bar.update()
             (out / "report.html").write_text(html_report(result, conv, images), encoding="utf-8")
             bar.update()
-    if args.json:
-        print(json.dumps(s))
-    else:
-        _print_summary(s)
-        if args.out:
-            print(f"  wrote summary.json, results.nc, report.html and figures to {args.out}")
-    return 0
+    return _emit(args, s, _print_summary, "summary.json, results.nc, report.html and figures")
 
 
 def _cmd_paper(args) -> int:
@@ -213,17 +218,11 @@ def _cmd_validate(args) -> int:
             v.analytical.lift_off_time,
             out,
         )
-    if args.json:
-        print(json.dumps(d))
-    else:
-        _print_validation(d)
-        if args.out:
-            print(f"  wrote validation.json and overlay_*.png to {args.out}")
-    return 0
+    return _emit(args, d, _print_validation, "validation.json and overlay_*.png")
 
 
 def _cmd_sweep(args) -> int:
-    from .sweep import hoisting_class, parse_vary, sweep
+    from .sweeps import hoisting_class, parse_vary, sweep
 
     case = _case(args.case)
     if not args.vary:
