@@ -51,6 +51,15 @@ class BatchPhase:
         self._grid = None
         self._eta_grid: dict = {}
 
+    def subset(self, rows: NDArray) -> BatchPhase:
+        """The same phase for the cases ``rows`` only."""
+        sub = object.__new__(BatchPhase)
+        for name in ("W", "to_z", "p0", "p1", "A", "B", "duration"):
+            setattr(sub, name, getattr(self, name)[rows])
+        sub.phases = [self.phases[i] for i in rows]
+        sub._grid, sub._eta_grid = None, {}
+        return sub
+
     def set_duration(self, duration: NDArray) -> None:
         self.duration = np.asarray(duration, float)
         self._grid = None
@@ -199,7 +208,6 @@ def extrema(ph: BatchPhase, specs: Sequence[tuple]) -> tuple[NDArray, NDArray]:
         idx = _top_local_maxima(
             np.where(absolute, np.abs(V), sign * V).reshape(Bn * nf, nt), CANDIDATES
         ).reshape(Bn, nf, -1)
-        idx = np.concatenate([idx, np.broadcast_to(np.array([0, nt - 1]), (Bn, nf, 2))], axis=2)  # + the ends
         t = np.take_along_axis(np.broadcast_to(tau[:, None, :], V.shape), idx, axis=2)
         # maximise s f with s the requested sign, or the sign of f at the candidate for |f|
         s_c = np.where(absolute, np.sign(np.take_along_axis(V, idx, axis=2)), sign)
@@ -207,6 +215,15 @@ def extrema(ph: BatchPhase, specs: Sequence[tuple]) -> tuple[NDArray, NDArray]:
         for _ in range(NEWTON_STEPS):  # Newton on f' = 0, each step kept within one grid spacing
             g1, g2 = _values(ph, fn, t, (k + 1, k + 2))
             t = np.clip(t + np.clip(_ascent(g1, g2, h), -h, h), 0.0, tmax)
+        # the two ends of the interval are candidates too
+        ends = np.broadcast_to(np.array([0, nt - 1]), (Bn, nf, 2))
+        t = np.concatenate(
+            [t, np.take_along_axis(np.broadcast_to(tau[:, None, :], V.shape), ends, axis=2)], axis=2
+        )
+        s_c = np.concatenate(
+            [s_c, np.where(absolute, np.sign(np.take_along_axis(V, ends, axis=2)), sign)], axis=2
+        )
+        fn = (E, k, d0, d1, s_c)
         (v,) = _values(ph, fn, t, (k,))
         j = np.argmax(v, axis=2)[:, :, None]
         out_t[:, sel] = np.take_along_axis(t, j, axis=2)[:, :, 0]
@@ -237,17 +254,21 @@ def first_crossing(ph: BatchPhase, c: NDArray, d0: NDArray, d1: NDArray, tau_max
     suspicious = np.zeros(B, bool)
     n = 256
     while todo.any():
-        t = start[:, None] + h[:, None] * np.arange(n + 1)[None, :]
-        g = ph.line(t, e, 0, d0, d1)
+        rows = np.flatnonzero(todo)  # only the cases that have not lifted off yet
+        sub = ph if len(rows) == B else ph.subset(rows)
+        t = start[rows, None] + h[rows, None] * np.arange(n + 1)[None, :]
+        g = sub.line(t, e[rows], 0, d0[rows], d1[rows])
         cross = g[:, 1:] >= 0
-        hidden = (g[:, 1:] < 0) & (np.maximum(g[:, :-1], g[:, 1:]) + (curv * h**2 / 8)[:, None] >= 0)
+        hidden = (g[:, 1:] < 0) & (
+            np.maximum(g[:, :-1], g[:, 1:]) + (curv[rows] * h[rows] ** 2 / 8)[:, None] >= 0
+        )
         first = np.where(cross.any(axis=1), np.argmax(cross, axis=1), n)
         first_hidden = np.where(hidden.any(axis=1), np.argmax(hidden, axis=1), n)
-        done = todo & (first < n)
-        suspicious |= todo & (first_hidden < first)
-        lo[done] = t[done, first[done]]
-        todo &= ~done
-        start = np.where(todo, t[:, -1], start)
+        done = first < n
+        suspicious[rows] |= first_hidden < first
+        lo[rows[done]] = t[done, first[done]]
+        todo[rows[done]] = False
+        start[rows] = t[:, -1]
         if np.any(todo & (start > tau_max)):
             raise RuntimeError("no lift-off found")
     a, b = lo, lo + h
