@@ -345,6 +345,9 @@ def main(argv: list[str] | None = None) -> int:
         except ValueError as exc:  # option values the case schema cannot see (e.g. -n 0)
             print(f"hoistdyn: error: {exc}", file=sys.stderr)
             code = 2
+        except (RuntimeError, OSError) as exc:  # a solver that failed, a cluster out of reach
+            print(f"hoistdyn: error: {type(exc).__name__}: {exc}", file=sys.stderr)
+            code = 1
     for w in caught:
         if not issubclass(w.category, DeprecationWarning):
             print(f"hoistdyn: warning: {w.message}", file=sys.stderr)

@@ -145,7 +145,12 @@ def _client(scheduler):
         return None
     from dask.distributed import Client
 
-    return scheduler if isinstance(scheduler, Client) else Client(scheduler)
+    if isinstance(scheduler, Client):
+        return scheduler
+    try:
+        return Client(scheduler, timeout="10s")
+    except (OSError, TimeoutError) as exc:
+        raise OSError(f"cannot reach the Dask scheduler at {scheduler!r}: {exc}") from None
 
 
 def _run(
