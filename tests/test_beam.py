@@ -87,6 +87,13 @@ def test_paper_krylov_recursion_for_three_masses():
         assert k == pytest.approx(r, rel=1e-10)
 
 
+def test_krylov_determinant_does_not_overflow():
+    """Unscaled, eq. 11 would hold terms of e^(2 beta) ~ 1e136 at beta = 157; scaled they stay O(1)."""
+    xi, M = np.array([0.2, 0.45, 0.7]), np.array([0.4, 1.1, 0.3])
+    values = [krylov.frequency_determinant(b, xi, M) for b in np.linspace(100, 400, 7)]
+    assert np.all(np.isfinite(values)) and max(abs(v) for v in values) < 1e3
+
+
 def test_krylov_mode_shape_equals_stable_shape():
     xi, M = np.array([0.15, 0.6]), np.array([0.7, 0.3])
     beam = MassLoadedBeam.from_arrays(xi, M)

@@ -138,6 +138,11 @@ def test_parameter_path_errors_name_the_path(paper, path, message):
     assert f"'{path}'" in str(exc.value) and message in str(exc.value)
 
 
+def test_rk4_case_is_refused_once(paper):
+    with pytest.raises(hd.CaseError, match="analysis.solver: sweeps run the batched exact solver"):
+        sweep(edit(paper, analysis={"solver": "rk4"}), {"hoist.speed": [0.1, 0.2]})
+
+
 def test_optional_fields_can_be_varied(paper):
     assert parse_path("carriage[0].rope.mass_per_length", paper) == ["carriage", 0, "rope", "mass_per_length"]
     df = sweep(paper, {"analysis.modes": [2, 4]})

@@ -160,6 +160,11 @@ def _run(
     scheduler=None,
     progress: Callable[[int], None] | None = None,
 ) -> pd.DataFrame:
+    if case.analysis.solver != "exact":
+        raise CaseError(
+            'analysis.solver: sweeps run the batched exact solver; set solver = "exact" '
+            "(an RK4 sweep would only add time-stepping error)"
+        )
     keys = [parse_path(p, case) for p in paths]
     base = case.model_dump(exclude_none=True)
     chunks = [combos[i : i + CHUNK] for i in range(0, len(combos), CHUNK)]
