@@ -70,19 +70,17 @@ def test_count_matches_number_of_roots():
     np.testing.assert_array_equal(counts, np.searchsorted(roots, probes))
 
 
-def test_paper_krylov_determinant_has_the_same_roots():
+@pytest.mark.parametrize(
+    "xi, M, n",
+    [
+        ([2 / 19.5, 5.7 / 19.5], [0.2, 0.2], 4),  # the paper's carriages
+        ([0.2, 0.45, 0.7], [0.4, 1.1, 0.3], 3),  # three masses: the corrected W recursion of eq. 10
+    ],
+)
+def test_paper_krylov_determinant_has_the_same_roots(xi, M, n):
     """Eq. 11 (scaled Krylov form) vanishes at the stable kernel's roots for the low modes."""
-    xi, M = np.array([2 / 19.5, 5.7 / 19.5]), np.array([0.2, 0.2])
-    roots = MassLoadedBeam.from_arrays(xi, M).roots(4)
-    for r in roots:
-        k = brentq(lambda b: krylov.frequency_determinant(b, xi, M), r * 0.999, r * 1.001, xtol=1e-14)
-        assert k == pytest.approx(r, rel=1e-10)
-
-
-def test_paper_krylov_recursion_for_three_masses():
-    xi, M = np.array([0.2, 0.45, 0.7]), np.array([0.4, 1.1, 0.3])
-    roots = MassLoadedBeam.from_arrays(xi, M).roots(3)
-    for r in roots:
+    xi, M = np.array(xi), np.array(M)
+    for r in MassLoadedBeam.from_arrays(xi, M).roots(n):
         k = brentq(lambda b: krylov.frequency_determinant(b, xi, M), r * 0.999, r * 1.001, xtol=1e-14)
         assert k == pytest.approx(r, rel=1e-10)
 
