@@ -107,8 +107,21 @@ class BatchPhase:
         if self._grid is None:
             step = 2 * np.pi / self.W.max(axis=1) / GRID_PER_PERIOD
             nt = int(np.ceil(np.max(self.duration / step))) + 1
-            self._grid = np.linspace(0.0, 1.0, max(nt, 3))[None, :] * self.duration[:, None]
+            nt = -(-max(nt, 3) // GRID_PER_PERIOD) * GRID_PER_PERIOD  # whole blocks of candidates
+            self._grid = np.linspace(0.0, 1.0, nt)[None, :] * self.duration[:, None]
         return self._grid
+
+    def grid_trig(self) -> tuple[NDArray, NDArray]:
+        """cos(W tau) and sin(W tau) on :meth:`grid`, (B, nt, nd), from one cumulative complex product."""
+        if "rot" not in self._eta_grid:
+            tau = self.grid()
+            step = np.exp(1j * self.W * (tau[:, 1] - tau[:, 0])[:, None])  # (B, nd)
+            rot = np.empty((tau.shape[0], tau.shape[1], self.W.shape[1]), complex)
+            rot[:, 0] = 1.0
+            rot[:, 1:] = step[:, None, :]
+            rot = np.cumprod(rot, axis=1)
+            self._eta_grid["rot"] = (np.ascontiguousarray(rot.real), np.ascontiguousarray(rot.imag))
+        return self._eta_grid["rot"]
 
     def eta_grid(self, k: int) -> NDArray:
         """eta^(k) (k = 0, 1) on :meth:`grid`, (B, nt, nd), evaluated once per phase and order.
@@ -119,14 +132,7 @@ class BatchPhase:
         """
         if k not in self._eta_grid:
             tau = self.grid()
-            if "rot" not in self._eta_grid:
-                step = np.exp(1j * self.W * (tau[:, 1] - tau[:, 0])[:, None])  # (B, nd)
-                rot = np.empty((tau.shape[0], tau.shape[1], self.W.shape[1]), complex)
-                rot[:, 0] = 1.0
-                rot[:, 1:] = step[:, None, :]
-                self._eta_grid["rot"] = np.cumprod(rot, axis=1)
-            rot = self._eta_grid["rot"]
-            c, s = rot.real, rot.imag
+            c, s = self.grid_trig()
             A, B = self.A[:, None, :], self.B[:, None, :]
             if k == 0:
                 self._eta_grid[0] = (
@@ -298,7 +304,7 @@ def first_crossing(ph: BatchPhase, c: NDArray, d0: NDArray, d1: NDArray, tau_max
 def _shape_parts(ph: BatchPhase, modes: BeamModes, span: float, xc: NDArray, tc: NDArray, orders):
     """x-derivatives 0..2 of y(x) = E(x) . eta at xc (B, c), and eta^(orders) at tc (B, c)."""
     to_q = ph.to_z[:, : modes.n, :]
-    Yd = [modes.shape(xc, derivative=d) / span**d for d in range(3)]  # d^d/dx^d, (B, c, n)
+    Yd = [Y / span**d for d, Y in enumerate(modes.shapes(xc, (0, 1, 2)))]  # d^d/dx^d, (B, c, n)
     Ed = [span * np.einsum("bcj,bjm->bcm", Yk, to_q) for Yk in Yd]
     return Ed, ph.etas(tc, orders)
 
@@ -315,11 +321,11 @@ def _deflection_peak(phases: list[BatchPhase], modes: BeamModes, span: float, n:
         E = span * np.einsum("xj,bjm->bmx", Y, to_q)  # y(x) = eta . E[:, :, x]
         tau = ph.grid()
         y = np.matmul(ph.eta_grid(0), E)  # (B, nt, nx)
-        ay = np.abs(y)
-        idx = _top_local_maxima(ay.max(axis=2), 3)
+        idx = _top_local_maxima(np.maximum(y.max(axis=2), -y.min(axis=2)), 3)
         rows = np.arange(B)[:, None]
         t = tau[rows, idx]
-        ix = np.argmax(ay[rows, idx, :], axis=2)
+        ay = np.abs(y[rows, idx, :])  # (B, 3, nx) at the candidate times only
+        ix = np.argmax(ay, axis=2)
         xs = x[ix]
         sign = np.sign(y[rows, idx, ix])
         h = (tau[:, 1] - tau[:, 0])[:, None]
@@ -345,7 +351,7 @@ def _deflection_peak(phases: list[BatchPhase], modes: BeamModes, span: float, n:
             t = np.clip(t + np.clip(st, -h, h), 0.0, ph.duration[:, None])
         Ed, et = _shape_parts(ph, modes, span, xs, t, (0,))
         val = np.abs(np.sum(Ed[0] * et[0], -1))
-        grid_val = ay[rows, idx, ix]
+        grid_val = np.take_along_axis(ay, ix[:, :, None], axis=2)[:, :, 0]
         use_grid = grid_val > val
         val = np.where(use_grid, grid_val, val)
         xs = np.where(use_grid, x[ix], xs)

@@ -37,10 +37,13 @@ class BeamModes:
 
     def shape(self, x: ArrayLike, derivative: int = 0) -> NDArray:
         """Y_j^(derivative) at positions ``x`` [m] (derivative with respect to xi)."""
+        return self.shapes(x, (derivative,))[0]
+
+    def shapes(self, x: ArrayLike, derivatives=(0, 1, 2)) -> list[NDArray]:
+        """Several derivatives at once (one evaluation of the basis), each of shape ``(*x.shape, n)``."""
         xi = np.asarray(x, dtype=float) / self.span
-        return np.stack(
-            [self._beam.evaluate(b, c, xi, derivative) for b, c in zip(self.beta, self._coeffs)], axis=-1
-        )
+        per_mode = [self._beam.evaluate(b, c, xi, derivatives) for b, c in zip(self.beta, self._coeffs)]
+        return [np.stack([pm[i] for pm in per_mode], axis=-1) for i in range(len(derivatives))]
 
 
 def mass_loaded_beam(case: Case) -> MassLoadedBeam:

@@ -198,15 +198,22 @@ class MassLoadedBeam:
             total += Mi * y0**2
         return float(total)
 
-    def evaluate(self, beta: float, coeffs: NDArray, xi: ArrayLike, derivative: int = 0) -> NDArray:
-        """Y^(derivative)(xi) of the mode with ``coeffs`` (true, unscaled derivative)."""
+    def evaluate(self, beta: float, coeffs: NDArray, xi: ArrayLike, derivative: int | tuple = 0):
+        """Y^(derivative)(xi) of the mode with ``coeffs`` (true, unscaled derivative).
+
+        ``derivative`` may be a tuple of orders (0..3): a list of arrays is then returned, all from
+        one evaluation of the basis.
+        """
+        orders = (derivative,) if isinstance(derivative, int) else tuple(derivative)
         xi = np.asarray(xi, dtype=float)
         flat = np.clip(xi.ravel(), 0.0, 1.0)
         seg = np.clip(np.searchsorted(self._nodes, flat, side="right") - 1, 0, len(self._lengths) - 1)
-        out = np.empty_like(flat)
+        out = np.empty((len(orders), flat.size))
         for k, Lk in enumerate(self._lengths):
             sel = seg == k
             if np.any(sel):
-                s = flat[sel] - self._nodes[k]
-                out[sel] = coeffs[k] @ _basis_derivatives(beta, s, Lk)[derivative]
-        return (out * beta**derivative).reshape(xi.shape)
+                d = _basis_derivatives(beta, flat[sel] - self._nodes[k], Lk)
+                for i, o in enumerate(orders):
+                    out[i, sel] = coeffs[k] @ d[o]
+        res = [(out[i] * beta**o).reshape(xi.shape) for i, o in enumerate(orders)]
+        return res[0] if isinstance(derivative, int) else res
