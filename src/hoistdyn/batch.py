@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .case import Case
-from .core.phases import LinearPhase, lifting, pretensing, weight_balance
+from .core.phases import CraneParameters, LinearPhase, lifting, pretensing, weight_balance
 from .metrics import hanging_rope_forces, static_deflection
 from .modes import BeamModes, beam_modes
 
@@ -28,11 +28,9 @@ _MODES_CACHE: dict[tuple, BeamModes] = {}
 class BatchPhase:
     """Closed form of one phase for B cases with the same number of coordinates."""
 
-    def __init__(self, phases: Sequence[LinearPhase], z0: NDArray, v0: NDArray, duration: NDArray):
-        m = np.stack([p.mass for p in phases])
-        K = np.stack([p.stiffness for p in phases])
-        f0 = np.stack([p.load0 for p in phases])
-        f1 = np.stack([p.load1 for p in phases])
+    def __init__(self, phases: LinearPhase, z0: NDArray, v0: NDArray, duration: NDArray):
+        """``phases``: one LinearPhase whose arrays carry the batch as leading dimension."""
+        m, K, f0, f1 = phases.mass, phases.stiffness, phases.load0, phases.load1
         r = 1.0 / np.sqrt(m)
         w2, phi = np.linalg.eigh(r[:, :, None] * K * r[:, None, :])
         if np.any(w2[:, 0] <= 0):
@@ -56,7 +54,7 @@ class BatchPhase:
         sub = object.__new__(BatchPhase)
         for name in ("W", "to_z", "p0", "p1", "A", "B", "duration"):
             setattr(sub, name, getattr(self, name)[rows])
-        sub.phases = [self.phases[i] for i in rows]
+        sub.phases = LinearPhase(*(getattr(self.phases, f)[rows] for f in LinearPhase.__dataclass_fields__))
         sub._grid, sub._eta_grid = None, {}
         return sub
 
@@ -295,7 +293,7 @@ def first_crossing(ph: BatchPhase, c: NDArray, d0: NDArray, d1: NDArray, tau_max
         from .solvers.exact import ExactPhaseSolution
 
         for i in np.flatnonzero(suspicious):
-            p = ph.phases[i]
+            p = ph.phases[i]  # the single case
             sol = ExactPhaseSolution(p, np.zeros(p.ndof), np.zeros(p.ndof))
             out[i] = sol.first_crossing(c[i], float(d0[i]), float(d1[i]), float(tau_max[i]))
     return out
@@ -367,42 +365,68 @@ def _deflection_peak(phases: list[BatchPhase], modes: BeamModes, span: float, n:
     return best
 
 
-def _group_summaries(cases: list[Case], modes: BeamModes) -> list[dict]:
-    from .simulate import crane_parameters
+def _parameters(cases: list[Case], modes: BeamModes) -> CraneParameters:
+    """crane_parameters() of many cases as one batch (eq. 2, 20, 26)."""
+    rows = []
+    for cs in cases:
+        b = cs.beam
+        rho_a_l = b.mass_per_length * b.span
+        l1, l2 = cs.arms
+        k = [cs.carriage[i].rope.spring_rate / rho_a_l for i in cs.roped_carriages]
+        rows.append(
+            (
+                k,
+                cs.hoist.speed / b.span,
+                cs.payload.mass / rho_a_l,
+                cs.payload.rotary_inertia / (rho_a_l * b.span**2),
+                (l1 / b.span, l2 / b.span),
+                cs.analysis.gravity / b.span,
+                cs.roped_carriages,
+            )
+        )
+    k, v0, m, j, arms, om2, roped = zip(*rows)
+    B = len(cases)
+    return CraneParameters(
+        omega2=np.broadcast_to(modes.angular_frequencies**2, (B, modes.n)),
+        rope_modes=np.stack([modes.at_carriages[list(r)] for r in roped]),
+        K=np.array(k),
+        V0=np.array(v0),
+        M=np.array(m),
+        J=np.array(j),
+        arms=np.array(arms),
+        Omega2=np.array(om2),
+    )
 
+
+def _group_columns(cases: list[Case], modes: BeamModes, formulation: str) -> dict[str, NDArray]:
+    """The summary quantities of many cases (same girder, same formulation) as arrays over cases."""
     n = modes.n
     B = len(cases)
-    params = [crane_parameters(c, modes) for c in cases]
-    forms = [c.analysis.formulation for c in cases]
-    pre_phases = [pretensing(p, f) for p, f in zip(params, forms)]
-    ev = [weight_balance(ph, p) for ph, p in zip(pre_phases, params)]
-    c = np.stack([e[0] for e in ev])
-    d0 = np.array([e[1] for e in ev])
-    d1 = np.array([e[2] for e in ev])
+    p = _parameters(cases, modes)
+    pre_phase = pretensing(p, formulation)
+    c, d0, d1 = weight_balance(pre_phase, p)
     zero = np.zeros((B, n))
-    pre = BatchPhase(pre_phases, zero, zero, np.ones(B))
-    t_max = np.array([10 * p.M * p.Omega2 / (p.K.sum() * p.V0) + 1.0 for p in params])
+    pre = BatchPhase(pre_phase, zero, zero, np.ones(B))
+    t_max = 10 * p.M * p.Omega2 / (p.K.sum(axis=1) * p.V0) + 1.0
     t1 = first_crossing(pre, c, d0, d1, t_max)
     pre.set_duration(t1)
     q1 = np.einsum("bim,bm->bi", pre.to_z, pre.eta(t1[:, None])[:, 0])
     qd1 = np.einsum("bim,bm->bi", pre.to_z, pre.eta(t1[:, None], 1)[:, 0])
-    lift_phases = [lifting(p, f, t) for p, f, t in zip(params, forms, t1)]
+    lift_phase = lifting(p, formulation, t1)
     z0 = np.concatenate([q1, np.zeros((B, 2))], axis=1)
     v0 = np.concatenate([qd1, np.zeros((B, 2))], axis=1)
-    lift = BatchPhase(lift_phases, z0, v0, np.array([cs.analysis.duration for cs in cases]))
+    lift = BatchPhase(lift_phase, z0, v0, np.array([cs.analysis.duration for cs in cases]))
     span = cases[0].beam.span
     ncar = len(cases[0].carriage)
-    kk = np.array([[cs.carriage[i].rope.spring_rate for i in cs.roped_carriages] for cs in cases])
+    kk = p.K * (cases[0].beam.mass_per_length * span)  # k_i [N/m]
     zeros = np.zeros(B)
     results = {}
-    for name, ph, phases, extra in (("pre", pre, pre_phases, 0), ("lift", lift, lift_phases, 2)):
+    for name, ph, phase, extra in (("pre", pre, pre_phase, 0), ("lift", lift, lift_phase, 2)):
         specs = []
         for i in range(ncar):  # largest |carriage displacement|
             e = ph.weights(np.concatenate([span * modes.at_carriages[i], np.zeros(extra)]))
             specs.append((e, 0, zeros, zeros, 0.0))
-        S = np.stack([p.stretch_matrix for p in phases])
-        s0 = np.stack([p.stretch0 for p in phases])
-        s1 = np.stack([p.stretch1 for p in phases])
+        S, s0, s1 = phase.stretch_matrix, phase.stretch0, phase.stretch1
         for i in range(2):  # rope forces F_i = k l_b (S z + s0 + s1 tau), smallest
             sc = kk[:, i] * span
             specs.append((ph.weights(sc[:, None] * S[:, i]), 0, sc * s0[:, i], sc * s1[:, i], -1.0))
@@ -420,49 +444,32 @@ def _group_summaries(cases: list[Case], modes: BeamModes) -> list[dict]:
         results[name] = extrema(ph, specs)[1]
     pre_v, lift_v = results["pre"], results["lift"]
     nc = ncar
-    dmax = np.maximum(pre_v[:, :nc], lift_v[:, :nc])
-    fmin = np.minimum(pre_v[:, nc : nc + 2], lift_v[:, nc : nc + 2])
-    fmax = lift_v[:, nc + 2]
-    vel = lift_v[:, nc + 3 : nc + 5]
-    ang = lift_v[:, nc + 5 : nc + 7]
-    ang_mean = mean_value(lift, lift.weights(np.eye(n + 2)[n + 1]))
-    at = span * q1 @ modes.at_carriages.T
-    vt = span * qd1 @ modes.at_carriages.T
     d3, x3, t3, which = _deflection_peak([pre, lift], modes, span, n)
-    t3 = t3 + np.where(which == 1, t1, 0.0)
-    out = []
-    for b, cs in enumerate(cases):
-        ys = abs(static_deflection(cs, float(x3[b]), hanging_rope_forces(cs)))
-        weight = cs.payload.mass * cs.analysis.gravity
-        tend = t1[b] + cs.analysis.duration
-        out.append(
-            {
-                "case": cs.name,
-                "formulation": cs.analysis.formulation,
-                "solver": "exact",
-                "modes": n,
-                "frequencies_hz": modes.frequencies_hz.tolist(),
-                "lift_off_time": float(t1[b]),
-                "carriage_displacement_at_lift_off": at[b].tolist(),
-                "carriage_velocity_at_lift_off": vt[b].tolist(),
-                "max_carriage_displacement": dmax[b].tolist(),
-                "max_beam_deflection": float(d3[b]),
-                "max_beam_deflection_position": float(x3[b]),
-                "max_beam_deflection_time": float(t3[b]),
-                "static_deflection": ys,
-                "max_rope_force_sum": float(fmax[b]),
-                "min_rope_force": fmin[b].tolist(),
-                "phi1": float(d3[b]) / ys,
-                "phi2": float(fmax[b]) / weight,
-                "payload_velocity_range": vel[b].tolist(),
-                "payload_angle_range_deg": np.degrees(ang[b]).tolist(),
-                "payload_angle_mean_deg": float(np.degrees(ang_mean[b])),
-                "rope_length_change": max(
-                    cs.hoist.speed * tend / cs.carriage[i].rope.length for i in cs.roped_carriages
-                ),
-            }
-        )
-    return out
+    ys = np.abs([static_deflection(cs, float(x), hanging_rope_forces(cs)) for cs, x in zip(cases, x3)])
+    weight = np.array([cs.payload.mass * cs.analysis.gravity for cs in cases])
+    fmax = lift_v[:, nc + 2]
+    l0 = np.array([[cs.carriage[i].rope.length for i in cs.roped_carriages] for cs in cases])
+    speed = np.array([cs.hoist.speed for cs in cases])
+    return {
+        "modes": np.full(B, n),
+        "frequencies_hz": np.broadcast_to(modes.frequencies_hz, (B, n)),
+        "lift_off_time": t1,
+        "carriage_displacement_at_lift_off": span * q1 @ modes.at_carriages.T,
+        "carriage_velocity_at_lift_off": span * qd1 @ modes.at_carriages.T,
+        "max_carriage_displacement": np.maximum(pre_v[:, :nc], lift_v[:, :nc]),
+        "max_beam_deflection": d3,
+        "max_beam_deflection_position": x3,
+        "max_beam_deflection_time": t3 + np.where(which == 1, t1, 0.0),
+        "static_deflection": ys,
+        "max_rope_force_sum": fmax,
+        "min_rope_force": np.minimum(pre_v[:, nc : nc + 2], lift_v[:, nc : nc + 2]),
+        "phi1": d3 / ys,
+        "phi2": fmax / weight,
+        "payload_velocity_range": lift_v[:, nc + 3 : nc + 5],
+        "payload_angle_range_deg": np.degrees(lift_v[:, nc + 5 : nc + 7]),
+        "payload_angle_mean_deg": np.degrees(mean_value(lift, lift.weights(np.eye(n + 2)[n + 1]))),
+        "rope_length_change": np.max(speed[:, None] * (t1 + lift.duration)[:, None] / l0, axis=1),
+    }
 
 
 def girder_key(case: Case) -> tuple:
@@ -477,18 +484,42 @@ def girder_key(case: Case) -> tuple:
     )
 
 
-def summaries(cases: Sequence[Case]) -> list[dict]:
-    """``simulate(case).summary`` for every case (exact solver), batched over cases sharing modes."""
+def summary_columns(cases: Sequence[Case]) -> dict[str, NDArray]:
+    """The summary quantities of ``cases`` (exact solver) as arrays over the cases, in case order."""
     cache = _MODES_CACHE
     if len(cache) > 256:  # bounded: a sweep over carriage positions makes one entry per position
         cache.clear()
     groups: dict[tuple, list[int]] = {}
     for i, c in enumerate(cases):
-        groups.setdefault(girder_key(c), []).append(i)
-    out: list[dict | None] = [None] * len(cases)
-    for key, idx in groups.items():
+        groups.setdefault((girder_key(c), c.analysis.formulation), []).append(i)
+    parts = []
+    for (key, formulation), idx in groups.items():
         if key not in cache:
             cache[key] = beam_modes(cases[idx[0]])
-        for i, s in zip(idx, _group_summaries([cases[i] for i in idx], cache[key])):
-            out[i] = s
+        parts.append((idx, _group_columns([cases[i] for i in idx], cache[key], formulation)))
+    out: dict[str, NDArray] = {}
+    for name in parts[0][1] if parts else ():
+        # groups may differ in mode or carriage count: narrower rows are padded with NaN
+        width = max(np.shape(cols[name])[1:] for _, cols in parts)
+        out[name] = np.full((len(cases), *width), np.nan)
+        for idx, cols in parts:
+            v = np.asarray(cols[name], float)
+            out[name][(np.array(idx), *[slice(0, w) for w in v.shape[1:]])] = v
+    return out
+
+
+def summaries(cases: Sequence[Case]) -> list[dict]:
+    """``simulate(case).summary`` for every case (exact solver), batched over cases sharing modes."""
+    cols = summary_columns(cases)
+    out = []
+    for b, cs in enumerate(cases):
+        d = {"case": cs.name, "formulation": cs.analysis.formulation, "solver": "exact"}
+        for name, v in cols.items():
+            x = v[b]
+            if np.ndim(x):
+                x = x[~np.isnan(x)]  # drop the padding of narrower groups
+                d[name] = x.tolist()
+            else:
+                d[name] = int(x) if name == "modes" else float(x)
+        out.append(d)
     return out

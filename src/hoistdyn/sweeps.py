@@ -95,49 +95,41 @@ def _set(data: dict, keys: list[str | int], value) -> None:
     node[keys[-1]] = value
 
 
-def _flatten(summary: dict) -> dict:
-    row = {}
-    for k, v in summary.items():
-        if isinstance(v, list):
-            for i, x in enumerate(v):
-                row[f"{k}_{i + 1}"] = x
-        elif isinstance(v, int | float) and not isinstance(v, bool):
-            row[k] = v
-    return row
-
-
 def run_combinations(
     base: dict, paths: Sequence[str], keys: Sequence[list], combos: Sequence[tuple]
 ) -> pd.DataFrame:
     """Rows for explicit value combinations (one task; picklable for Dask)."""
     import warnings
 
-    from .batch import summaries
+    from .batch import summary_columns
 
-    cases, rows = [], []
-    for combo in combos:
+    valid, cases, errors = [], [], []
+    for i, combo in enumerate(combos):
         data = dict(base)
         for k, v in zip(keys, combo):
             _set(data, k, float(v))  # pydantic takes 3.0 for an int field and refuses 3.5
-        row = dict(zip(paths, combo))
         try:
-            case = case_from_dict(data)
-            if case.analysis.solver != "exact":
-                raise CaseError('sweeps use the exact solver; set analysis.solver = "exact"')
-            cases.append((len(rows), case))
-            row["error"] = ""
+            cases.append(case_from_dict(data))
+            valid.append(i)
+            errors.append("")
         except CaseError as exc:
-            row["error"] = str(exc).replace("invalid case:\n  ", "").replace("\n  ", "; ")
-        rows.append(row)
+            errors.append(str(exc).replace("invalid case:\n  ", "").replace("\n  ", "; "))
+    table = {p: [c[j] for c in combos] for j, p in enumerate(paths)}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the eq. 30 check is a column here (rope_length_change)
-        try:
-            results = summaries([c for _, c in cases])
-        except (ValueError, RuntimeError) as exc:  # pragma: no cover - a whole batch failing
-            results = [{"error": str(exc)}] * len(cases)
-    for (i, _), s in zip(cases, results):
-        rows[i].update(_flatten(s))
-    return pd.DataFrame(rows)
+        cols = summary_columns(cases) if cases else {}
+    for name, v in cols.items():  # lists become _1, _2, ... columns
+        full = np.full((len(combos), *v.shape[1:]), np.nan)
+        full[valid] = v
+        if full.ndim == 1:
+            table[name] = full
+        else:
+            for j in range(full.shape[1]):
+                table[f"{name}_{j + 1}"] = full[:, j]
+    if "modes" in table:
+        table["modes"] = pd.array(np.where(np.isnan(table["modes"]), pd.NA, table["modes"]), dtype="Int64")
+    table["error"] = errors
+    return pd.DataFrame(table)
 
 
 def _client(scheduler):

@@ -5,6 +5,9 @@ own time ``tau`` and non-dimensional coordinates: modal coordinates q (eq. 15),
 then, while lifting, payload rise ``eta = y / l_b`` and rotation ``theta``.
 Everything is divided by ``rho A l_b^3`` so that the beam block is ``q'' + Lambda_w^2 q``.
 Rope stretch (divided by l_b) is reported as ``stretch_matrix z + stretch0 + stretch1 tau``.
+
+Every array may carry leading batch dimensions (many cases at once, as the sweeps use them);
+a single case has none.
 """
 
 from __future__ import annotations
@@ -32,20 +35,22 @@ class CraneParameters:
     omega2: NDArray
     rope_modes: NDArray
     K: NDArray
-    V0: float
-    M: float
-    J: float
-    arms: tuple[float, float]
-    Omega2: float
+    V0: float | NDArray
+    M: float | NDArray
+    J: float | NDArray
+    arms: tuple[float, float] | NDArray
+    Omega2: float | NDArray
 
     @property
     def n_modes(self) -> int:
-        return len(self.omega2)
+        return np.shape(self.omega2)[-1]
 
     @property
     def payload_arms(self) -> NDArray:
         """Rows alpha_i: rise of suspension point i per (eta, theta); theta > 0 lifts the left point."""
-        return np.array([[1.0, self.arms[0]], [1.0, -self.arms[1]]])
+        a = np.asarray(self.arms, float)
+        one = np.ones_like(a[..., 0])
+        return np.stack([np.stack([one, a[..., 0]], -1), np.stack([one, -a[..., 1]], -1)], -2)
 
 
 @dataclass(frozen=True)
@@ -62,7 +67,11 @@ class LinearPhase:
 
     @property
     def ndof(self) -> int:
-        return len(self.mass)
+        return self.mass.shape[-1]
+
+    def __getitem__(self, i) -> LinearPhase:
+        """Case ``i`` of a batch of phases."""
+        return LinearPhase(*(getattr(self, f)[i] for f in self.__dataclass_fields__))
 
     def stretch(self, z: NDArray, tau: NDArray) -> NDArray:
         """Rope stretch / l_b, shape (nt, 2), for states ``z`` of shape (nt, ndof)."""
@@ -89,27 +98,42 @@ def _assemble(
 
     ``rope_stiffness=False`` keeps only the rope load (the S^T K S term dropped), as eq. 21 does.
     """
-    KS = p.K[:, None] * S
+    KS = np.asarray(p.K)[..., :, None] * S
     return LinearPhase(
         mass=mass,
-        stiffness=base_stiffness + (S.T @ KS if rope_stiffness else 0.0),
-        load0=-(KS.T @ s0) + gravity,
-        load1=-(KS.T @ s1),
+        stiffness=base_stiffness + (np.einsum("...ij,...ik->...jk", S, KS) if rope_stiffness else 0.0),
+        load0=-np.einsum("...ij,...i->...j", KS, s0) + gravity,
+        load1=-np.einsum("...ij,...i->...j", KS, s1),
         stretch_matrix=S,
         stretch0=s0,
         stretch1=s1,
     )
 
 
+def _diag(omega2: NDArray, size: int) -> NDArray:
+    """diag(omega2) padded with zeros to size x size, batched."""
+    n = omega2.shape[-1]
+    out = np.zeros((*omega2.shape[:-1], size, size))
+    out[..., np.arange(n), np.arange(n)] = omega2
+    return out
+
+
 def pretensing(p: CraneParameters, formulation: Formulation) -> LinearPhase:
     """Payload on the ground, hoist winding in from t = 0 (eq. 21; consistent form keeps k_i in the beam)."""
     n = p.n_modes
-    Y = p.rope_modes
-    zero = np.zeros(2)
-    s1 = np.full(2, p.V0)
+    Y = np.asarray(p.rope_modes)
+    batch = Y.shape[:-2]
+    s1 = np.asarray(p.V0, float)[..., None] * np.ones(2)
     # eq. 21 drives the beam with -k_i v0 t only; eq. 22 still reads the full stretch
     return _assemble(
-        np.ones(n), np.diag(p.omega2), p, Y, zero, s1, np.zeros(n), rope_stiffness=formulation == "consistent"
+        np.ones((*batch, n)),
+        _diag(np.asarray(p.omega2), n),
+        p,
+        Y,
+        np.zeros((*batch, 2)),
+        s1,
+        np.zeros((*batch, n)),
+        rope_stiffness=formulation == "consistent",
     )
 
 
@@ -121,23 +145,30 @@ def lifting(p: CraneParameters, formulation: Formulation, lift_off_time: float) 
     and no gravity, as printed.
     """
     n = p.n_modes
-    S = np.hstack([p.rope_modes, -p.payload_arms])
-    mass = np.concatenate([np.ones(n), [p.M, p.J]])
-    base = np.zeros((n + 2, n + 2))
-    base[:n, :n] = np.diag(p.omega2)
-    s1 = np.full(2, p.V0)
-    gravity = np.zeros(n + 2)
+    Y = np.asarray(p.rope_modes)
+    batch = Y.shape[:-2]
+    S = np.concatenate([Y, -p.payload_arms], axis=-1)
+    M, J = (np.broadcast_to(np.asarray(v, float), batch)[..., None] for v in (p.M, p.J))
+    mass = np.concatenate([np.ones((*batch, n)), M, J], axis=-1)
+    base = _diag(np.asarray(p.omega2), n + 2)
+    v0 = np.asarray(p.V0, float)[..., None] * np.ones(2)
+    gravity = np.zeros((*batch, n + 2))
     if formulation == "consistent":
-        s0 = np.full(2, p.V0 * lift_off_time)
-        gravity[n] = -p.M * p.Omega2
+        s0 = v0 * np.asarray(lift_off_time, float)[..., None]
+        gravity[..., n] = -np.asarray(p.M) * np.asarray(p.Omega2)
     else:
-        s0 = np.zeros(2)
-    return _assemble(mass, base, p, S, s0, s1, gravity)
+        s0 = np.zeros((*batch, 2))
+    return _assemble(mass, base, p, S, s0, v0, gravity)
 
 
-def weight_balance(phase: LinearPhase, p: CraneParameters) -> tuple[NDArray, float, float]:
+def weight_balance(
+    phase: LinearPhase, p: CraneParameters
+) -> tuple[NDArray, float | NDArray, float | NDArray]:
     """Eq. 22 as ``c . z + d0 + d1 tau`` (zero at lift-off): sum K_i s_i - M Omega^2."""
-    c = p.K @ phase.stretch_matrix
-    d0 = float(p.K @ phase.stretch0 - p.M * p.Omega2)
-    d1 = float(p.K @ phase.stretch1)
+    K = np.asarray(p.K)
+    c = np.einsum("...i,...ij->...j", K, phase.stretch_matrix)
+    d0 = np.sum(K * phase.stretch0, -1) - np.asarray(p.M) * np.asarray(p.Omega2)
+    d1 = np.sum(K * phase.stretch1, -1)
+    if K.ndim == 1:
+        return c, float(d0), float(d1)
     return c, d0, d1
