@@ -70,10 +70,9 @@ def max_beam_deflection(traj: Trajectory, step: float, nx: int = 97) -> tuple[fl
     x = np.union1d(np.linspace(0, lb, nx), traj.modes.carriage_positions)
     t = _grid(0.0, traj.end_time, step)
     y = np.abs(traj.beam_deflection(x, t))
-    flat = np.argsort(y, axis=None)[::-1][:6]
-    best = (float(y.max()),) + tuple(
-        float(v) for v in (x[np.unravel_index(flat[0], y.shape)[1]], t[np.unravel_index(flat[0], y.shape)[0]])
-    )
+    flat = np.argpartition(y, -6, axis=None)[-6:]  # the six largest samples: starting points
+    it0, ix0 = np.unravel_index(int(flat[np.argmax(y.ravel()[flat])]), y.shape)
+    best = (float(y[it0, ix0]), float(x[ix0]), float(t[it0]))
 
     def neg(p):
         xx, tt = np.clip(p[0], 0, lb), np.clip(p[1], 0, traj.end_time)
