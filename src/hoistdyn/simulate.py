@@ -113,7 +113,7 @@ def simulate(
         if isinstance(opt, Exact):
             pre = ExactPhaseSolution(pre_phase, z0, z0)
             t1 = pre.first_crossing(*event, tau_max=t_max)
-            pre = ExactPhaseSolution(pre_phase, z0, z0, duration=t1)
+            pre.duration = float(t1)  # the same closed form, now ending at lift-off
         else:
             pre = RK4PhaseSolution(pre_phase, z0, z0, opt.step, event=event)
             t1 = pre.duration
