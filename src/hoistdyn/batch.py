@@ -2,9 +2,9 @@
 
 Each phase of each case is ``p0 + p1 tau + A cos(W tau) + B sin(W tau)`` in its own modes, so
 every reported quantity is a linear functional of that closed form. Peaks are located on a coarse
-grid (1/12 of the shortest period) and then polished by Newton's method on the analytic time
+grid (1/4 of the shortest period) and then polished by Newton's method on the analytic time
 derivatives (and on the mode-shape derivatives in x for D3), so no dense time grid is needed.
-:func:`summaries` returns the same dicts as ``simulate(case).summary`` (to ~1e-9).
+:func:`summaries` returns the same dicts as ``simulate(case).summary`` (to ~1e-12).
 """
 
 from __future__ import annotations
@@ -18,10 +18,11 @@ from .case import Case
 from .core.phases import CraneParameters, LinearPhase, lifting, pretensing, weight_balance
 from .metrics import hanging_rope_forces, static_deflection
 from .modes import BeamModes, beam_modes
+from .simulate import crane_parameters
 
-GRID_PER_PERIOD = 4  # coarse grid; Newton converges from any sample within T/12 of a peak
+GRID_PER_PERIOD = 4  # coarse grid: a sample lies within T/8 of each peak, inside its concave basin
 CANDIDATES = 4
-NEWTON_STEPS = 4  # quadratic convergence from within T/12 of a peak: ~1e-12 after 3
+NEWTON_STEPS = 4  # quadratic convergence from inside the basin: ~1e-12 after 3
 _MODES_CACHE: dict[tuple, BeamModes] = {}
 
 
@@ -54,7 +55,7 @@ class BatchPhase:
         sub = object.__new__(BatchPhase)
         for name in ("W", "to_z", "p0", "p1", "A", "B", "duration"):
             setattr(sub, name, getattr(self, name)[rows])
-        sub.phases = LinearPhase(*(getattr(self.phases, f)[rows] for f in LinearPhase.__dataclass_fields__))
+        sub.phases = self.phases[rows]
         sub._grid, sub._eta_grid = None, {}
         return sub
 
@@ -243,7 +244,7 @@ def mean_value(ph: BatchPhase, e: NDArray) -> NDArray:
 
 
 def first_crossing(ph: BatchPhase, c: NDArray, d0: NDArray, d1: NDArray, tau_max: NDArray) -> NDArray:
-    """First tau with c . z + d0 + d1 tau = 0 (from below) per case: grid scan, then bisection.
+    """First tau with c . z + d0 + d1 tau = 0 (from below) per case: grid scan, then bracketed Newton.
 
     Intervals whose ends are both negative but where the closed form's curvature bound
     (g <= chord + |g''|max h^2 / 8) allows an excursion above zero go to the scalar solver.
@@ -307,7 +308,7 @@ def _shape_parts(ph: BatchPhase, modes: BeamModes, span: float, xc: NDArray, tc:
     return Ed, ph.etas(tc, orders)
 
 
-def _deflection_peak(phases: list[BatchPhase], modes: BeamModes, span: float, n: int) -> tuple[NDArray, ...]:
+def _deflection_peak(phases: list[BatchPhase], modes: BeamModes, span: float) -> tuple[NDArray, ...]:
     """D3 = max |y(x, t)| over the span and both phases: grid in (x, t), then 2-D Newton."""
     x = np.union1d(np.linspace(0, span, 25), modes.carriage_positions)
     dx = float(np.max(np.diff(x)))
@@ -315,7 +316,7 @@ def _deflection_peak(phases: list[BatchPhase], modes: BeamModes, span: float, n:
     best = None
     for ip, ph in enumerate(phases):
         B = ph.W.shape[0]
-        to_q = ph.to_z[:, :n, :]
+        to_q = ph.to_z[:, : modes.n, :]
         E = span * np.einsum("xj,bjm->bmx", Y, to_q)  # y(x) = eta . E[:, :, x]
         tau = ph.grid()
         y = np.matmul(ph.eta_grid(0), E)  # (B, nt, nx)
@@ -366,35 +367,10 @@ def _deflection_peak(phases: list[BatchPhase], modes: BeamModes, span: float, n:
 
 
 def _parameters(cases: list[Case], modes: BeamModes) -> CraneParameters:
-    """crane_parameters() of many cases as one batch (eq. 2, 20, 26)."""
-    rows = []
-    for cs in cases:
-        b = cs.beam
-        rho_a_l = b.mass_per_length * b.span
-        l1, l2 = cs.arms
-        k = [cs.carriage[i].rope.spring_rate / rho_a_l for i in cs.roped_carriages]
-        rows.append(
-            (
-                k,
-                cs.hoist.speed / b.span,
-                cs.payload.mass / rho_a_l,
-                cs.payload.rotary_inertia / (rho_a_l * b.span**2),
-                (l1 / b.span, l2 / b.span),
-                cs.analysis.gravity / b.span,
-                cs.roped_carriages,
-            )
-        )
-    k, v0, m, j, arms, om2, roped = zip(*rows)
-    B = len(cases)
+    """crane_parameters() of many cases stacked into one batch (eq. 2, 20, 26)."""
+    each = [crane_parameters(cs, modes) for cs in cases]
     return CraneParameters(
-        omega2=np.broadcast_to(modes.angular_frequencies**2, (B, modes.n)),
-        rope_modes=np.stack([modes.at_carriages[list(r)] for r in roped]),
-        K=np.array(k),
-        V0=np.array(v0),
-        M=np.array(m),
-        J=np.array(j),
-        arms=np.array(arms),
-        Omega2=np.array(om2),
+        *(np.array([getattr(p, f) for p in each], float) for f in CraneParameters.__dataclass_fields__)
     )
 
 
@@ -443,11 +419,10 @@ def _group_columns(cases: list[Case], modes: BeamModes, formulation: str) -> dic
             ]
         results[name] = extrema(ph, specs)[1]
     pre_v, lift_v = results["pre"], results["lift"]
-    nc = ncar
-    d3, x3, t3, which = _deflection_peak([pre, lift], modes, span, n)
+    d3, x3, t3, which = _deflection_peak([pre, lift], modes, span)
     ys = np.abs([static_deflection(cs, float(x), hanging_rope_forces(cs)) for cs, x in zip(cases, x3)])
     weight = np.array([cs.payload.mass * cs.analysis.gravity for cs in cases])
-    fmax = lift_v[:, nc + 2]
+    fmax = lift_v[:, ncar + 2]
     l0 = np.array([[cs.carriage[i].rope.length for i in cs.roped_carriages] for cs in cases])
     speed = np.array([cs.hoist.speed for cs in cases])
     return {
@@ -456,17 +431,17 @@ def _group_columns(cases: list[Case], modes: BeamModes, formulation: str) -> dic
         "lift_off_time": t1,
         "carriage_displacement_at_lift_off": span * q1 @ modes.at_carriages.T,
         "carriage_velocity_at_lift_off": span * qd1 @ modes.at_carriages.T,
-        "max_carriage_displacement": np.maximum(pre_v[:, :nc], lift_v[:, :nc]),
+        "max_carriage_displacement": np.maximum(pre_v[:, :ncar], lift_v[:, :ncar]),
         "max_beam_deflection": d3,
         "max_beam_deflection_position": x3,
         "max_beam_deflection_time": t3 + np.where(which == 1, t1, 0.0),
         "static_deflection": ys,
         "max_rope_force_sum": fmax,
-        "min_rope_force": np.minimum(pre_v[:, nc : nc + 2], lift_v[:, nc : nc + 2]),
+        "min_rope_force": np.minimum(pre_v[:, ncar : ncar + 2], lift_v[:, ncar : ncar + 2]),
         "phi1": d3 / ys,
         "phi2": fmax / weight,
-        "payload_velocity_range": lift_v[:, nc + 3 : nc + 5],
-        "payload_angle_range_deg": np.degrees(lift_v[:, nc + 5 : nc + 7]),
+        "payload_velocity_range": lift_v[:, ncar + 3 : ncar + 5],
+        "payload_angle_range_deg": np.degrees(lift_v[:, ncar + 5 : ncar + 7]),
         "payload_angle_mean_deg": np.degrees(mean_value(lift, lift.weights(np.eye(n + 2)[n + 1]))),
         "rope_length_change": np.max(speed[:, None] * (t1 + lift.duration)[:, None] / l0, axis=1),
     }

@@ -306,7 +306,7 @@ def _add_ropes(mbs, case, opt, g, payload_body, v0):
             return np.stack(cols, axis=1)
 
         return forces, history
-    last_elements = []
+    last_elements, seg = [], []  # bottom element of each rope and its length
     for i, bot, r in zip(roped, bottoms, ropes):
         xr_ = case.carriage[i].position
         nseg = max(int(np.ceil(r.length / opt.segment_length)), 2)
@@ -328,6 +328,7 @@ def _add_ropes(mbs, case, opt, g, payload_body, v0):
             for a, b in zip(rn[:-1], rn[1:])
         ]
         last_elements.append(els[-1])
+        seg.append(float(r.length / nseg))
         car = g.carriage_nodes[i]
         for c in (0, 1):  # rope top follows the carriage; the drum winds in at v0
             m0 = mbs.AddMarker(ii.MarkerNodeCoordinate(nodeNumber=car, coordinate=c))
@@ -339,7 +340,6 @@ def _add_ropes(mbs, case, opt, g, payload_body, v0):
                 markerNumbers=[mbs.AddMarker(ii.MarkerNodePosition(nodeNumber=rn[-1])), bot]
             )
         )
-    seg = [r.length / max(int(np.ceil(r.length / opt.segment_length)), 2) for r in ropes]
 
     force_local = exu.OutputVariableType.ForceLocal
 

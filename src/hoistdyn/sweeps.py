@@ -161,6 +161,18 @@ def _run(
     base = case.model_dump(exclude_none=True)
     chunks = [combos[i : i + CHUNK] for i in range(0, len(combos), CHUNK)]
     client = _client(scheduler)
+    try:
+        frames = _run_chunks(client, base, paths, keys, chunks, progress)
+    finally:
+        if client is not None and client is not scheduler:  # we opened it from an address
+            client.close()
+    df = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=list(paths))
+    cols = list(paths) + [c for c in df.columns if c not in paths and c != "error"] + ["error"]
+    return df[cols]
+
+
+def _run_chunks(client, base, paths, keys, chunks, progress) -> list[pd.DataFrame]:
+    """The chunks' tables in chunk order: on threads in-process, or as tasks on ``client``."""
     if client is None:
         from concurrent.futures import ThreadPoolExecutor
 
@@ -172,22 +184,18 @@ def _run(
                 frames.append(fut.result())
                 if progress:
                     progress(len(ch))
-    else:
-        from dask.distributed import as_completed
+        return frames
+    from dask.distributed import as_completed
 
-        futures = {
-            client.submit(run_combinations, base, paths, keys, ch, pure=False): i
-            for i, ch in enumerate(chunks)
-        }
-        done = {}
-        for fut in as_completed(futures):
-            done[futures[fut]] = fut.result()
-            if progress:
-                progress(len(chunks[futures[fut]]))
-        frames = [done[i] for i in range(len(chunks))]
-    df = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=list(paths))
-    cols = list(paths) + [c for c in df.columns if c not in paths and c != "error"] + ["error"]
-    return df[cols]
+    futures = {
+        client.submit(run_combinations, base, paths, keys, ch, pure=False): i for i, ch in enumerate(chunks)
+    }
+    done = {}
+    for fut in as_completed(futures):
+        done[futures[fut]] = fut.result()
+        if progress:
+            progress(len(chunks[futures[fut]]))
+    return [done[i] for i in range(len(chunks))]
 
 
 def sweep(
@@ -204,8 +212,6 @@ def sweep(
     combination is not a valid case). ``scheduler``: a ``dask.distributed.Client`` or its address.
     """
     paths = list(vary)
-    for p in paths:
-        parse_path(p, case)
     combos = list(itertools.product(*[list(np.atleast_1d(np.asarray(vary[p], float))) for p in paths]))
     return _run(case, paths, combos, scheduler, progress)
 
@@ -224,7 +230,6 @@ def sample(
     paths = list(ranges)
     cols = []
     for p in paths:
-        parse_path(p, case)
         dist, a, b = ranges[p]
         if dist == "uniform":
             if not a < b:
