@@ -1,12 +1,23 @@
 """hoistdyn: uprising dynamics of double-carriage overhead cranes (beam, carriages, ropes, payload)."""
 
-from .case import Case, CaseError, case_from_dict, load_case, loads_case, paper_case, paper_case_text
+from .case import (
+    BUILTIN_CASES,
+    Case,
+    CaseError,
+    builtin_case,
+    case_from_dict,
+    load_case,
+    loads_case,
+    paper_case,
+    paper_case_text,
+)
 from .modes import BeamModes, beam_modes
 from .options import RK4, Exact, OutputGrid
-from .simulate import AssumptionWarning, SimulationResult, crane_parameters, simulate
+from .simulate import AssumptionWarning, SimulationError, SimulationResult, simulate
 from .sweeps import ParameterPathError, sample, sensitivity, sweep
 
 __all__ = [
+    "BUILTIN_CASES",
     "AssumptionWarning",
     "BeamModes",
     "Case",
@@ -15,10 +26,11 @@ __all__ = [
     "OutputGrid",
     "ParameterPathError",
     "RK4",
+    "SimulationError",
     "SimulationResult",
     "beam_modes",
+    "builtin_case",
     "case_from_dict",
-    "crane_parameters",
     "load_case",
     "loads_case",
     "paper_case",
@@ -28,4 +40,9 @@ __all__ = [
     "simulate",
     "sweep",
 ]
-__version__ = "0.1.0"
+try:
+    from importlib.metadata import version as _version
+
+    __version__ = _version("hoistdyn")
+except Exception:  # pragma: no cover - not installed
+    __version__ = "0+unknown"

@@ -16,6 +16,7 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
 Angle = Annotated[float, Field(ge=0, lt=90, allow_inf_nan=False)]
 
 
@@ -51,6 +52,8 @@ class Beam(_Strict):
     elastic_modulus: Positive
     second_moment: Positive | None = None
     section: BoxSection | None = None
+    #: modal damping ratio of every mode of the mass-loaded girder (steel: 0.01-0.04)
+    damping_ratio: Annotated[float, Field(ge=0, lt=1, allow_inf_nan=False)] = 0.0
 
     @model_validator(mode="after")
     def _one_inertia(self) -> Beam:
@@ -81,6 +84,10 @@ class Rope(_Strict):
     strand_lay_angle: Angle | None = None
     #: kg/m; used only by the multibody model's segmented ropes (the analytical ropes are massless)
     mass_per_length: Positive | None = None
+    #: N s/m, acts while the rope is taut
+    damping: NonNegative = 0.0
+    #: m of rope to take up before the rope carries load (0: just taut at t = 0)
+    slack: NonNegative = 0.0
 
     @model_validator(mode="after")
     def _stiffness_or_construction(self) -> Rope:
@@ -118,11 +125,89 @@ class Payload(_Strict):
 
 
 class Hoist(_Strict):
+    """Hoist drive (LIFT-OFF-PHYSICS, "Hoist drive"): ``speed`` is the rated (target) speed."""
+
     speed: Positive
+    #: m/s^2 of every speed change; absent: full speed from t = 0 (the paper)
+    acceleration: Positive | None = None
+    #: m/s; the drive creeps at this speed first (hoist drive classes HD2/HD3 of EN 13001-2)
+    creep_speed: Positive | None = None
+    #: "until-lift-off" (HD3, the default with creep_speed) or the end of the creep in s (HD2)
+    creep: Literal["until-lift-off"] | Positive | None = None
+
+    @model_validator(mode="after")
+    def _creep(self) -> Hoist:
+        if self.creep is not None and self.creep_speed is None:
+            raise ValueError("hoist.creep needs hoist.creep_speed (the speed of the creep, m/s)")
+        if self.creep_speed is not None and not self.creep_speed < self.speed:
+            raise ValueError(
+                f"hoist.creep_speed = {self.creep_speed:g} m/s must be below hoist.speed = {self.speed:g} m/s"
+            )
+        return self
+
+    @property
+    def creep_end(self) -> float | str | None:
+        """End of the creep: a time [s], "lift-off", or None without creep."""
+        if self.creep_speed is None:
+            return None
+        return "lift-off" if self.creep in (None, "until-lift-off") else float(self.creep)
+
+
+class Ground(_Strict):
+    """How the payload stands on the ground (LIFT-OFF-PHYSICS, "Ground").
+
+    ``release``: held at both suspension points until F1 + F2 = m g, then free (the paper).
+    ``supports``: standing on two points of its underside at x = supports[0] < centre < supports[1];
+    rigid, or compliant (compression-only spring-dashpots) when ``stiffness`` is given.
+    """
+
+    model: Literal["release", "supports"] = "release"
+    supports: (
+        tuple[Annotated[float, Field(allow_inf_nan=False)], Annotated[float, Field(allow_inf_nan=False)]]
+        | None
+    ) = None
+    stiffness: Positive | None = None
+    damping: NonNegative | None = None
+    restitution: Annotated[float, Field(ge=0, lt=1, allow_inf_nan=False)] | None = None
+
+    @model_validator(mode="after")
+    def _consistent(self) -> Ground:
+        if self.model == "release":
+            given = [
+                k for k in ("supports", "stiffness", "damping", "restitution") if getattr(self, k) is not None
+            ]
+            if given:
+                raise ValueError(
+                    f'ground.{given[0]} needs ground.model = "supports" (the release model holds the '
+                    "payload at its suspension points)"
+                )
+            return self
+        if self.supports is None:
+            raise ValueError('ground.model = "supports" needs ground.supports = [x_a, x_b] (m)')
+        if not self.supports[0] < self.supports[1]:
+            raise ValueError(
+                f"ground.supports = [{self.supports[0]:g}, {self.supports[1]:g}] must be in increasing order"
+            )
+        if self.damping is not None and self.stiffness is None:
+            raise ValueError("ground.damping needs ground.stiffness (a rigid ground has no dashpot)")
+        if self.restitution is not None and self.stiffness is not None:
+            raise ValueError(
+                "ground.restitution applies to a rigid ground only; leave it out with ground.stiffness"
+            )
+        return self
+
+    @property
+    def kind(self) -> str:
+        """ "release", "rigid" or "compliant"."""
+        if self.model == "release":
+            return "release"
+        return "rigid" if self.stiffness is None else "compliant"
 
 
 class Analysis(_Strict):
     formulation: Literal["consistent", "paper"] = "consistent"
+    #: "tension-only" wire ropes (default) or "linear" springs that may push (the paper's)
+    ropes: Literal["tension-only", "linear"] | None = None
     modes: Annotated[int, Field(ge=1, le=50)] = 3
     solver: Literal["exact", "rk4"] = "exact"
     time_step: Positive = 5.0e-4
@@ -135,7 +220,19 @@ class Analysis(_Strict):
             raise ValueError(
                 f"analysis.time_step ({self.time_step:g} s) must be smaller than analysis.duration"
             )
+        if self.formulation == "paper" and self.ropes == "tension-only":
+            raise ValueError(
+                'analysis.ropes = "tension-only" needs formulation = "consistent": the paper\'s printed '
+                "lifting equations (eq. 27-28) start with the ropes in compression"
+            )
         return self
+
+    @property
+    def tension_only(self) -> bool:
+        """Ropes that cannot push: the default of the consistent formulation."""
+        if self.ropes is None:
+            return self.formulation == "consistent"
+        return self.ropes == "tension-only"
 
 
 class Case(_Strict):
@@ -146,6 +243,7 @@ class Case(_Strict):
     carriage: Annotated[list[Carriage], Field(min_length=2)]
     payload: Payload
     hoist: Hoist
+    ground: Ground = Ground()
     analysis: Analysis = Analysis()
 
     @model_validator(mode="after")
@@ -173,7 +271,45 @@ class Case(_Strict):
                 f"payload.centre = {self.payload.centre:g} m must lie strictly between the roped "
                 f"carriages at {left:g} m and {right:g} m"
             )
+        if self.ground.supports is not None:
+            xa, xb = self.ground.supports
+            if not 0 < xa < self.payload.centre < xb < span:
+                raise ValueError(
+                    f"ground.supports = [{xa:g}, {xb:g}] m must lie inside the span (0, {span:g}) and on "
+                    f"either side of payload.centre = {self.payload.centre:g} m"
+                )
+        self._physics_fits_formulation()
+        for i in roped:
+            if self.carriage[i].rope.slack > 0 and not self.analysis.tension_only:
+                raise ValueError(
+                    f"carriage[{i}].rope.slack = {self.carriage[i].rope.slack:g} m needs tension-only ropes "
+                    '(analysis.ropes = "linear" would push the payload at t = 0)'
+                )
         return self
+
+    def _physics_fits_formulation(self) -> None:
+        """The paper formulation is the printed eq. 21, 27-28: none of the lift-off physics applies."""
+        if self.analysis.formulation != "paper":
+            return
+        new = []
+        if self.beam.damping_ratio > 0:
+            new.append("beam.damping_ratio")
+        for i, c in enumerate(self.carriage):
+            if c.rope is not None and c.rope.damping > 0:
+                new.append(f"carriage[{i}].rope.damping")
+            if c.rope is not None and c.rope.slack > 0:
+                new.append(f"carriage[{i}].rope.slack")
+        if self.ground.model != "release":
+            new.append("ground.model")
+        for k in ("acceleration", "creep_speed"):
+            if getattr(self.hoist, k) is not None:
+                new.append(f"hoist.{k}")
+        if new:
+            raise ValueError(
+                f"{new[0]}: the paper formulation is the printed eq. 21 and 27-28 (rigid release, "
+                'linear undamped ropes, full speed from t = 0); use formulation = "consistent" for the '
+                "lift-off physics"
+            )
 
     @property
     def roped_carriages(self) -> tuple[int, ...]:
@@ -188,10 +324,25 @@ class Case(_Strict):
         return self.payload.centre - left, right - self.payload.centre
 
     def replace(self, **changes: Any) -> Case:
-        """A validated copy with top-level sections replaced (dicts are merged)."""
+        """A validated copy with top-level sections changed; a dict is merged into its table.
+
+        ``case.replace(beam={"span": 30})`` keeps the other beam keys; a list (``carriage``) or a
+        number replaces the value.
+        """
         data = self.model_dump(exclude_none=True)
-        data.update(changes)
+        for key, value in changes.items():
+            if isinstance(value, dict) and isinstance(data.get(key), dict):
+                data[key] = _merged(data[key], value)
+            else:
+                data[key] = value
         return case_from_dict(data)
+
+
+def _merged(old: dict, new: dict) -> dict:
+    out = dict(old)
+    for k, v in new.items():
+        out[k] = _merged(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+    return out
 
 
 def _format_error(err: dict[str, Any], model: type[BaseModel]) -> str:
@@ -259,11 +410,27 @@ def loads_case(text: str, source: str = "<string>") -> Case:
     return case_from_dict(data)
 
 
+#: the case files that ship with hoistdyn (``hoistdyn case NAME``)
+BUILTIN_CASES = ("paper", "paper-on-ground")
+
+
+def builtin_case_text(name: str) -> str:
+    """A built-in case file as TOML text."""
+    if name not in BUILTIN_CASES:
+        raise CaseError(f"no built-in case {name!r}; the built-in cases are {', '.join(BUILTIN_CASES)}")
+    return resources.files("hoistdyn.cases").joinpath(f"{name}.toml").read_text(encoding="utf-8")
+
+
+def builtin_case(name: str) -> Case:
+    """A built-in case: "paper" (Section 6) or "paper-on-ground" (the same crane, load on two supports)."""
+    return loads_case(builtin_case_text(name), source=f"{name}.toml")
+
+
 def paper_case_text() -> str:
     """The built-in paper case as TOML text (``hoistdyn case paper``)."""
-    return resources.files("hoistdyn.cases").joinpath("paper.toml").read_text(encoding="utf-8")
+    return builtin_case_text("paper")
 
 
 def paper_case() -> Case:
     """The paper's numerical example (Section 6), the canonical reference case."""
-    return loads_case(paper_case_text(), source="paper.toml")
+    return builtin_case("paper")

@@ -10,11 +10,17 @@ from pathlib import Path
 
 import numpy as np
 
-from .case import Case, CaseError, load_case, paper_case, paper_case_text
+from .case import BUILTIN_CASES, Case, CaseError, builtin_case, builtin_case_text, load_case, paper_case
+from .simulate import SimulationError
 
 
 def _case(path: str | None) -> Case:
-    return paper_case() if path is None else load_case(path)
+    """A case file, or a built-in case by name (default: the paper case)."""
+    if path is None:
+        return paper_case()
+    if path in BUILTIN_CASES and not Path(path).exists():
+        return builtin_case(path)
+    return load_case(path)
 
 
 def _fmt_pair(v) -> str:
@@ -37,6 +43,16 @@ def _print_summary(s: dict) -> None:
         ("max rope force sum F (kN)", f"{s['max_rope_force_sum'] / 1e3:.5g}"),
         ("phi1 = D3 / y_s (eq. 32)", f"{s['phi1']:.4f}"),
         ("phi2 = F / (m g) (eq. 33)", f"{s['phi2']:.4f}"),
+        ("max rope force F1, F2 (kN)", _fmt_pair(np.asarray(s["max_rope_force"]) / 1e3)),
+        ("min rope force after lift-off (kN)", _fmt_pair(np.asarray(s["min_rope_force"]) / 1e3)),
+        ("supports leave the ground at (s)", _fmt_pair(s["support_lift_off_times"])),
+        ("max support reaction (kN)", f"{s['max_support_reaction'] / 1e3:.5g}"),
+        (
+            "rope slack events, landings",
+            f"{s['slack_events']}, {s['landings']}"
+            + (f" (first at {s['first_landing_time']:.4g} s)" if s["first_landing_time"] is not None else ""),
+        ),
+        ("max |deflection| with self-weight (m)", f"{s['total_max_beam_deflection']:.4g}"),
         ("payload velocity range (m/s)", _fmt_pair(s["payload_velocity_range"])),
         (
             "payload angle range, mean (deg)",
@@ -145,7 +161,7 @@ def _cmd_modes(args) -> int:
 
 
 def _cmd_case(args) -> int:
-    sys.stdout.write(paper_case_text())
+    sys.stdout.write(builtin_case_text(args.name))
     return 0
 
 
@@ -277,7 +293,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="simulate pre-tensing and lifting; print phi1, phi2 and the peaks")
-    r.add_argument("case", nargs="?", help="TOML case file (default: the built-in paper case)")
+    r.add_argument(
+        "case", nargs="?", help="TOML case file or a built-in case name (default: the built-in paper case)"
+    )
     r.add_argument("--json", action="store_true", help="print only the summary as JSON")
     r.add_argument(
         "--out",
@@ -328,7 +346,7 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--workers", type=int, metavar="N", help="run on a local Dask cluster of N processes")
     sw.set_defaults(func=_cmd_sweep)
     c = sub.add_parser("case", help="print a built-in case file to copy and edit")
-    c.add_argument("name", choices=["paper"])
+    c.add_argument("name", choices=list(BUILTIN_CASES))
     c.set_defaults(func=_cmd_case)
     return p
 
@@ -345,6 +363,9 @@ def main(argv: list[str] | None = None) -> int:
         except ValueError as exc:  # option values the case schema cannot see (e.g. -n 0)
             print(f"hoistdyn: error: {exc}", file=sys.stderr)
             code = 2
+        except SimulationError as exc:  # a valid case the model cannot carry through
+            print(f"hoistdyn: error: {exc}", file=sys.stderr)
+            code = 1
         except (RuntimeError, OSError) as exc:  # a solver that failed, a cluster out of reach
             print(f"hoistdyn: error: {type(exc).__name__}: {exc}", file=sys.stderr)
             code = 1

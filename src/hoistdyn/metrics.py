@@ -1,19 +1,22 @@
-"""Reported quantities: D1, D2, D3, F, phi1 (eq. 32), phi2 (eq. 33) and the payload ranges.
+"""Reported quantities: D1, D2, D3, F, phi1 (eq. 32), phi2 (eq. 33), ranges, and the lift-off physics' own.
 
-Maxima are taken on a grid finer than the shortest period and then refined locally
-on the continuous solution, so they do not depend on the output time step.
+One implementation for one case or many: every quantity is a maximum (or minimum) over the
+engine's segments of a read-out of the closed form (or of the RK4 solution), found by the
+guaranteed searches of :mod:`hoistdyn.core.search`, so no peak is missed whatever the output step.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import minimize, minimize_scalar
 
 from .case import Case
-from .trajectory import Trajectory
+from .core.model import Functional
+from .core.search import maximize, maximize_field
+from .engine import Run
+from .modes import BeamModes
 
 
 def static_deflection(case: Case, x: float, loads: NDArray) -> float:
@@ -21,14 +24,54 @@ def static_deflection(case: Case, x: float, loads: NDArray) -> float:
 
     Closed form of the Euler-Bernoulli beam (independent of the modal expansion); negative is down.
     """
-    lb, ei = case.beam.span, case.beam.bending_stiffness
-    w = 0.0
-    for i, P in zip(case.roped_carriages, loads):
-        a = case.carriage[i].position
-        lo, hi = (x, a) if x <= a else (lb - x, lb - a)  # mirror so that lo <= hi
-        b = lb - hi
-        w -= P * b * lo * (lb**2 - b**2 - lo**2) / (6 * ei * lb)
-    return w
+    positions = [case.carriage[i].position for i in case.roped_carriages]
+    return float(
+        point_load_deflection(case.beam.span, case.beam.bending_stiffness, positions, loads, np.array([x]))[
+            0
+        ][0]
+    )
+
+
+def point_load_deflection(span: float, ei: float, positions, loads, x: NDArray) -> tuple[NDArray, ...]:
+    """w, w', w'' at x [m] under downward point loads P at ``positions`` (simply supported, closed form)."""
+    x = np.asarray(x, float)
+    w, w1, w2 = np.zeros_like(x), np.zeros_like(x), np.zeros_like(x)
+    for a, P in zip(positions, loads):
+        left = x <= a
+        # mirror the right part so the formula of the left part serves both
+        u = np.where(left, x, span - x)
+        b = np.where(left, span - a, a)
+        s = np.where(left, 1.0, -1.0)
+        w -= P * b * u * (span**2 - b**2 - u**2) / (6 * ei * span)
+        w1 -= s * P * b * (span**2 - b**2 - 3 * u**2) / (6 * ei * span)
+        w2 += P * b * u / (ei * span)
+    return w, w1, w2
+
+
+def self_weight_deflection(case: Case):
+    """Static deflection of the girder under its own weight and the carriages' weight: (w, w', w'', sup|w''|).
+
+    Closed forms: uniform load q = rho A g, w = -q x (L^3 - 2 L x^2 + x^3) / (24 EI); point loads as above.
+    """
+    L, ei = case.beam.span, case.beam.bending_stiffness
+    g = case.analysis.gravity
+    q = case.beam.mass_per_length * g
+    pos = [c.position for c in case.carriage]
+    loads = [c.mass * g for c in case.carriage]
+
+    def parts(x):
+        x = np.asarray(x, float)
+        w, w1, w2 = point_load_deflection(L, ei, pos, loads, x)
+        w = w - q * x * (L**3 - 2 * L * x**2 + x**3) / (24 * ei)
+        w1 = w1 - q * (L**3 - 6 * L * x**2 + 4 * x**3) / (24 * ei)
+        w2 = w2 + q * x * (L - x) / (2 * ei)
+        return w, w1, w2
+
+    # the bending moment is piecewise quadratic and concave: its largest value is on this grid to
+    # within (L / 4000)^2 q / 8; the bound adds that
+    grid = np.union1d(np.linspace(0, L, 4001), pos)
+    s2 = float(np.abs(parts(grid)[2]).max()) + q * (L / 4000) ** 2 / (8 * ei)
+    return (lambda x: parts(x)[0], lambda x: parts(x)[1], lambda x: parts(x)[2], s2)
 
 
 def hanging_rope_forces(case: Case) -> NDArray:
@@ -38,113 +81,186 @@ def hanging_rope_forces(case: Case) -> NDArray:
     return np.array([mg * l2, mg * l1]) / (l1 + l2)
 
 
-def _grid(t0: float, t1: float, step: float) -> NDArray:
-    n = max(int(np.ceil((t1 - t0) / step)), 2)
-    return np.linspace(t0, t1, n + 1)
+class _Peak:
+    """Running extremum of a quantity over segments, per case: value and the time it occurs."""
+
+    def __init__(self, shape, sign: float):
+        self.sign = sign
+        self.value = np.full(shape, -np.inf)
+        self.time = np.full(shape, np.nan)
+        self.where = np.full(shape, np.nan)
+
+    def merge(self, cases, value, time, where=None):
+        better = value > self.value[cases]
+        self.value[cases] = np.where(better, value, self.value[cases])
+        self.time[cases] = np.where(better, time, self.time[cases])
+        if where is not None:
+            self.where[cases] = np.where(better, where, self.where[cases])
+
+    @property
+    def result(self) -> NDArray:
+        v = self.sign * self.value
+        return np.where(np.isfinite(self.value), v, np.nan)
 
 
-def time_extremum(
-    f: Callable[[NDArray], NDArray], t0: float, t1: float, step: float, kind: str = "max", candidates: int = 4
-) -> tuple[float, float]:
-    """(t, value) of the largest (or smallest) value of scalar ``f(t)`` on [t0, t1]."""
-    sign = 1.0 if kind == "max" else -1.0
-    t = _grid(t0, t1, step)
-    v = sign * f(t)
-    best_t, best_v = t[np.argmax(v)], float(v.max())
-    for k in np.argsort(v)[::-1][:candidates]:
-        lo, hi = t[max(k - 1, 0)], t[min(k + 1, len(t) - 1)]
-        res = minimize_scalar(
-            lambda s: -sign * float(f(np.array([s]))[0]),
-            bounds=(lo, hi),
-            method="bounded",
-            options={"xatol": 1e-10},
-        )
-        if -res.fun > best_v:
-            best_t, best_v = float(res.x), float(-res.fun)
-    return best_t, sign * best_v
+def _field_x(modes: BeamModes) -> NDArray:
+    """Initial x lines for the girder's peak search: ends, carriages, and a grid of 4 per mode."""
+    return np.union1d(np.linspace(0.0, modes.span, max(17, 4 * modes.n + 1)), modes.carriage_positions)
 
 
-def max_beam_deflection(traj: Trajectory, step: float, nx: int = 97) -> tuple[float, float, float]:
-    """D3: largest |y(x, t)| over the span and the whole time, with its (x, t)."""
-    lb = traj.case.beam.span
-    x = np.union1d(np.linspace(0, lb, nx), traj.modes.carriage_positions)
-    t = _grid(0.0, traj.end_time, step)
-    y = np.abs(traj.beam_deflection(x, t))
-    flat = np.argpartition(y, -6, axis=None)[-6:]  # the six largest samples: starting points
-    it0, ix0 = np.unravel_index(int(flat[np.argmax(y.ravel()[flat])]), y.shape)
-    best = (float(y[it0, ix0]), float(x[ix0]), float(t[it0]))
-
-    def neg(p):
-        xx, tt = np.clip(p[0], 0, lb), np.clip(p[1], 0, traj.end_time)
-        return -abs(float(traj.beam_deflection(np.array([xx]), np.array([tt]))[0, 0]))
-
-    for k in flat:
-        it, ix = np.unravel_index(k, y.shape)
-        res = minimize(
-            neg,
-            [x[ix], t[it]],
-            method="Nelder-Mead",
-            options={
-                "xatol": 1e-9,
-                "fatol": 1e-16,
-                "initial_simplex": [[x[ix], t[it]], [x[ix] + lb / nx / 2, t[it]], [x[ix], t[it] + step / 2]],
-            },
-        )
-        if -res.fun > best[0]:
-            best = (
-                float(-res.fun),
-                float(np.clip(res.x[0], 0, lb)),
-                float(np.clip(res.x[1], 0, traj.end_time)),
-            )
-    return best
-
-
-def summarize(traj: Trajectory) -> dict:
-    """The summary of ``hoistdyn run --json`` (SI units), as defined in the reading notes."""
-    case, t1, tend = traj.case, traj.lift_off_time, traj.end_time
-    h = traj.search_step()
-    ncar = len(case.carriage)
-    y0, v0 = traj.carriage_displacement(np.array([t1]))
-    dmax = [
-        max(
-            abs(time_extremum(lambda t, i=i: traj.carriage_displacement(t)[0][:, i], 0.0, tend, h, k)[1])
-            for k in ("min", "max")
-        )
-        for i in range(ncar)
-    ]
-    d3, x3, t3 = max_beam_deflection(traj, h)
-    _, fmax = time_extremum(lambda t: traj.rope_forces(t).sum(axis=1), t1, tend, h)
-    _, fmin_each = zip(
-        *(time_extremum(lambda t, i=i: traj.rope_forces(t)[:, i], 0.0, tend, h, "min") for i in range(2))
+def summary_columns(run: Run, cases: Sequence[Case], modes: BeamModes) -> dict[str, NDArray]:
+    """The summary quantities of the cases of ``run`` as arrays over the cases (NaN where a case failed)."""
+    md = run.model
+    B, n = md.B, md.n
+    ncar = md.carriage_modes.shape[1]
+    peaks = {
+        "disp": _Peak((B, ncar), 1.0),  # |carriage displacement|
+        "rope_max": _Peak((B, 2), 1.0),
+        "rope_min": _Peak((B, 2), -1.0),  # after lift-off
+        "fsum": _Peak(B, 1.0),
+        "react": _Peak((B, 2), 1.0),
+        "vmin": _Peak(B, -1.0),
+        "vmax": _Peak(B, 1.0),
+        "amin": _Peak(B, -1.0),
+        "amax": _Peak(B, 1.0),
+        "d3": _Peak(B, 1.0),
+        "total": _Peak(B, 1.0),
+    }
+    angle_integral = np.zeros(B)
+    paper = md.formulation == "paper"
+    shapes, norms = field_shapes(modes)
+    static = self_weight_deflection(cases[0])
+    x_lines = _field_x(modes)
+    for seg in run.segments:
+        sys, sol, rows = seg.system, seg.solution, seg.cases
+        R = len(rows)
+        lift = seg.lifting
+        cd = sys.carriage_displacement()
+        F = sys.rope_force()
+        fsum = Functional(*(getattr(F, k).sum(axis=1, keepdims=True) for k in ("E0", "E1", "E2", "D")))
+        vel = sys.coordinate(n, 1, md.length[rows])
+        ang = sys.coordinate(n + 1, 0, 1.0)
+        parts = [cd, -cd, F, -F, fsum, sys.support_reaction(), -vel, vel, -ang, ang]
+        fam = sol.family(Functional.stack(parts))
+        val, tau = maximize(fam)
+        t = seg.t0[:, None] + tau
+        c = 0
+        d = np.maximum(val[:, :ncar], val[:, ncar : 2 * ncar])
+        dt = np.where(val[:, :ncar] >= val[:, ncar : 2 * ncar], t[:, :ncar], t[:, ncar : 2 * ncar])
+        peaks["disp"].merge(rows, d, dt)
+        c = 2 * ncar
+        peaks["rope_max"].merge(rows, val[:, c : c + 2], t[:, c : c + 2])
+        after = lift[:, None]
+        peaks["rope_min"].merge(rows, np.where(after, val[:, c + 2 : c + 4], -np.inf), t[:, c + 2 : c + 4])
+        use_f = lift if paper else np.ones(R, bool)  # eq. 33 of the paper form: the lifting phase
+        peaks["fsum"].merge(rows, np.where(use_f, val[:, c + 4], -np.inf), t[:, c + 4])
+        peaks["react"].merge(rows, val[:, c + 5 : c + 7], t[:, c + 5 : c + 7])
+        for k, name in enumerate(("vmin", "vmax", "amin", "amax")):
+            peaks[name].merge(rows, np.where(lift, val[:, c + 7 + k], -np.inf), t[:, c + 7 + k])
+        angle_integral[rows] += np.where(lift, sol.family(ang).integral()[:, 0], 0.0)
+        # the girder: largest |y(x, t)|, dynamic and with the self-weight
+        qfam = sol.family(sys.coordinate_block(n))
+        fv, fx, ft = maximize_field(qfam, shapes, norms, x_lines, [False, True], static)
+        peaks["d3"].merge(rows, fv[:, 0], seg.t0 + ft[:, 0], fx[:, 0])
+        peaks["total"].merge(rows, fv[:, 1], seg.t0 + ft[:, 1], fx[:, 1])
+    t1 = run.lift_off_time
+    tend = run.end_time
+    z1 = run.lift_off_state[:, 0, :n]
+    zd1 = run.lift_off_state[:, 1, :n]
+    lb = md.length[:, None]
+    weight = md.M * md.Omega2 * md.force
+    d3 = peaks["d3"].result
+    x3 = peaks["d3"].where
+    ys = np.array(
+        [
+            abs(static_deflection(cs, float(x), hanging_rope_forces(cs))) if np.isfinite(x) else np.nan
+            for cs, x in zip(cases, x3)
+        ]
     )
-    vel = [time_extremum(lambda t: traj.payload_motion(t)[1], t1, tend, h, k)[1] for k in ("min", "max")]
-    ang = [time_extremum(lambda t: traj.payload_motion(t)[2], t1, tend, h, k)[1] for k in ("min", "max")]
-    tg = _grid(t1, tend, h / 4)
-    ang_mean = float(np.trapezoid(traj.payload_motion(tg)[2], tg) / (tend - t1))
-    ys = static_deflection(case, x3, hanging_rope_forces(case))
-    weight = case.payload.mass * case.analysis.gravity
-    return {
-        "case": case.name,
-        "formulation": case.analysis.formulation,
-        "solver": case.analysis.solver,
-        "modes": traj.modes.n,
-        "frequencies_hz": traj.modes.frequencies_hz.tolist(),
-        "lift_off_time": float(t1),
-        "carriage_displacement_at_lift_off": y0[0].tolist(),
-        "carriage_velocity_at_lift_off": v0[0].tolist(),
-        "max_carriage_displacement": dmax,
+    fmax = peaks["fsum"].result
+    rope_min, rope_max = peaks["rope_min"].result, peaks["rope_max"].result
+    if md.tension_only:  # F = max(0, k s + c s'): only roundoff at a slackening instant is below 0
+        rope_min, rope_max = np.maximum(rope_min, 0.0), np.maximum(rope_max, 0.0)
+    wound = np.array(
+        [dr.wound_in(np.array([te]), sw)[0] for dr, te, sw in zip(run.drives, tend, run.drive_switch)]
+    )
+    l0 = np.array([[cs.carriage[i].rope.length for i in cs.roped_carriages] for cs in cases])
+    ok = np.array([e is None for e in run.errors])
+    cols = {
+        "modes": np.full(B, n),
+        "frequencies_hz": np.broadcast_to(modes.frequencies_hz, (B, n)),
+        "lift_off_time": t1,
+        "carriage_displacement_at_lift_off": lb * z1 @ modes.at_carriages.T,
+        "carriage_velocity_at_lift_off": lb * zd1 @ modes.at_carriages.T,
+        "max_carriage_displacement": peaks["disp"].result,
         "max_beam_deflection": d3,
         "max_beam_deflection_position": x3,
-        "max_beam_deflection_time": t3,
-        "static_deflection": abs(ys),
+        "max_beam_deflection_time": peaks["d3"].time,
+        "total_max_beam_deflection": peaks["total"].result,
+        "static_deflection": ys,
         "max_rope_force_sum": fmax,
-        "min_rope_force": [float(f) for f in fmin_each],
-        "phi1": d3 / abs(ys),
+        "max_rope_force": rope_max,
+        "min_rope_force": rope_min,
+        "phi1": d3 / ys,
         "phi2": fmax / weight,
-        "payload_velocity_range": vel,
-        "payload_angle_range_deg": np.degrees(ang).tolist(),
-        "payload_angle_mean_deg": float(np.degrees(ang_mean)),
-        "rope_length_change": max(
-            case.hoist.speed * tend / case.carriage[i].rope.length for i in case.roped_carriages
-        ),
+        "payload_velocity_range": np.stack([peaks["vmin"].result, peaks["vmax"].result], axis=1),
+        "payload_angle_range_deg": np.degrees(np.stack([peaks["amin"].result, peaks["amax"].result], axis=1)),
+        "payload_angle_mean_deg": np.degrees(angle_integral / (tend - t1)),
+        "support_lift_off_times": run.support_lift_off_times,
+        "landings": run.landings.astype(float),
+        "first_landing_time": run.first_landing_time,
+        "slack_events": run.slack_events.astype(float),
+        "max_support_reaction": np.max(peaks["react"].result, axis=1),
+        "rope_length_change": np.max(wound[:, None] * md.length[:, None] / l0, axis=1),
     }
+    for k, v in cols.items():
+        v = np.array(v, float)
+        v[~ok] = np.nan
+        cols[k] = v
+    return cols
+
+
+#: summary keys that are counts (ints in the JSON) and ones that may be absent (None in the JSON)
+INTEGER_KEYS = ("modes", "landings", "slack_events")
+OPTIONAL_KEYS = ("first_landing_time",)
+
+
+def column_row(cols: dict[str, NDArray], b: int) -> dict:
+    """Case ``b`` of summary columns as the dict of ``hoistdyn run --json``."""
+    out = {}
+    for name, v in cols.items():
+        x = v[b]
+        if np.ndim(x):
+            out[name] = (
+                [float(e) for e in x[~np.isnan(x)]] if name == "frequencies_hz" else [float(e) for e in x]
+            )
+        elif name in INTEGER_KEYS:
+            out[name] = int(x)
+        elif name in OPTIONAL_KEYS and np.isnan(x):
+            out[name] = None
+        else:
+            out[name] = float(x)
+    return out
+
+
+def field_shapes(modes: BeamModes):
+    """Physical mode shapes l_b Y_j(x / l_b) and x-derivatives, and their sup norms over the span.
+
+    sup |Y| and sup |Y''| come from a fine grid plus the interpolation margin h^2/8 sup|f''|, with
+    |Y''''| = beta^4 |Y| between the masses (eq. 4), solved together so the margins are rigorous.
+    """
+    L = modes.span
+
+    def shapes(x, orders=(0,)):
+        parts = modes.shapes(np.asarray(x, float), tuple(orders))
+        return [L * Y / L**k for Y, k in zip(parts, orders)]
+
+    grid = np.union1d(np.linspace(0, L, 2001), modes.carriage_positions)
+    Y, Y2 = shapes(grid, (0, 2))
+    h = float(np.max(np.diff(grid)))
+    a0, a2 = np.abs(Y).max(axis=0), np.abs(Y2).max(axis=0)
+    beta4 = (modes.beta / L) ** 4
+    c1, c2 = h**2 / 8, h**2 / 8 * beta4
+    s0 = (a0 + c1 * a2) / (1 - c1 * c2)
+    s2 = a2 + c2 * s0
+    return shapes, (s0, s2)

@@ -117,7 +117,10 @@ def run_combinations(
     table = {p: [c[j] for c in combos] for j, p in enumerate(paths)}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the eq. 30 check is a column here (rope_length_change)
-        cols = summary_columns(cases) if cases else {}
+        cols, failed = summary_columns(cases) if cases else ({}, [])
+    for i, msg in zip(valid, failed):
+        if msg is not None:
+            errors[i] = msg
     for name, v in cols.items():  # lists become _1, _2, ... columns
         full = np.full((len(combos), *v.shape[1:]), np.nan)
         full[valid] = v

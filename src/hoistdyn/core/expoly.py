@@ -1,0 +1,146 @@
+"""Exponential polynomials: the closed form of every read-out of a linear regime.
+
+In a regime with constant coefficients and a load polynomial in time, every coordinate, rate,
+force or reaction is ``g(tau) = p(tau) + Re sum_j w_j exp(lambda_j tau)`` with a real polynomial p
+(rigid-body motion and the particular solution) and complex exponents lambda_j (i omega_j undamped,
+the state-space eigenvalues damped). :class:`ExpPolyFamily` holds F such functions for B cases
+on [0, duration] and gives values, derivatives, integrals and the bounds on |g^(k)| over an
+interval that make the searches of :mod:`hoistdyn.core.search` guaranteed.
+"""
+
+from __future__ import annotations
+
+from math import factorial
+
+import numpy as np
+from numpy.typing import NDArray
+
+#: grid points per shortest period for scans (the bounds make the searches exact; this sets the cost)
+GRID_PER_PERIOD = 8
+
+
+def poly_derivative(p: NDArray, k: int) -> NDArray:
+    """Coefficients (ascending, last axis) of the k-th derivative, same length (zero padded)."""
+    if k == 0:
+        return p
+    P = p.shape[-1]
+    out = np.zeros_like(p)
+    for i in range(k, P):
+        out[..., i - k] = p[..., i] * (factorial(i) / factorial(i - k))
+    return out
+
+
+def poly_values(p: NDArray, tau: NDArray) -> NDArray:
+    """Horner: p (..., P) at tau broadcast against p[..., 0]."""
+    out = np.zeros(np.broadcast_shapes(p.shape[:-1], np.shape(tau)))
+    for i in range(p.shape[-1] - 1, -1, -1):
+        out = out * tau + p[..., i]
+    return out
+
+
+def poly_abs_bound(p: NDArray, lo: NDArray, hi: NDArray) -> NDArray:
+    """sup |p| on [lo, hi] bounded by its Taylor coefficients at lo: sum |p^(i)(lo)| / i! (hi - lo)^i."""
+    h = hi - lo
+    out = np.zeros(np.broadcast_shapes(p.shape[:-1], np.shape(lo)))
+    for i in range(p.shape[-1]):
+        c = poly_values(poly_derivative(p, i), lo) / factorial(i)
+        out = out + np.abs(c) * h**i
+    return out
+
+
+class ExpPolyFamily:
+    """``g_bf(tau) = p_bf(tau) + Re sum_j w_bfj exp(lam_bj tau)`` for B cases, F functions.
+
+    lam (B, m) complex; w (B, F, m) complex; p (B, F, P) real, ascending powers;
+    duration (B,): each case's function lives on [0, duration].
+    """
+
+    def __init__(self, lam: NDArray, w: NDArray, p: NDArray, duration: NDArray):
+        self.lam, self.w, self.p = lam, w, p
+        self.duration = np.asarray(duration, float)
+        wmax = np.abs(lam).max(axis=1) if lam.shape[1] else np.zeros(len(lam))
+        # a slowly varying function (only polynomial parts) still gets a finite grid
+        self.step = np.where(wmax > 0, 2 * np.pi / np.maximum(wmax, 1e-300) / GRID_PER_PERIOD, np.inf)
+        self.step = np.minimum(self.step, np.maximum(self.duration, 1e-300) / 4)
+        self.step = np.where(np.isfinite(self.step), self.step, 1.0)
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.w.shape[0], self.w.shape[1]
+
+    def subset(self, rows) -> ExpPolyFamily:
+        """The same functions for the cases ``rows`` only."""
+        return ExpPolyFamily(self.lam[rows], self.w[rows], self.p[rows], self.duration[rows])
+
+    def select(self, functions) -> ExpPolyFamily:
+        """Some of the functions (an index array on the F axis)."""
+        return ExpPolyFamily(self.lam, self.w[:, functions], self.p[:, functions], self.duration)
+
+    def _lam_k(self, k: int) -> NDArray:
+        return self.lam**k
+
+    def values(self, tau: NDArray, order: int = 0) -> NDArray:
+        """g^(order) at per-case times tau (B, k) -> (B, F, k)."""
+        tau = np.asarray(tau, float)
+        e = np.exp(self.lam[:, None, :] * tau[:, :, None]) * self._lam_k(order)[:, None, :]  # (B, k, m)
+        osc = np.einsum("bkm,bfm->bfk", e.real, self.w.real) - np.einsum("bkm,bfm->bfk", e.imag, self.w.imag)
+        return osc + poly_values(poly_derivative(self.p, order)[:, :, None, :], tau[:, None, :])
+
+    def grid_values(self, start: NDArray, h: NDArray, count: int) -> NDArray:
+        """g at tau = start + j h, j = 0 .. count - 1 (B, F, count), by a cumulative complex product.
+
+        Rounding grows as j eps (count <= a few thousand: ~1e-13); the searches only use these
+        values to bracket and prune, and every accepted point is evaluated directly.
+        """
+        B, m = self.lam.shape
+        rot = np.empty((B, count, m), complex)
+        rot[:, 0] = np.exp(self.lam * start[:, None])
+        if count > 1:
+            rot[:, 1:] = np.exp(self.lam * h[:, None])[:, None, :]
+            rot = np.cumprod(rot, axis=1)
+        osc = np.matmul(self.w.real, np.swapaxes(rot.real, 1, 2)) - np.matmul(
+            self.w.imag, np.swapaxes(rot.imag, 1, 2)
+        )
+        tau = start[:, None] + h[:, None] * np.arange(count)[None, :]
+        return osc + poly_values(self.p[:, :, None, :], tau[:, None, :])
+
+    def point_values(self, b: NDArray, f: NDArray, tau: NDArray, order: int = 0) -> NDArray:
+        """g_{b f}^(order)(tau) for individual (case, function, time) triples, each (N,)."""
+        lam = self.lam[b]
+        e = np.exp(lam * tau[:, None]) * lam**order
+        osc = np.einsum("nm,nm->n", e.real, self.w[b, f].real) - np.einsum(
+            "nm,nm->n", e.imag, self.w[b, f].imag
+        )
+        return osc + poly_values(poly_derivative(self.p[b, f], order), tau)
+
+    def bound(self, b: NDArray, f: NDArray, lo: NDArray, hi: NDArray, order: int) -> NDArray:
+        """An upper bound of |g^(order)| on [lo, hi] for individual (case, function) pairs (N,)."""
+        lam = self.lam[b]
+        grow = np.exp(np.maximum(lam.real * lo[:, None], lam.real * hi[:, None]))
+        osc = np.sum(np.abs(self.w[b, f]) * np.abs(lam) ** order * grow, axis=1)
+        return osc + poly_abs_bound(poly_derivative(self.p[b, f], order), lo, hi)
+
+    def grid_bound(self, tau: NDArray, order: int) -> NDArray:
+        """Bounds of |g^(order)| on the intervals of per-case grids tau (B, k+1) -> (B, F, k)."""
+        lo, hi = tau[:, :-1], tau[:, 1:]
+        lam = self.lam
+        mag = np.abs(self.w) * (np.abs(lam) ** order)[:, None, :]  # (B, F, m)
+        if np.all(lam.real == 0):
+            osc = mag.sum(axis=2)[:, :, None]
+        else:
+            grow = np.exp(
+                np.maximum(lam.real[:, None, :] * lo[:, :, None], lam.real[:, None, :] * hi[:, :, None])
+            )
+            osc = np.einsum("bfm,bkm->bfk", mag, grow)
+        pd = poly_derivative(self.p, order)[:, :, None, :]
+        return osc + poly_abs_bound(pd, lo[:, None, :], hi[:, None, :])
+
+    def integral(self) -> NDArray:
+        """int_0^duration g dtau (B, F)."""
+        T = self.duration
+        P = self.p.shape[-1]
+        poly = sum(self.p[:, :, i] * (T[:, None] ** (i + 1) / (i + 1)) for i in range(P))
+        lam = self.lam
+        safe = np.where(lam == 0, 1.0, lam)
+        g = np.where(lam == 0, T[:, None], (np.exp(lam * T[:, None]) - 1.0) / safe)  # (B, m)
+        return poly + np.einsum("bfm,bm->bf", self.w, g).real
