@@ -142,10 +142,9 @@ def run(
     # settle the regime at t = 0 (ropes with no slack are tied: their stretch starts at 0)
     rows = np.arange(B)
     D0, _ = drive_coeffs(rows)
+    # (the supports carry the lever-rule shares of the weight at t = 0: in contact, not tied)
     tied = np.zeros((B, 5), bool)
     tied[:, 3:5] = True
-    if model.ground != "release":
-        tied[:, 1:3] = True
     reg[rows] = settle(model, rows, reg, z, zd, D0, lifted, tied)
 
     while not done.all():
@@ -359,29 +358,32 @@ def settle(
 def violations(sys: RegimeSystem, z: NDArray, zd: NDArray) -> NDArray:
     """Number of elements whose event function in ``sys`` would rise above 0 just after now (R,)."""
     K = TIE_ORDER
+    events = sys.events()
+    if not events:
+        return np.zeros(len(z), int)
     series = sys.taylor(z, zd, K + 2)  # (R, K + 3, nz)
+    fn = Functional.stack([e.parts for e in events])
+    sign = first_signs(fn, series, K)  # (R, parts)
     out = np.zeros(len(z), int)
-    for ev in sys.events():
-        ok = np.zeros(len(z), bool)
-        for c in range(ev.parts.F):
-            ok |= first_sign(ev.parts[c], series, K) <= 0
-        out += ~ok
+    c = 0
+    for ev in events:
+        out += ~np.any(sign[:, c : c + ev.parts.F] <= 0, axis=1)
+        c += ev.parts.F
     return out
 
 
-def first_sign(fn: Functional, series: NDArray, K: int) -> NDArray:
-    """Sign of the first non-zero Taylor coefficient g^(k)(0), k = 0..K, of a single functional (R,)."""
+def first_signs(fn: Functional, series: NDArray, K: int) -> NDArray:
+    """Sign of the first non-zero Taylor coefficient g^(k)(0), k = 0..K, of each functional (R, F)."""
     from math import factorial
 
-    R = series.shape[0]
-    sign = np.zeros(R)
-    undecided = np.ones(R, bool)
-    E0, E1, E2, Dp = fn.E0[:, 0], fn.E1[:, 0], fn.E2[:, 0], fn.D[:, 0]
+    R, F = fn.E0.shape[:2]
+    sign = np.zeros((R, F))
+    undecided = np.ones((R, F), bool)
     for k in range(K + 1):
-        terms = [E0 * series[:, k], E1 * series[:, k + 1], E2 * series[:, k + 2]]
-        dk = Dp[:, k] * factorial(k) if k < 3 else np.zeros(R)
-        g = sum(t.sum(axis=1) for t in terms) + dk
-        mag = sum(np.abs(t).sum(axis=1) for t in terms) + np.abs(dk)
+        terms = [np.einsum("rfi,ri->rfi", E, series[:, k + d]) for d, E in enumerate((fn.E0, fn.E1, fn.E2))]
+        dk = fn.D[:, :, k] * factorial(k) if k < 3 else np.zeros((R, F))
+        g = terms[0].sum(2) + terms[1].sum(2) + terms[2].sum(2) + dk
+        mag = np.abs(terms[0]).sum(2) + np.abs(terms[1]).sum(2) + np.abs(terms[2]).sum(2) + np.abs(dk)
         nonzero = np.abs(g) > TIE_RTOL * mag + 1e-300
         pick = undecided & nonzero
         sign[pick] = np.sign(g[pick])

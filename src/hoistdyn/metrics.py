@@ -49,7 +49,9 @@ def point_load_deflection(span: float, ei: float, positions, loads, x: NDArray) 
 
 
 def self_weight_deflection(case: Case):
-    """Static deflection of the girder under its own weight and the carriages' weight: (w, w', w'', sup|w''|).
+    """Static deflection of the girder under its own weight and the carriages' weight.
+
+    Returns (w, w', w'', sup|w''|, |w^(4)|); the last is q / EI between the carriages.
 
     Closed forms: uniform load q = rho A g, w = -q x (L^3 - 2 L x^2 + x^3) / (24 EI); point loads as above.
     """
@@ -71,7 +73,7 @@ def self_weight_deflection(case: Case):
     # within (L / 4000)^2 q / 8; the bound adds that
     grid = np.union1d(np.linspace(0, L, 4001), pos)
     s2 = float(np.abs(parts(grid)[2]).max()) + q * (L / 4000) ** 2 / (8 * ei)
-    return (lambda x: parts(x)[0], lambda x: parts(x)[1], lambda x: parts(x)[2], s2)
+    return (lambda x: parts(x)[0], lambda x: parts(x)[1], lambda x: parts(x)[2], s2, q / ei)
 
 
 def hanging_rope_forces(case: Case) -> NDArray:
@@ -131,20 +133,32 @@ def summary_columns(run: Run, cases: Sequence[Case], modes: BeamModes) -> dict[s
     shapes, norms = field_shapes(modes)
     static = self_weight_deflection(cases[0])
     x_lines = _field_x(modes)
+    # every segment's read-outs in one family, so each search runs once over all of them
+    fams, qfams, offsets = [], [], [0]
     for seg in run.segments:
-        sys, sol, rows = seg.system, seg.solution, seg.cases
-        R = len(rows)
-        lift = seg.lifting
+        sys, sol = seg.system, seg.solution
         cd = sys.carriage_displacement()
         F = sys.rope_force()
         fsum = Functional(*(getattr(F, k).sum(axis=1, keepdims=True) for k in ("E0", "E1", "E2", "D")))
-        vel = sys.coordinate(n, 1, md.length[rows])
+        vel = sys.coordinate(n, 1, md.length[seg.cases])
         ang = sys.coordinate(n + 1, 0, 1.0)
-        parts = [cd, -cd, F, -F, fsum, sys.support_reaction(), -vel, vel, -ang, ang]
-        fam = sol.family(Functional.stack(parts))
-        val, tau = maximize(fam)
-        t = seg.t0[:, None] + tau
-        c = 0
+        fams.append(
+            sol.family(Functional.stack([cd, -cd, F, -F, fsum, sys.support_reaction(), -vel, vel, -ang, ang]))
+        )
+        qfams.append(sol.family(sys.coordinate_block(n)))
+        offsets.append(offsets[-1] + len(seg.cases))
+        angle_integral[seg.cases] += np.where(seg.lifting, sol.family(ang).integral()[:, 0], 0.0)
+    if run.segments:
+        kind = type(fams[0])
+        val_all, tau_all = maximize(kind.concat(fams))
+        fv_all, fx_all, ft_all = maximize_field(
+            kind.concat(qfams), shapes, norms, x_lines, [False, True], static
+        )
+    for k, seg in enumerate(run.segments):
+        rows, lift = seg.cases, seg.lifting
+        R = len(rows)
+        part = slice(offsets[k], offsets[k + 1])
+        val, t = val_all[part], seg.t0[:, None] + tau_all[part]
         d = np.maximum(val[:, :ncar], val[:, ncar : 2 * ncar])
         dt = np.where(val[:, :ncar] >= val[:, ncar : 2 * ncar], t[:, :ncar], t[:, ncar : 2 * ncar])
         peaks["disp"].merge(rows, d, dt)
@@ -155,12 +169,10 @@ def summary_columns(run: Run, cases: Sequence[Case], modes: BeamModes) -> dict[s
         use_f = lift if paper else np.ones(R, bool)  # eq. 33 of the paper form: the lifting phase
         peaks["fsum"].merge(rows, np.where(use_f, val[:, c + 4], -np.inf), t[:, c + 4])
         peaks["react"].merge(rows, val[:, c + 5 : c + 7], t[:, c + 5 : c + 7])
-        for k, name in enumerate(("vmin", "vmax", "amin", "amax")):
-            peaks[name].merge(rows, np.where(lift, val[:, c + 7 + k], -np.inf), t[:, c + 7 + k])
-        angle_integral[rows] += np.where(lift, sol.family(ang).integral()[:, 0], 0.0)
+        for i, name in enumerate(("vmin", "vmax", "amin", "amax")):
+            peaks[name].merge(rows, np.where(lift, val[:, c + 7 + i], -np.inf), t[:, c + 7 + i])
         # the girder: largest |y(x, t)|, dynamic and with the self-weight
-        qfam = sol.family(sys.coordinate_block(n))
-        fv, fx, ft = maximize_field(qfam, shapes, norms, x_lines, [False, True], static)
+        fv, fx, ft = fv_all[part], fx_all[part], ft_all[part]
         peaks["d3"].merge(rows, fv[:, 0], seg.t0 + ft[:, 0], fx[:, 0])
         peaks["total"].merge(rows, fv[:, 1], seg.t0 + ft[:, 1], fx[:, 1])
     t1 = run.lift_off_time
@@ -263,4 +275,4 @@ def field_shapes(modes: BeamModes):
     c1, c2 = h**2 / 8, h**2 / 8 * beta4
     s0 = (a0 + c1 * a2) / (1 - c1 * c2)
     s2 = a2 + c2 * s0
-    return shapes, (s0, s2)
+    return shapes, (s0, s2, beta4 * s0)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -42,8 +43,11 @@ class BeamModes:
     def shapes(self, x: ArrayLike, derivatives=(0, 1, 2)) -> list[NDArray]:
         """Several derivatives at once (one evaluation of the basis), each of shape ``(*x.shape, n)``."""
         xi = np.asarray(x, dtype=float) / self.span
-        per_mode = [self._beam.evaluate(b, c, xi, derivatives) for b, c in zip(self.beta, self._coeffs)]
-        return [np.stack([pm[i] for pm in per_mode], axis=-1) for i in range(len(derivatives))]
+        return self._beam.evaluate_modes(self.beta, self._coeff_array, xi, tuple(derivatives))
+
+    @cached_property
+    def _coeff_array(self) -> NDArray:
+        return np.stack(self._coeffs)
 
 
 def mass_loaded_beam(case: Case) -> MassLoadedBeam:

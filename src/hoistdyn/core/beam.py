@@ -198,6 +198,27 @@ class MassLoadedBeam:
             total += Mi * y0**2
         return float(total)
 
+    def evaluate_modes(self, betas: NDArray, coeffs: NDArray, xi: ArrayLike, orders=(0,)) -> list[NDArray]:
+        """Y_j^(o)(xi) of several modes at once: betas (n,), coeffs (n, segments, 4) -> [(*xi.shape, n)]."""
+        xi = np.asarray(xi, dtype=float)
+        flat = np.clip(xi.ravel(), 0.0, 1.0)
+        seg = np.clip(np.searchsorted(self._nodes, flat, side="right") - 1, 0, len(self._lengths) - 1)
+        betas = np.asarray(betas, float)
+        out = np.empty((len(orders), flat.size, len(betas)))
+        for k, Lk in enumerate(self._lengths):
+            sel = np.flatnonzero(seg == k)
+            if not len(sel):
+                continue
+            bs = (flat[sel] - self._nodes[k])[:, None] * betas[None, :]  # (p, n)
+            grow = np.exp(-betas * Lk)[None, :] * np.exp(bs)  # exp(-beta (L - s)), never overflows
+            dec = np.exp(-bs)
+            c = coeffs[:, k, :]  # (n, 4)
+            for i, o in enumerate(orders):
+                ph = o * np.pi / 2
+                val = c[:, 0] * np.sin(bs + ph) + c[:, 1] * np.cos(bs + ph) + c[:, 2] * (-1.0) ** o * dec
+                out[i, sel] = (val + c[:, 3] * grow) * betas**o
+        return [o.reshape(*xi.shape, len(betas)) for o in out]
+
     def evaluate(self, beta: float, coeffs: NDArray, xi: ArrayLike, derivative: int | tuple = 0):
         """Y^(derivative)(xi) of the mode with ``coeffs`` (true, unscaled derivative).
 

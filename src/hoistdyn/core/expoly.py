@@ -32,9 +32,12 @@ def poly_derivative(p: NDArray, k: int) -> NDArray:
 
 def poly_values(p: NDArray, tau: NDArray) -> NDArray:
     """Horner: p (..., P) at tau broadcast against p[..., 0]."""
-    out = np.zeros(np.broadcast_shapes(p.shape[:-1], np.shape(tau)))
-    for i in range(p.shape[-1] - 1, -1, -1):
-        out = out * tau + p[..., i]
+    P = p.shape[-1]
+    out = np.empty(np.broadcast_shapes(p.shape[:-1], np.shape(tau)))
+    out[...] = p[..., P - 1]
+    for i in range(P - 2, -1, -1):
+        out *= tau
+        out += p[..., i]
     return out
 
 
@@ -56,6 +59,9 @@ class ExpPolyFamily:
     """
 
     def __init__(self, lam: NDArray, w: NDArray, p: NDArray, duration: NDArray):
+        # trim the polynomial to its highest non-zero power (most read-outs are at most linear)
+        nonzero = np.flatnonzero(np.any(p != 0, axis=(0, 1)))
+        p = p[:, :, : (nonzero[-1] + 1 if len(nonzero) else 1)]
         self.lam, self.w, self.p = lam, w, p
         self.duration = np.asarray(duration, float)
         wmax = np.abs(lam).max(axis=1) if lam.shape[1] else np.zeros(len(lam))
@@ -68,9 +74,54 @@ class ExpPolyFamily:
     def shape(self) -> tuple[int, int]:
         return self.w.shape[0], self.w.shape[1]
 
+    def curvature_step(self, eps: float, weights: NDArray | None = None) -> NDArray:
+        """A grid step (B,) on which the interval bound M_2 h^2 / 8 stays below ``eps`` of each function's
+        size: h = sqrt(8 eps S / M_2), S = sum |w| + |p(0)|, M_2 = sum |w| |lambda|^2 (+ |p''|).
+
+        A step longer than the shortest period is fine: the bound, not the sampling, makes the searches
+        exact, and a small fast component only adds a little to M_2. Never finer than the default.
+        ``weights`` (F,): combine the functions as sum_f weights_f |g_f| (e.g. a field over modes).
+        """
+        lam2 = np.abs(self.lam) ** 2
+        aw = np.abs(self.w)
+        S = aw.sum(axis=2) + np.abs(self.p[:, :, 0])
+        p2 = poly_derivative(self.p, 2)
+        M2 = np.einsum("bfm,bm->bf", aw, lam2) + np.abs(p2).sum(axis=2)
+        if weights is not None:
+            S = (S * weights).sum(axis=1, keepdims=True)
+            M2 = (M2 * weights).sum(axis=1, keepdims=True)
+        h = np.sqrt(8 * eps * S / np.maximum(M2, 1e-300))
+        h = np.where(S > 0, h, np.inf).min(axis=1)
+        return np.clip(
+            np.where(np.isfinite(h), h, self.step), self.step, np.maximum(self.duration / 2, self.step)
+        )
+
+    def with_step(self, step: NDArray) -> ExpPolyFamily:
+        out = ExpPolyFamily.__new__(ExpPolyFamily)
+        out.lam, out.w, out.p, out.duration = self.lam, self.w, self.p, self.duration
+        out.step = np.asarray(step, float)
+        return out
+
     def subset(self, rows) -> ExpPolyFamily:
-        """The same functions for the cases ``rows`` only."""
-        return ExpPolyFamily(self.lam[rows], self.w[rows], self.p[rows], self.duration[rows])
+        """The same functions for the cases ``rows`` only (and their grid steps)."""
+        out = ExpPolyFamily.__new__(ExpPolyFamily)
+        out.lam, out.w, out.p = self.lam[rows], self.w[rows], self.p[rows]
+        out.duration, out.step = self.duration[rows], self.step[rows]
+        return out
+
+    @staticmethod
+    def concat(families: list[ExpPolyFamily]) -> ExpPolyFamily:
+        """Families of the same functions stacked over cases (the exponent and power counts padded)."""
+        m = max(f.lam.shape[1] for f in families)
+        P = max(f.p.shape[2] for f in families)
+        lam = np.concatenate([np.pad(f.lam, ((0, 0), (0, m - f.lam.shape[1]))) for f in families])
+        w = np.concatenate([np.pad(f.w, ((0, 0), (0, 0), (0, m - f.w.shape[2]))) for f in families])
+        p = np.concatenate([np.pad(f.p, ((0, 0), (0, 0), (0, P - f.p.shape[2]))) for f in families])
+        out = ExpPolyFamily.__new__(ExpPolyFamily)
+        out.lam, out.w, out.p = lam, w, p
+        out.duration = np.concatenate([f.duration for f in families])
+        out.step = np.concatenate([f.step for f in families])
+        return out
 
     def select(self, functions) -> ExpPolyFamily:
         """Some of the functions (an index array on the F axis)."""
@@ -98,11 +149,13 @@ class ExpPolyFamily:
         if count > 1:
             rot[:, 1:] = np.exp(self.lam * h[:, None])[:, None, :]
             rot = np.cumprod(rot, axis=1)
-        osc = np.matmul(self.w.real, np.swapaxes(rot.real, 1, 2)) - np.matmul(
-            self.w.imag, np.swapaxes(rot.imag, 1, 2)
-        )
         tau = start[:, None] + h[:, None] * np.arange(count)[None, :]
-        return osc + poly_values(self.p[:, :, None, :], tau[:, None, :])
+        # Re(w e) = [Re w, -Im w] . [Re e, Im e]: one real batched product
+        wc = np.concatenate([self.w.real, -self.w.imag], axis=2)
+        ec = np.concatenate([rot.real, rot.imag], axis=2)
+        out = np.matmul(wc, np.swapaxes(ec, 1, 2))
+        out += poly_values(self.p[:, :, None, :], tau[:, None, :])
+        return out
 
     def point_values(self, b: NDArray, f: NDArray, tau: NDArray, order: int = 0) -> NDArray:
         """g_{b f}^(order)(tau) for individual (case, function, time) triples, each (N,)."""
@@ -112,6 +165,14 @@ class ExpPolyFamily:
             "nm,nm->n", e.imag, self.w[b, f].imag
         )
         return osc + poly_values(poly_derivative(self.p[b, f], order), tau)
+
+    def point_all(self, b: NDArray, tau: NDArray, order: int = 0) -> NDArray:
+        """All F functions of cases b at times tau (each (N,)) -> (N, F), one exponential per point."""
+        lam = self.lam[b]
+        e = np.exp(lam * tau[:, None]) * lam**order  # (N, m)
+        w = self.w[b]  # (N, F, m)
+        osc = np.einsum("nm,nfm->nf", e.real, w.real) - np.einsum("nm,nfm->nf", e.imag, w.imag)
+        return osc + poly_values(poly_derivative(self.p[b], order), tau[:, None])
 
     def bound(self, b: NDArray, f: NDArray, lo: NDArray, hi: NDArray, order: int) -> NDArray:
         """An upper bound of |g^(order)| on [lo, hi] for individual (case, function) pairs (N,)."""
@@ -132,8 +193,12 @@ class ExpPolyFamily:
                 np.maximum(lam.real[:, None, :] * lo[:, :, None], lam.real[:, None, :] * hi[:, :, None])
             )
             osc = np.einsum("bfm,bkm->bfk", mag, grow)
-        pd = poly_derivative(self.p, order)[:, :, None, :]
-        return osc + poly_abs_bound(pd, lo[:, None, :], hi[:, None, :])
+        # the polynomial part over the whole grid at once (it is smooth and usually small)
+        shape = (*self.w.shape[:2], lo.shape[1])
+        if self.p.shape[-1] <= order:
+            return np.broadcast_to(osc, shape)
+        poly = poly_abs_bound(poly_derivative(self.p, order), lo[:, None, 0], hi[:, None, -1])
+        return np.broadcast_to(osc + poly[:, :, None], shape)
 
     def integral(self) -> NDArray:
         """int_0^duration g dtau (B, F)."""

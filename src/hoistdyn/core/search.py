@@ -18,6 +18,12 @@ from numpy.typing import NDArray
 
 #: values within RTOL of the function's scale are treated as equal (roundoff of the grid values)
 RTOL = 1e-11
+#: a maximum is certain to PEAK_RTOL of the function's scale (then Newton polishes its time and value)
+PEAK_RTOL = 1e-7
+#: grids on which the interval bound is this fraction of a function's size: coarser grids cost less
+#: to scan and leave more intervals to split (the results do not depend on them)
+PEAK_EPS = 2e-3
+EVENT_EPS = 2e-2
 #: relative time tolerance of a located root
 TTOL = 1e-15
 MAX_LEVELS = 200
@@ -45,6 +51,11 @@ def _window(fam, k0: NDArray, W: int, hi: NDArray):
     return tau, V, valid, first
 
 
+def _needed(k0: NDArray, h: NDArray, hi: NDArray, W: int) -> int:
+    """Grid intervals this window needs: the most any case has left, at most W."""
+    return int(min(W, max(1, np.ceil(np.max((hi - k0 * h) / h) - 1e-9))))
+
+
 def _values_at(fam, rows: NDArray, tau: NDArray) -> NDArray:
     """All F functions of the cases ``rows`` at one time each, (len(rows), F)."""
     F = fam.shape[1]
@@ -57,20 +68,25 @@ def first_rise(fam, lo: NDArray, hi: NDArray) -> NDArray:
     """First tau in (lo, hi] where ``min(g_2e, g_2e+1)`` reaches 0, for the E events of each case.
 
     ``fam`` has F = 2 E functions (an event of one function lists it twice); each event function is
-    negative at its ``lo`` (B, E). Returns (B, E) times, inf where the event does not occur by ``hi`` (B,).
+    negative at its ``lo`` (B, E). Returns (B, E) times: the first event of each case is exact, and
+    so is any other that occurs within the same grid window; later ones (which end no regime) are
+    left at inf, as are events that do not occur by ``hi`` (B,).
     """
     B, F = fam.shape
     E = F // 2
     out = np.full((B, E), np.inf)
     if E == 0:
         return out
-    W = window_size(B, F, fam.lam.shape[1] if hasattr(fam, "lam") else 4)
+    if hasattr(fam, "curvature_step"):
+        fam = fam.with_step(fam.curvature_step(EVENT_EPS))
+    W_max = window_size(B, F, fam.lam.shape[1] if hasattr(fam, "lam") else 4)
+    W = min(32, W_max)  # windows grow: most regimes end early
     h = fam.step
     k0 = np.floor(np.min(lo, axis=1) / h).astype(float)
     todo = (lo < hi[:, None]) & np.isfinite(hi)[:, None]
     scale = np.zeros((B, F))
     while True:
-        rows = np.flatnonzero(todo.any(axis=1) & (k0 * h < hi))
+        rows = np.flatnonzero(todo.any(axis=1) & (k0 * h < hi) & ~np.isfinite(out).any(axis=1))
         if not len(rows):
             break
         sub = fam.subset(rows)
@@ -90,7 +106,8 @@ def first_rise(fam, lo: NDArray, hi: NDArray) -> NDArray:
             for c in (0, 1):
                 Va[r, e, c, j] = sub.point_values(r, 2 * e + c, lo_r[r, e], 0)
         hw = b_t - a_t
-        bnd = np.stack([sub.grid_bound(tau, 2)[:, 0::2], sub.grid_bound(tau, 2)[:, 1::2]], axis=2)
+        gb = sub.grid_bound(tau, 2)
+        bnd = np.stack([gb[:, 0::2], gb[:, 1::2]], axis=2)
         sc = np.stack([scale[rows][:, 0::2], scale[rows][:, 1::2]], axis=2)[..., None]
         # a rise to within roundoff of zero (RTOL of the function's scale) is not an event
         ub = np.min(np.maximum(Va, Vb) + bnd * hw[:, :, None, :] ** 2 / 8 - RTOL * sc, axis=2)
@@ -114,6 +131,7 @@ def first_rise(fam, lo: NDArray, hi: NDArray) -> NDArray:
             out[rows[rr[hit]], ee[hit]] = roots[hit]
             todo[rows[rr[hit]], ee[hit]] = False
         k0[rows] += W
+        W = min(2 * W, W_max)
     return out
 
 
@@ -152,7 +170,18 @@ def _resolve(fam, rr, ee, flagged, a, b, Va, Vb, scale, h) -> NDArray:
         small = width <= TTOL * np.maximum(Bt, h[act])
         found = small & crossing
         root[act[found]] = Bt[found]
-        split = ~excluded & ~small
+        # a single function rising through the interval with g' > sup|g''| width stays monotone:
+        # its root there is unique, so Newton can finish it (every interval to its left is cleared)
+        single = (VA[:, 0] == VA[:, 1]) & (VB[:, 0] == VB[:, 1]) & crossing & ~small
+        newton = np.zeros(len(act), bool)
+        if single.any():
+            k = np.flatnonzero(single)
+            g1 = fam.point_values(rr[act[k]], 2 * ee[act[k]], A[k], 1)
+            k = k[g1 > bnd[k, 0] * width[k]]
+            if len(k):
+                root[act[k]] = _newton_root(fam, rr[act[k]], 2 * ee[act[k]], A[k], Bt[k], h[act[k]])
+                newton[k] = True
+        split = ~excluded & ~small & ~newton
         if not split.any():
             continue
         s = act[split]
@@ -166,8 +195,36 @@ def _resolve(fam, rr, ee, flagged, a, b, Va, Vb, scale, h) -> NDArray:
     return root
 
 
-def maximize(fam, hi: NDArray | None = None) -> tuple[NDArray, NDArray]:
-    """Global maximum of every function on [0, hi] (default: duration): (value, tau), each (B, F)."""
+def _newton_root(fam, b, f, lo, hi, h) -> NDArray:
+    """The root of a function increasing on [lo, hi] (g(lo) < 0 <= g(hi)): Newton kept in the bracket."""
+    x = hi.copy()
+    todo = np.ones(len(x), bool)
+    for _ in range(60):
+        k = np.flatnonzero(todo)
+        if not len(k):
+            break
+        g0 = fam.point_values(b[k], f[k], x[k], 0)
+        g1 = fam.point_values(b[k], f[k], x[k], 1)
+        lo[k] = np.where(g0 < 0, x[k], lo[k])
+        hi[k] = np.where(g0 < 0, hi[k], x[k])
+        step = g0 / np.where(g1 > 0, g1, np.inf)
+        # (quadratic convergence: a step below 1e-14 means the next would be at roundoff)
+        conv = (np.abs(step) <= 1e-14 * np.maximum(x[k], h[k])) | (g0 == 0)
+        conv |= hi[k] - lo[k] <= TTOL * np.maximum(hi[k], h[k])
+        nx = x[k] - step
+        nx = np.where((nx > lo[k]) & (nx < hi[k]), nx, 0.5 * (lo[k] + hi[k]))
+        x[k] = np.where(conv, x[k], nx)
+        todo[k[conv]] = False
+    return x
+
+
+def maximize(fam, hi: NDArray | None = None, eps: float = PEAK_EPS) -> tuple[NDArray, NDArray]:
+    """Global maximum of every function on [0, hi] (default: duration): (value, tau), each (B, F).
+
+    The grid is the coarsest on which the interval bound stays below ``eps`` of each function's size.
+    """
+    if hasattr(fam, "curvature_step"):
+        fam = fam.with_step(fam.curvature_step(eps))
     B, F = fam.shape
     hi = fam.duration if hi is None else np.asarray(hi, float)
     W = window_size(B, F, fam.lam.shape[1] if hasattr(fam, "lam") else 4)
@@ -182,25 +239,28 @@ def maximize(fam, hi: NDArray | None = None) -> tuple[NDArray, NDArray]:
         if not len(rows):
             break
         sub = fam.subset(rows)
-        tau, V, valid, first = _window(sub, k0[rows], W, hi[rows])
-        pts = np.arange(W + 1)[None, :] <= np.minimum(first, W)[:, None]
-        Vm = np.where(pts[:, None, :], V, -np.inf)
+        Wn = _needed(k0[rows], h[rows], hi[rows], W)
+        tau, V, valid, first = _window(sub, k0[rows], Wn, hi[rows])
+        pts = np.arange(Wn + 1)[None, :] <= np.minimum(first, Wn)[:, None]
+        Vm = V if pts.all() else np.where(pts[:, None, :], V, -np.inf)
         j = np.argmax(Vm, axis=2)
         v = np.take_along_axis(Vm, j[:, :, None], axis=2)[:, :, 0]
         better = v > best[rows]
         best[rows] = np.where(better, v, best[rows])
         best_t[rows] = np.where(better, tau[np.arange(len(rows))[:, None], j], best_t[rows])
-        scale[rows] = np.maximum(scale[rows], np.where(pts[:, None, :], np.abs(V), 0).max(axis=2))
+        vmin = np.min(V if pts.all() else np.where(pts[:, None, :], V, np.inf), axis=2)
+        scale[rows] = np.maximum(scale[rows], np.maximum(np.abs(v), np.abs(vmin)))
         bnd = sub.grid_bound(tau, 2)
         hw = (tau[:, 1:] - tau[:, :-1])[:, None, :]
-        ub = np.maximum(V[:, :, :-1], V[:, :, 1:]) + bnd * hw**2 / 8
-        keep = valid[:, None, :] & (ub > best[rows][:, :, None] + RTOL * scale[rows][:, :, None])
+        ub = np.maximum(V[:, :, :-1], V[:, :, 1:])
+        ub += bnd * hw**2 / 8
+        keep = valid[:, None, :] & (ub > best[rows][:, :, None] + PEAK_RTOL * scale[rows][:, :, None])
         r, f, jj = np.nonzero(keep)
         if len(r):
             cands.append(
                 (rows[r], f, tau[r, jj], tau[r, jj + 1], V[r, f, jj], V[r, f, jj + 1], bnd[r, f, jj])
             )
-        k0[rows] += W
+        k0[rows] += Wn
     if cands:
         b, f, a, c, va, vc, bd = (np.concatenate(x) for x in zip(*cands))
         _refine_1d(fam, best, best_t, scale, b, f, a, c, va, vc, bd)
@@ -211,7 +271,7 @@ def maximize(fam, hi: NDArray | None = None) -> tuple[NDArray, NDArray]:
 def _refine_1d(fam, best, best_t, scale, b, f, a, c, va, vc, bd) -> None:
     """Split candidate intervals until none can hold a value above the best by more than the tolerance."""
     for _ in range(MAX_LEVELS):
-        tol = RTOL * scale[b, f]
+        tol = PEAK_RTOL * scale[b, f]
         ub = np.maximum(va, vc) + bd * (c - a) ** 2 / 8
         keep = (ub > best[b, f] + tol) & (c - a > TTOL * np.maximum(c, 1e-300))
         if not keep.any():
@@ -258,36 +318,40 @@ def _polish_1d(fam, best, best_t, hi) -> None:
 def maximize_field(
     fam,
     shapes,
-    norms: tuple[NDArray, NDArray],
+    norms: tuple[NDArray, NDArray, NDArray],
     x: NDArray,
     objectives,
     static=None,
     hi: NDArray | None = None,
+    eps: float = 2e-3,
 ):
     """Global maxima over (x, tau) of ``|Y(x)^T Q(tau) + [s(x)]|``, e.g. the girder deflection.
 
     fam: the family of Q (F = n functions); shapes(x, orders) -> [Y^(k)(x) (len(x), n)] (x-derivatives
-    in physical units); norms: (sup |Y_j|, sup |Y_j''|) over the span, (n,) each; x: the initial lines
-    (the ends of the domain included); objectives: one bool per objective, whether s(x) is added;
-    static: (s(x), s', s'', sup|s''|) or None. Each objective is the larger of the maxima of +f and
-    -f, which share one incumbent (so the sign that never wins is pruned at once). On a rectangle
-    the bilinear interpolant errs by at most (hx^2 sup|f_xx| + ht^2 sup|f_tt|) / 8, with
-    |f_xx| <= sum_j sup|Y_j''| sup|Q_j| (+ sup|s''|) and |f_tt| <= sum_j sup|Y_j| sup|Q_j''| over the
-    time interval; a rectangle is split across whichever of the two terms is larger.
+    in physical units); norms: sup |Y_j|, |Y_j''|, |Y_j^(4)| over the span, (n,) each; x: the initial
+    lines (the ends of the domain and the carriages included); objectives: one bool per objective,
+    whether s(x) is added; static: (s(x), s', s'', sup|s''|, sup|s^(4)|) or None.
+
+    On a rectangle |f| is at most its largest corner value plus the bilinear interpolant's error
+    bound (hx^2 sup|f_xx| + ht^2 sup|f_tt|) / 8, with |f_tt| <= sum_j sup|Y_j| sup|Q_j''| over the
+    time interval and |f_xx| bounded the same way from its own corner values (Y is smooth between
+    the carriages); a rectangle is split across whichever term is larger. The time grid is the
+    coarsest on which the time term stays below ``eps`` of the field's size.
     Returns (value, x, tau), each (B, len(objectives)).
     """
     B, n = fam.shape
     hi = fam.duration if hi is None else np.asarray(hi, float)
     no = len(objectives)
-    variants = [(sign, o) for o in range(no) for sign in (1.0, -1.0)]
-    signs = np.array([s for s, _ in variants])
-    group = np.array([o for _, o in variants])
-    with_s = np.array([objectives[o] for o in group], bool)
+    with_s = np.asarray(objectives, bool)
     x = np.asarray(x, float)
-    Yx = shapes(x, (0,))[0]  # (nx, n)
+    Y0, Y2, Y4 = norms  # sup |Y_j|, |Y_j''|, |Y_j^(4)| (the last between carriages)
+    if hasattr(fam, "curvature_step"):
+        fam = fam.with_step(fam.curvature_step(eps, weights=Y0))
+    Yx, Yxx = shapes(x, (0, 2))  # (nx, n)
     sx = static[0](x) if static is not None else np.zeros(len(x))
-    Y0, Y2 = norms
+    sxx = static[2](x) if static is not None else np.zeros(len(x))
     s2 = static[3] if static is not None else 0.0
+    s4 = static[4] if static is not None else 0.0
     W = window_size(B, n * max(len(x), 1), fam.lam.shape[1] if hasattr(fam, "lam") else 4)
     h = fam.step
     best = np.full((B, no), -np.inf)
@@ -300,92 +364,97 @@ def maximize_field(
         rows = np.flatnonzero(k0 * h < hi)
         if not len(rows):
             break
+        R = len(rows)
         sub = fam.subset(rows)
-        tau, Q, valid, first = _window(sub, k0[rows], W, hi[rows])
+        Wn = _needed(k0[rows], h[rows], hi[rows], W)
+        tau, Q, valid, first = _window(sub, k0[rows], Wn, hi[rows])
         base = np.einsum("xn,bnt->bxt", Yx, Q)  # (R, nx, W+1)
-        Mxx = np.einsum("n,bnw->bw", Y2, sub.grid_bound(tau, 0))
-        Mtt = np.einsum("n,bnw->bw", Y0, sub.grid_bound(tau, 2))
-        ht = tau[:, 1:] - tau[:, :-1]
-        pts = np.arange(W + 1)[None, :] <= np.minimum(first, W)[:, None]
-        Vs = []
-        for v in range(len(variants)):
-            V = signs[v] * (base + (sx[None, :, None] if with_s[v] else 0.0))
-            Vs.append(V)
-            o = group[v]
-            Vm = np.where(pts[:, None, :], V, -np.inf)
-            flat = Vm.reshape(len(rows), -1)
+        Qa, Q2 = sub.grid_bound(tau, 0), sub.grid_bound(tau, 2)
+        Mtt = np.einsum("n,bnw->bw", Y0, Q2)
+        ht2 = (tau[:, 1:] - tau[:, :-1])[:, None, :] ** 2
+        hx2 = hx[None, :, None] ** 2
+        glob = np.einsum("n,bnw->bw", Y2, Qa)
+        pts = (np.arange(Wn + 1)[None, :] <= np.minimum(first, Wn)[:, None])[:, None, :]
+        for o in range(no):
+            ws = 1.0 if with_s[o] else 0.0
+            A = np.abs(base + sx[None, :, None]) if with_s[o] else np.abs(base)
+            A *= pts  # |f| >= 0: points past the end count as 0
+            flat = A.reshape(R, -1)
             k = np.argmax(flat, axis=1)
-            val = flat[np.arange(len(rows)), k]
-            ix, it = np.unravel_index(k, Vm.shape[1:])
+            val = flat[np.arange(R), k]
+            ix, it = np.unravel_index(k, A.shape[1:])
             better = val > best[rows, o]
             best[rows, o] = np.where(better, val, best[rows, o])
             best_x[rows, o] = np.where(better, x[ix], best_x[rows, o])
-            best_t[rows, o] = np.where(better, tau[np.arange(len(rows)), it], best_t[rows, o])
-            scale[rows, o] = np.maximum(
-                scale[rows, o], np.where(pts[:, None, :], np.abs(V), 0).max(axis=(1, 2))
-            )
-        for v, V in enumerate(Vs):
-            o = group[v]
+            best_t[rows, o] = np.where(better, tau[np.arange(R), it], best_t[rows, o])
+            scale[rows, o] = np.maximum(scale[rows, o], val)
             corner = np.maximum(
-                np.maximum(V[:, :-1, :-1], V[:, 1:, :-1]), np.maximum(V[:, :-1, 1:], V[:, 1:, 1:])
+                np.maximum(A[:, :-1, :-1], A[:, 1:, :-1]), np.maximum(A[:, :-1, 1:], A[:, 1:, 1:])
             )
-            mxx = Mxx + (s2 if with_s[v] else 0.0)
-            ub = (
-                corner
-                + (hx[None, :, None] ** 2 * mxx[:, None, :] + ht[:, None, :] ** 2 * Mtt[:, None, :]) / 8
-            )
-            keep = valid[:, None, :] & (
-                ub > best[rows, o][:, None, None] + RTOL * scale[rows, o][:, None, None]
-            )
-            r, i, j = np.nonzero(keep)
+            tol = (best[rows, o] + PEAK_RTOL * scale[rows, o])[:, None, None]
+            # the global bound of f_xx first; where even that clears a rectangle, nothing more is needed
+            rough = corner + (hx2 * (glob + ws * s2)[:, None, :] + ht2 * Mtt[:, None, :]) / 8
+            r, i, j = np.nonzero(valid[:, None, :] & (rough > tol))
+            if not len(r):
+                continue
+            # |f_xx| on the rectangle: its largest corner value plus the bilinear error of f_xx itself
+            # (|f_xxxx| <= sum |Y_j^(4)| |Q_j| + |s^(4)|, |f_xxtt| <= sum |Y_j''| |Q_j''|)
+            cxx = np.zeros(len(r))
+            for di, dj in ((0, 0), (1, 0), (0, 1), (1, 1)):
+                fx = np.einsum("kn,kn->k", Yxx[i + di], Q[r, :, j + dj]) + ws * sxx[i + di]
+                cxx = np.maximum(cxx, np.abs(fx))
+            x4 = np.einsum("n,kn->k", Y4, Qa[r, :, j]) + ws * s4
+            xtt = np.einsum("n,kn->k", Y2, Q2[r, :, j])
+            h2x, h2t = hx[i] ** 2, ht2[r, 0, j]
+            mxx = np.minimum(cxx + (h2x * x4 + h2t * xtt) / 8, glob[r, j] + ws * s2)
+            ub = corner[r, i, j] + (h2x * mxx + h2t * Mtt[r, j]) / 8
+            keep = ub > tol[r, 0, 0]
+            r, i, j, mxx = r[keep], i[keep], j[keep], mxx[keep]
             if len(r):
                 cands.append(
                     (
-                        np.full(len(r), v),
+                        np.full(len(r), o),
                         rows[r],
                         x[i],
                         x[i + 1],
                         tau[r, j],
                         tau[r, j + 1],
-                        V[r, i, j],
-                        V[r, i + 1, j],
-                        V[r, i, j + 1],
-                        V[r, i + 1, j + 1],
-                        mxx[r, j],
+                        A[r, i, j],
+                        A[r, i + 1, j],
+                        A[r, i, j + 1],
+                        A[r, i + 1, j + 1],
+                        mxx,
                         Mtt[r, j],
                     )
                 )
-        k0[rows] += W
+        k0[rows] += Wn
 
-    def value(vv, b, xs, ts):
-        Y = shapes(xs, (0,))[0]
-        Qp = np.stack([fam.point_values(b, np.full(len(b), j), ts, 0) for j in range(n)], axis=1)
-        out = np.einsum("nj,nj->n", Y, Qp)
+    def value(oo, b, xs, ts):
+        f = np.einsum("nj,nj->n", shapes(xs, (0,))[0], fam.point_all(b, ts, 0))
         if static is not None:
-            out = out + np.where(with_s[vv], static[0](xs), 0.0)
-        return signs[vv] * out
+            f = f + np.where(with_s[oo], static[0](xs), 0.0)
+        return np.abs(f)
 
     if cands:
         c = [np.concatenate(part) for part in zip(*cands)]
-        _refine_2d(value, group, best, best_x, best_t, scale, *c)
-    _polish_2d(fam, shapes, static, with_s, group, best, best_x, best_t, x[0], x[-1], hi)
+        _refine_2d(value, best, best_x, best_t, scale, *c)
+    _polish_2d(fam, shapes, static, with_s, best, best_x, best_t, x[0], x[-1], hi)
     return best, best_x, best_t
 
 
 def _refine_2d(
-    value, group, best, best_x, best_t, scale, v, b, x0, x1, t0, t1, f00, f10, f01, f11, mxx, mtt
+    value, best, best_x, best_t, scale, o, b, x0, x1, t0, t1, f00, f10, f01, f11, mxx, mtt
 ) -> None:
     """Split candidate rectangles (across the larger error term) until none can beat the incumbent."""
     for _ in range(MAX_LEVELS):
-        o = group[v]
         ex, et = (x1 - x0) ** 2 * mxx / 8, (t1 - t0) ** 2 * mtt / 8
         ub = np.maximum(np.maximum(f00, f10), np.maximum(f01, f11)) + ex + et
-        keep = ub > best[b, o] + RTOL * scale[b, o]
+        keep = ub > best[b, o] + PEAK_RTOL * scale[b, o]
         keep &= (x1 - x0 > 1e-13 * np.abs(x1)) | (t1 - t0 > TTOL * np.maximum(t1, 1e-300))
         if not keep.any():
             return
-        v, b, x0, x1, t0, t1, f00, f10, f01, f11, mxx, mtt, ex, et = (
-            a[keep] for a in (v, b, x0, x1, t0, t1, f00, f10, f01, f11, mxx, mtt, ex, et)
+        o, b, x0, x1, t0, t1, f00, f10, f01, f11, mxx, mtt, ex, et = (
+            a[keep] for a in (o, b, x0, x1, t0, t1, f00, f10, f01, f11, mxx, mtt, ex, et)
         )
         sx = ex >= et  # split in x (else in time)
         xm = np.where(sx, 0.5 * (x0 + x1), x0)
@@ -393,54 +462,40 @@ def _refine_2d(
         # the two new points: on the low and high edges of the other coordinate
         pa_x, pa_t = np.where(sx, xm, x0), np.where(sx, t0, tm)
         pb_x, pb_t = np.where(sx, xm, x1), np.where(sx, t1, tm)
-        N = len(v)
-        vals = value(np.tile(v, 2), np.tile(b, 2), np.r_[pa_x, pb_x], np.r_[pa_t, pb_t]).reshape(2, N)
-        fa, fb = vals
-        vv, bb = np.r_[v, v], np.r_[b, b]
-        val, xx, tt = vals.ravel(), np.r_[pa_x, pb_x], np.r_[pa_t, pb_t]
-        order = np.argsort(val)
-        vv, bb, val, xx, tt = vv[order], bb[order], val[order], xx[order], tt[order]
-        oo = group[vv]
+        N = len(o)
+        px, pt = np.r_[pa_x, pb_x], np.r_[pa_t, pb_t]
+        oo, bb = np.r_[o, o], np.r_[b, b]
+        vals = value(oo, bb, px, pt)
+        fa, fb = vals[:N], vals[N:]
+        order = np.argsort(vals)
+        oo, bb, val, xx, tt = oo[order], bb[order], vals[order], px[order], pt[order]
         better = val > best[bb, oo]
         best[bb[better], oo[better]] = val[better]
         best_x[bb[better], oo[better]] = xx[better]
         best_t[bb[better], oo[better]] = tt[better]
-        # children; x split: (x0, xm) and (xm, x1); time split: (t0, tm) and (tm, t1)
-        cx0 = np.r_[x0, np.where(sx, xm, x0)]
-        cx1 = np.r_[np.where(sx, xm, x1), x1]
-        ct0 = np.r_[t0, np.where(sx, t0, tm)]
-        ct1 = np.r_[np.where(sx, t1, tm), t1]
-        # x split: left child corners (f00, fa, f01, fb), right child (fa, f10, fb, f11)
-        # t split: low child corners (f00, f10, fa, fb), high child (fa, fb, f01, f11)
-        g00 = np.r_[f00, np.where(sx, fa, fa)]
-        g10 = np.r_[np.where(sx, fa, f10), np.where(sx, f10, fb)]
-        g01 = np.r_[np.where(sx, f01, fa), np.where(sx, fb, f01)]
-        g11 = np.r_[np.where(sx, fb, fb), f11]
-        v, b = np.r_[v, v], np.r_[b, b]
-        x0, x1, t0, t1 = cx0, cx1, ct0, ct1
-        f00, f10, f01, f11 = g00, g10, g01, g11
+        # x split: left child corners (f00, fa, f01, fb), right child (fa, f10, fb, f11);
+        # time split: low child (f00, f10, fa, fb), high child (fa, fb, f01, f11)
+        x0, x1 = np.r_[x0, np.where(sx, xm, x0)], np.r_[np.where(sx, xm, x1), x1]
+        t0, t1 = np.r_[t0, np.where(sx, t0, tm)], np.r_[np.where(sx, t1, tm), t1]
+        f00, f10, f01, f11 = (
+            np.r_[f00, fa],
+            np.r_[np.where(sx, fa, f10), np.where(sx, f10, fb)],
+            np.r_[np.where(sx, f01, fa), np.where(sx, fb, f01)],
+            np.r_[fb, f11],
+        )
+        o, b = np.r_[o, o], np.r_[b, b]
         mxx, mtt = np.r_[mxx, mxx], np.r_[mtt, mtt]
 
 
-def _polish_2d(fam, shapes, static, with_s, group, best, best_x, best_t, x_lo, x_hi, hi) -> None:
+def _polish_2d(fam, shapes, static, with_s, best, best_x, best_t, x_lo, x_hi, hi) -> None:
     """2-D Newton on the gradient of |f| from each maximum, kept where it does not lower the value."""
     B, no = best.shape
-    n = fam.shape[1]
     b = np.repeat(np.arange(B), no)
-    o = np.tile(np.arange(no), B)
-    ws = np.array([with_s[np.flatnonzero(group == k)[0]] for k in range(no)])[o]
+    ws = np.tile(with_s, B)
     xs, ts, val = best_x.ravel().copy(), best_t.ravel().copy(), best.ravel().copy()
-
-    def field(xx, tt, orders):
-        Y = shapes(xx, (0, 1, 2))
-        Q = [
-            np.stack([fam.point_values(b, np.full(len(b), j), tt, k) for j in range(n)], axis=1)
-            for k in orders
-        ]
-        return Y, Q
-
     for _ in range(3):
-        (Y, Y1, Y2), Q = field(xs, ts, (0, 1, 2))
+        Y, Y1, Y2 = shapes(xs, (0, 1, 2))
+        Q = [fam.point_all(b, ts, k) for k in (0, 1, 2)]
         f = np.einsum("nj,nj->n", Y, Q[0])
         fx = np.einsum("nj,nj->n", Y1, Q[0])
         fxx = np.einsum("nj,nj->n", Y2, Q[0])
@@ -465,9 +520,7 @@ def _polish_2d(fam, shapes, static, with_s, group, best, best_x, best_t, x_lo, x
         capx = (x_hi - x_lo) / 64
         xn = np.clip(xs + np.clip(dx, -capx, capx), x_lo, x_hi)
         tn = np.clip(ts + np.clip(dt, -fam.step[b], fam.step[b]), 0.0, hi[b])
-        Yn = shapes(xn, (0,))[0]
-        Qn = np.stack([fam.point_values(b, np.full(len(b), j), tn, 0) for j in range(n)], axis=1)
-        vn = np.einsum("nj,nj->n", Yn, Qn)
+        vn = np.einsum("nj,nj->n", shapes(xn, (0,))[0], fam.point_all(b, tn, 0))
         if static is not None:
             vn = vn + np.where(ws, static[0](xn), 0.0)
         vn = np.abs(vn)

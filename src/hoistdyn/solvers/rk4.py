@@ -296,6 +296,14 @@ class HermiteFamily:
     def shape(self):
         return len(self.coefs), self.coefs[0].shape[0]
 
+    @staticmethod
+    def concat(families: list[HermiteFamily]) -> HermiteFamily:
+        return HermiteFamily(
+            [k for f in families for k in f.knots],
+            [c for f in families for c in f.coefs],
+            np.concatenate([f.duration for f in families]),
+        )
+
     def subset(self, rows) -> HermiteFamily:
         rows = np.atleast_1d(rows)
         return HermiteFamily(
@@ -317,6 +325,14 @@ class HermiteFamily:
             sel = b == i
             v = _evaluate(self.knots[i], self.coefs[i], tau[sel], order)  # (F, n)
             out[sel] = v[f[sel], np.arange(sel.sum())]
+        return out
+
+    def point_all(self, b, tau, order=0):
+        F = self.shape[1]
+        out = np.empty((len(b), F))
+        for i in np.unique(b):
+            sel = b == i
+            out[sel] = _evaluate(self.knots[i], self.coefs[i], tau[sel], order).T
         return out
 
     def _piece_bound(self, i, f, lo, hi, order):

@@ -1,0 +1,110 @@
+"""The guaranteed searches on random exponential polynomials, checked against dense sampling.
+
+A first root may not be later than the first sign change of a dense sample, and must be a root;
+a maximum may not be below the largest dense sample, and must be a value the function takes.
+The families mix slow large and fast small components, damped and undamped, with polynomial
+parts: the situations in which a coarse grid without bounds would miss a crossing or a peak.
+"""
+
+import numpy as np
+import pytest
+
+from hoistdyn.core.expoly import ExpPolyFamily
+from hoistdyn.core.search import first_rise, maximize, maximize_field
+
+
+def random_family(rng, B, F, m=6, damped=True):
+    w_freq = np.sort(rng.uniform(1.0, 600.0, (B, m)), axis=1)
+    decay = rng.uniform(0.0, 3.0, (B, m)) * damped
+    lam = -decay + 1j * w_freq
+    # amplitudes fall with frequency, as in a structure; some fast terms relatively large
+    amp = rng.lognormal(0.0, 1.0, (B, F, m)) / (1 + w_freq[:, None, :] / rng.uniform(20, 400, (B, F, 1)))
+    w = amp * np.exp(1j * rng.uniform(0, 2 * np.pi, (B, F, m)))
+    p = np.zeros((B, F, 3))
+    p[:, :, 0] = rng.normal(0.0, 1.0, (B, F))
+    p[:, :, 1] = rng.normal(0.0, 0.5, (B, F))
+    p[:, :, 2] = rng.normal(0.0, 0.1, (B, F)) * (rng.uniform(size=(B, F)) < 0.3)
+    duration = rng.uniform(0.3, 3.0, B)
+    return ExpPolyFamily(lam, w, p, duration)
+
+
+def dense(fam, n=100_001):
+    t = np.linspace(0, 1, n)[None, :] * fam.duration[:, None]
+    return t, fam.values(t, 0)
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_maximum_is_never_below_a_dense_sample(seed):
+    rng = np.random.default_rng(seed)
+    fam = random_family(rng, 20, 5, damped=seed != 2)
+    val, tau = maximize(fam)
+    t, v = dense(fam)
+    vmax = v.max(axis=2)
+    scale = np.abs(v).max(axis=2)
+    # the dense sample misses a peak by at most M2 dt^2 / 8: the search must be at least as high
+    assert np.all(val >= vmax - 1e-7 * scale)
+    # and it is a value the function takes, at the time reported
+    B, F = val.shape
+    b, f = np.repeat(np.arange(B), F), np.tile(np.arange(F), B)
+    np.testing.assert_allclose(
+        fam.point_values(b, f, tau.ravel(), 0), val.ravel(), rtol=0, atol=1e-12 * scale.max()
+    )
+    assert np.all((tau >= 0) & (tau <= fam.duration[:, None]))
+
+
+@pytest.mark.parametrize("seed", [4, 5, 6])
+def test_first_root_is_never_after_a_dense_sign_change(seed):
+    rng = np.random.default_rng(seed)
+    fam = random_family(rng, 40, 6, damped=seed != 5)
+    # shift each function so that it starts negative and comes near zero a few times
+    t, v = dense(fam)
+    top = np.quantile(v, 0.97, axis=2)
+    fam.p[:, :, 0] -= top + 1e-3 * np.abs(v).max(axis=2) - v[:, :, 0] * 0  # most rise above 0 briefly
+    fam.p[:, :, 0] -= np.maximum(v[:, :, 0] - top, 0) + 1e-6  # negative at tau = 0
+    pairs = np.repeat(np.arange(6), 2)  # events of one function: each listed twice
+    ev = ExpPolyFamily(fam.lam, fam.w[:, pairs], fam.p[:, pairs], fam.duration)
+    roots = first_rise(ev, np.zeros((40, 6)), fam.duration)
+    t, v = dense(fam)
+    crossed = v >= 0
+    first = np.where(
+        crossed.any(axis=2),
+        np.take_along_axis(t[:, None, :], np.argmax(crossed, axis=2)[:, :, None], 2)[:, :, 0],
+        np.inf,
+    )
+    dt = fam.duration[:, None] / 100_000
+    # the first event of each case is exact; other events may be left out when later
+    earliest = np.min(first, axis=1)
+    assert np.all(np.min(roots, axis=1) <= earliest + 1e-12)
+    found = np.isfinite(roots)
+    assert np.all(roots[found] <= first[found] + dt.repeat(6, 1)[found])
+    b, e = np.nonzero(found)
+    g = fam.point_values(b, e, roots[found], 0)
+    assert np.all(np.abs(g) <= 1e-9 * np.abs(v).max(axis=2)[found])
+    # no root before the reported one (the dense sample is negative there)
+    for bi, ei in zip(b, e):
+        before = t[bi] < roots[bi, ei] - 1e-9
+        assert np.all(v[bi, ei, before] < 0)
+
+
+def test_field_maximum_is_never_below_a_dense_sample():
+    """|sum_j Y_j(x) Q_j(t)| over a span with sine modes, against a dense (x, t) grid."""
+    rng = np.random.default_rng(7)
+    n, L = 4, 10.0
+    fam = random_family(rng, 12, n)
+    k = np.arange(1, n + 1) * np.pi / L
+
+    def shapes(x, orders=(0,)):
+        x = np.asarray(x, float)
+        return [np.sin(np.outer(x, k) + o * np.pi / 2) * k**o for o in orders]
+
+    norms = (np.ones(n), k**2, k**4)
+    x = np.linspace(0, L, 17)
+    val, xs, ts = maximize_field(fam, shapes, norms, x, [False])
+    tx = np.linspace(0, 1, 4001)[None, :] * fam.duration[:, None]
+    Q = fam.values(tx, 0)  # (B, n, nt)
+    xg = np.linspace(0, L, 801)
+    field = np.abs(np.einsum("xn,bnt->bxt", shapes(xg)[0], Q))
+    dmax = field.max(axis=(1, 2))
+    assert np.all(val[:, 0] >= dmax - 1e-7 * dmax)
+    again = np.abs(np.einsum("bn,bn->b", shapes(xs[:, 0])[0], fam.point_all(np.arange(12), ts[:, 0], 0)))
+    np.testing.assert_allclose(again, val[:, 0], rtol=1e-12)
