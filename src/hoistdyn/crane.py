@@ -7,6 +7,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from functools import lru_cache
 
 import numpy as np
 
@@ -106,16 +107,10 @@ def lift_off_bound(case: Case) -> float:
     every load on the stiffest path that is at most m g (1/k_min + sum_j |delta_ij|) per rope. Ten
     times that, wound in by the drive, plus ten of the slowest periods, cannot pass without lift-off.
     """
-    from .metrics import point_load_deflection
-
     roped = case.roped_carriages
     ropes = [case.carriage[i].rope for i in roped]
     L, ei = case.beam.span, case.beam.bending_stiffness
-    pos = [case.carriage[i].position for i in roped]
-    flex = max(
-        sum(abs(float(point_load_deflection(L, ei, [a], [1.0], np.array([x]))[0][0])) for a in pos)
-        for x in pos
-    )
+    flex = _flexibility(L, ei, tuple(case.carriage[i].position for i in roped))
     mg = case.payload.mass * case.analysis.gravity
     k_min = min(r.spring_rate for r in ropes)
     u = max(r.slack for r in ropes) + 10 * mg * (1 / k_min + flex)
@@ -127,3 +122,14 @@ def lift_off_bound(case: Case) -> float:
         case.beam.mass * L**3 / (np.pi**4 * ei)
     )
     return float(t_wind + 10 * slow + 1.0)
+
+
+@lru_cache(maxsize=1024)
+def _flexibility(span: float, ei: float, positions: tuple[float, ...]) -> float:
+    """max_i sum_j |delta_ij|: the girder's static deflection at a roped carriage per unit loads [m/N]."""
+    from .metrics import point_load_deflection
+
+    x = np.array(positions)
+    return float(
+        max(np.sum([np.abs(point_load_deflection(span, ei, [a], [1.0], x)[0]) for a in positions], axis=0))
+    )

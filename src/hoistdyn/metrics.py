@@ -76,6 +76,25 @@ def self_weight_deflection(case: Case):
     return (lambda x: parts(x)[0], lambda x: parts(x)[1], lambda x: parts(x)[2], s2, q / ei)
 
 
+def hanging_static_deflection(cases: Sequence[Case], x: NDArray) -> NDArray:
+    """|y_s| at x (one per case) under the hanging payload's rope forces (eq. 32), vectorised over cases."""
+    c0 = cases[0]
+    roped = c0.roped_carriages
+    pos = np.array([[cs.carriage[i].position for i in cs.roped_carriages] for cs in cases])
+    loads = np.array([hanging_rope_forces(cs) for cs in cases])
+    ei = np.array([cs.beam.bending_stiffness for cs in cases])
+    L = np.array([cs.beam.span for cs in cases])
+    x = np.where(np.isfinite(x), x, 0.0)
+    w = np.zeros(len(cases))
+    for k in range(len(roped)):
+        a, P = pos[:, k], loads[:, k]
+        left = x <= a
+        u = np.where(left, x, L - x)
+        b = np.where(left, L - a, a)
+        w -= P * b * u * (L**2 - b**2 - u**2) / (6 * ei * L)
+    return np.abs(w)
+
+
 def hanging_rope_forces(case: Case) -> NDArray:
     """Rope forces of the payload hanging at rest: F1 = m g l2 / (l1 + l2), F2 = m g l1 / (l1 + l2)."""
     l1, l2 = case.arms
@@ -183,12 +202,7 @@ def summary_columns(run: Run, cases: Sequence[Case], modes: BeamModes) -> dict[s
     weight = md.M * md.Omega2 * md.force
     d3 = peaks["d3"].result
     x3 = peaks["d3"].where
-    ys = np.array(
-        [
-            abs(static_deflection(cs, float(x), hanging_rope_forces(cs))) if np.isfinite(x) else np.nan
-            for cs, x in zip(cases, x3)
-        ]
-    )
+    ys = hanging_static_deflection(cases, x3)
     fmax = peaks["fsum"].result
     rope_min, rope_max = peaks["rope_min"].result, peaks["rope_max"].result
     if md.tension_only:  # F = max(0, k s + c s'): only roundoff at a slackening instant is below 0
