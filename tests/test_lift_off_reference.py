@@ -1,0 +1,217 @@
+"""Acceptance: the lift-off physics against an independent implementation (tests/lift_off_reference.py).
+
+Cases other than the paper's, each feature alone and combined: rigid supports with an accelerating
+drive on a three-carriage girder; slack ropes with dashpots, a damped girder on a damped compliant
+ground and a creep until lift-off (HD3); a fast hoist whose slack rope lets the payload come down
+onto the ground again (plastic landing); the release model with a timed creep (HD2) and damping.
+
+Asked: frequencies 1e-6, every summary quantity 1e-4 relative. The reference's own resolution: its
+Hermite FE girder (12 elements/m) errs by ~1e-8 on the frequencies; its peaks come from a sample at
+2e-5 s, which misses a peak by at most (omega dt)^2 / 8 ~ 1e-5 at 60 Hz; its girder peak is read at
+FE nodes 1/12 m apart and refined between them by the elements' Hermite shape (the peak is flat
+in x: its position is compared to 1 cm); quantities that pass through zero, like velocity ranges,
+are compared to 1e-4 of their width.
+"""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from lift_off_reference import read_case, reference
+
+CASES = {
+    "supports_ramp_three_carriages": """name = "supports, ramp, three carriages"
+[beam]
+span = 24.0
+mass = 1.4e4
+elastic_modulus = 2.06e11
+second_moment = 1.6e-2
+[[carriage]]
+position = 15.5
+mass = 2.5e3
+rope = { diameter = 0.02, elastic_modulus = 1.9e11, wire_lay_angle = 15, strand_lay_angle = 17, length = 12.0 }
+[[carriage]]
+position = 9.0
+mass = 3.0e3
+rope = { stiffness = 2.0e6, length = 12.0 }
+[[carriage]]
+position = 20.0
+mass = 800.0
+[payload]
+mass = 1.6e4
+rotary_inertia = 6.0e4
+centre = 11.8
+[ground]
+model = "supports"
+supports = [9.6, 14.4]
+[hoist]
+speed = 0.2
+acceleration = 0.25
+[analysis]
+modes = 4
+duration = 2.0
+""",
+    "slack_dashpots_compliant_creep": """name = "slack, dashpots, compliant ground, HD3 creep"
+[beam]
+span = 16.0
+mass = 7.0e3
+elastic_modulus = 2.1e11
+damping_ratio = 0.02
+[beam.section]
+h = 0.9
+h1 = 0.008
+h2 = 0.008
+h3 = 0.014
+h4 = 0.012
+b = 0.45
+[[carriage]]
+position = 4.0
+mass = 1.5e3
+rope = { stiffness = 4.0e6, length = 10.0, damping = 5.0e3, slack = 0.01 }
+[[carriage]]
+position = 7.0
+mass = 1.2e3
+rope = { stiffness = 3.0e6, length = 10.0, damping = 4.0e3 }
+[payload]
+mass = 6.0e3
+rotary_inertia = 9.0e3
+centre = 5.2
+[ground]
+model = "supports"
+supports = [4.5, 6.0]
+stiffness = 4.0e8
+damping = 1.0e5
+[hoist]
+speed = 0.15
+acceleration = 0.4
+creep_speed = 0.02
+[analysis]
+modes = 3
+duration = 2.0
+gravity = 9.80665
+""",
+    "fast_hoist_plastic_landing": """name = "fast hoist, slack rope, plastic landing"
+[beam]
+span = 19.5
+mass = 1.0e4
+elastic_modulus = 2.06e11
+second_moment = 9.0e-3
+[[carriage]]
+position = 2.0
+mass = 2.0e3
+rope = { stiffness = 2.5e6, length = 14.25, slack = 0.03705362941672201 }
+[[carriage]]
+position = 5.7
+mass = 2.0e3
+rope = { stiffness = 1292327.639886518, length = 14.25 }
+[payload]
+mass = 1.0e4
+rotary_inertia = 3858.147737660799
+centre = 4.3
+[ground]
+model = "supports"
+supports = [2.0, 5.7]
+[hoist]
+speed = 0.8030316469675963
+[analysis]
+modes = 3
+duration = 1.0
+""",
+    "release_timed_creep_damped": """name = "release, HD2 creep, damped"
+[beam]
+span = 22.0
+mass = 1.2e4
+elastic_modulus = 2.06e11
+second_moment = 1.1e-2
+damping_ratio = 0.01
+[[carriage]]
+position = 6.0
+mass = 2.2e3
+rope = { stiffness = 3.0e6, length = 12.0, damping = 2.0e3 }
+[[carriage]]
+position = 10.5
+mass = 1.8e3
+rope = { stiffness = 2.2e6, length = 12.0 }
+[payload]
+mass = 9.0e3
+rotary_inertia = 2.5e4
+centre = 8.9
+[hoist]
+speed = 0.25
+acceleration = 0.5
+creep_speed = 0.05
+creep = 0.3
+[analysis]
+modes = 3
+duration = 2.0
+""",
+}
+
+EXACT = [
+    "lift_off_time",
+    "max_beam_deflection",
+    "total_max_beam_deflection",
+    "max_rope_force_sum",
+    "phi1",
+    "phi2",
+    "max_support_reaction",
+    "payload_angle_mean_deg",
+]
+LISTS = ["support_lift_off_times", "max_carriage_displacement", "max_rope_force"]
+RANGES = ["payload_velocity_range", "payload_angle_range_deg", "min_rope_force"]
+
+
+@pytest.fixture(scope="module", params=list(CASES))
+def pair(request, tmp_path_factory):
+    text = CASES[request.param]
+    f = tmp_path_factory.mktemp("case") / "case.toml"
+    f.write_text(text)
+    p = subprocess.run(
+        [sys.executable, "-m", "hoistdyn.cli", "run", str(f), "--json"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    return request.param, json.loads(p.stdout), reference(read_case(text))
+
+
+def test_frequencies(pair):
+    _, ours, ref = pair
+    np.testing.assert_allclose(ours["frequencies_hz"], ref["frequencies_hz"], rtol=1e-6)
+
+
+def test_every_summary_quantity(pair):
+    name, ours, ref = pair
+    for key in EXACT:
+        assert ours[key] == pytest.approx(ref[key], rel=1e-4), key
+    for key in LISTS:
+        np.testing.assert_allclose(ours[key], ref[key], rtol=1e-4, err_msg=key)
+    for key in RANGES:
+        # (a slack rope's least force is 0: measured against the rope's largest force)
+        width = np.max(ref["max_rope_force"]) if key == "min_rope_force" else np.max(np.abs(ref[key]))
+        np.testing.assert_allclose(ours[key], ref[key], rtol=0, atol=1e-4 * width, err_msg=key)
+    assert ours["max_beam_deflection_position"] == pytest.approx(
+        ref["max_beam_deflection_position"], abs=0.01
+    )
+    for key in ("landings", "slack_events"):
+        assert ours[key] == ref[key], key
+    if ref["first_landing_time"] is None:
+        assert ours["first_landing_time"] is None
+    else:
+        assert ours["first_landing_time"] == pytest.approx(ref["first_landing_time"], rel=1e-4)
+
+
+def test_the_cases_exercise_what_they_are_named_for(pair):
+    """Each case really has the regimes it tests (so agreement is not vacuous)."""
+    name, ours, _ = pair
+    if name == "fast_hoist_plastic_landing":
+        assert ours["landings"] >= 1 and ours["slack_events"] >= 1
+    if name == "slack_dashpots_compliant_creep":
+        a, b = ours["support_lift_off_times"]
+        assert a != b and ours["lift_off_time"] == pytest.approx(max(a, b))
+    if name == "supports_ramp_three_carriages":
+        a, b = ours["support_lift_off_times"]
+        assert abs(a - b) > 0.1  # the supports leave the ground one after the other
