@@ -19,36 +19,30 @@ from hoistdyn.sweeps import (
     sweep,
 )
 
-PEAKS = [
-    "lift_off_time",
-    "max_beam_deflection",
-    "max_rope_force_sum",
-    "phi2",
-    "max_carriage_displacement",
-    "payload_velocity_range",
-    "carriage_displacement_at_lift_off",
-    "carriage_velocity_at_lift_off",
-]
-
 
 def _agree(batch, single):
-    """Batch peaks come from Newton on the closed form, single runs from Brent on a fine grid: both are
-    converged, so they agree to ~1e-12; 1e-8 is asked. The position of D3, and y_s and
-    phi1 = D3 / y_s which are read there: 1e-6 (the peak is flat in x, so its position is only
-    defined to that). The time-mean angle: 1e-5 of the angle range (the single run uses the
-    trapezoid rule, the batch the closed-form integral; the mean itself can be near zero)."""
-    for k in PEAKS:
-        np.testing.assert_allclose(batch[k], single[k], rtol=1e-8, atol=1e-14, err_msg=k)
-    for k in ("max_beam_deflection_position", "static_deflection", "phi1"):
-        assert batch[k] == pytest.approx(single[k], rel=1e-6), k
-    span = np.ptp(single["payload_angle_range_deg"])
-    np.testing.assert_allclose(
-        batch["payload_angle_range_deg"], single["payload_angle_range_deg"], atol=1e-8 * span
-    )
-    assert batch["payload_angle_mean_deg"] == pytest.approx(single["payload_angle_mean_deg"], abs=1e-5 * span)
+    """Sweep rows and single runs go through the same engine and searches, each maximum certain to
+    1e-9 of its function's scale: they agree to 1e-8 (asked). Quantities that can be ~0 while their
+    function is not (the least rope force of a slack rope, a velocity, the mean angle) are compared
+    to 1e-8 of that scale. Counts are equal."""
+    for k, v in single.items():
+        if k in ("case", "formulation", "solver", "error"):
+            continue
+        b = batch[k]
+        if v is None or b is None:
+            assert v is None and b is None, k
+            continue
+        a, r = np.asarray(b, float), np.asarray(v, float)
+        scale = {
+            "min_rope_force": np.max(single["max_rope_force"]),
+            "payload_velocity_range": np.max(np.abs(single["payload_velocity_range"])),
+            "payload_angle_range_deg": np.max(np.abs(single["payload_angle_range_deg"])),
+            "payload_angle_mean_deg": np.max(np.abs(single["payload_angle_range_deg"])),
+            "carriage_velocity_at_lift_off": np.max(np.abs(single["carriage_velocity_at_lift_off"])),
+        }.get(k, 0.0)
+        np.testing.assert_allclose(a, r, rtol=1e-8, atol=1e-8 * scale + 1e-14, err_msg=k)
 
 
-@pytest.mark.filterwarnings("ignore::hoistdyn.AssumptionWarning")
 def test_sweep_rows_equal_single_runs(paper):
     df = sweep(
         paper, {"hoist.speed": [0.08, 0.3], "payload.centre": [3.1, 4.9], "carriage[1].position": [5.7, 6.4]}
@@ -70,28 +64,143 @@ def test_sweep_rows_equal_single_runs(paper):
         assert row["payload_angle_range_deg_1"] == pytest.approx(s["payload_angle_range_deg"][0], rel=1e-6)
 
 
-def test_batched_summaries_on_random_cases(paper):
-    """The coarse grid (T/4) plus Newton finds the same peaks as the single-run search on 60 random cases."""
-    rng = np.random.default_rng(20261213)
+RAND3018 = """name = "rand3018"
+[beam]
+span = 22.66420136070333
+mass = 23802.916295247207
+elastic_modulus = 206000000000.0
+second_moment = 0.0026768980678981294
+[[carriage]]
+position = 3.3074642604229534
+mass = 3435.529678717921
+rope = { stiffness = 172206.5606282555, length = 25.228950708138907 }
+[[carriage]]
+position = 10.020902289740189
+mass = 2254.6209759709322
+rope = { stiffness = 48653317.36073106, length = 31.19343754257583 }
+[payload]
+mass = 6068.338657338516
+rotary_inertia = 80117.81232185532
+centre = 6.342063131708794
+[hoist]
+speed = 0.637438262880101
+[analysis]
+modes = 2
+duration = 3.0
+time_step = 0.001
+"""
+
+
+def random_cases(rng, count, per_girder=10):
+    """Valid random cases over wide ranges: soft ropes beside stiff ones, fast hoists, both
+    formulations, every ground model, ramps, creep, damping and slack; ``per_girder`` of them share a
+    girder and its carriages (so a sweep batches them)."""
     cases = []
-    for _ in range(60):
-        data = paper.model_dump(exclude_none=True)
-        data["hoist"]["speed"] = float(rng.uniform(0.02, 0.6))
-        data["payload"].update(
-            centre=float(rng.uniform(2.2, 5.5)),
-            mass=float(rng.uniform(2e3, 3e4)),
-            rotary_inertia=float(rng.uniform(5e3, 1e5)),
-        )
-        for c in data["carriage"]:
-            c["rope"]["stiffness"] = float(rng.uniform(5e5, 1e7))
-        data["analysis"]["formulation"] = str(rng.choice(["consistent", "paper"]))
-        cases.append(hd.case_from_dict(data))
+    girder = None
+    while len(cases) < count:
+        if girder is None or len(cases) % per_girder == 0:
+            span = float(rng.uniform(10, 35))
+            x1 = float(rng.uniform(0.05, 0.6) * span)
+            x2 = float(min(x1 + rng.uniform(0.1, 0.5) * span, 0.95 * span))
+            girder = {
+                "beam": {
+                    "span": span,
+                    "mass": float(rng.uniform(5e3, 4e4)),
+                    "elastic_modulus": 2.06e11,
+                    "second_moment": float(10 ** rng.uniform(-3, -1.3)),
+                },
+                "x": (x1, x2),
+                "masses": (float(rng.uniform(500, 5e3)), float(rng.uniform(500, 5e3))),
+                "modes": int(rng.integers(2, 6)),
+            }
+        x1, x2 = girder["x"]
+        xc = float(rng.uniform(x1 + 0.1 * (x2 - x1), x2 - 0.1 * (x2 - x1)))
+        paper = rng.uniform() < 0.15
+        d = {
+            "name": f"random{len(cases)}",
+            "beam": dict(girder["beam"]),
+            "carriage": [
+                {
+                    "position": x,
+                    "mass": mc,
+                    "rope": {
+                        "stiffness": float(10 ** rng.uniform(5.2, 7.7)),
+                        "length": float(rng.uniform(8, 30)),
+                    },
+                }
+                for x, mc in zip(girder["x"], girder["masses"])
+            ],
+            "payload": {
+                "mass": float(rng.uniform(2e3, 4e4)),
+                "rotary_inertia": float(rng.uniform(3e3, 1.5e5)),
+                "centre": xc,
+            },
+            "hoist": {"speed": float(rng.uniform(0.02, 0.8))},
+            "analysis": {"modes": girder["modes"], "formulation": "paper" if paper else "consistent"},
+        }
+        if not paper:
+            if rng.uniform() < 0.6:
+                xa = float(rng.uniform(x1 - 0.2 * (xc - x1), xc - 0.05 * (xc - x1)))
+                xb = float(rng.uniform(xc + 0.05 * (x2 - xc), x2 + 0.2 * (x2 - xc)))
+                span = girder["beam"]["span"]
+                d["ground"] = {"model": "supports", "supports": [max(xa, 0.01 * span), min(xb, 0.99 * span)]}
+                if rng.uniform() < 0.3:
+                    d["ground"].update(
+                        stiffness=float(10 ** rng.uniform(7.5, 10)), damping=float(rng.uniform(0, 1e5))
+                    )
+            if rng.uniform() < 0.4:
+                d["hoist"]["acceleration"] = float(rng.uniform(0.1, 1.0))
+            if rng.uniform() < 0.2:
+                d["hoist"]["creep_speed"] = d["hoist"]["speed"] * float(rng.uniform(0.05, 0.5))
+            if rng.uniform() < 0.3:
+                d["beam"]["damping_ratio"] = float(rng.uniform(0, 0.04))
+            for c in d["carriage"]:
+                if rng.uniform() < 0.2:
+                    c["rope"]["slack"] = float(rng.uniform(0, 0.05))
+                if rng.uniform() < 0.2:
+                    c["rope"]["damping"] = float(rng.uniform(0, 2e4))
+        try:
+            cases.append(hd.case_from_dict(d))
+        except hd.CaseError:
+            continue
+    return cases
+
+
+def _single(case):
     import warnings
 
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", hd.AssumptionWarning)
-        for b, c in zip(summaries(cases), cases):
-            _agree(b, hd.simulate(c).summary)
+        warnings.simplefilter("ignore")
+        try:
+            return hd.simulate(case).summary, None
+        except hd.SimulationError as exc:
+            return None, str(exc)
+
+
+@pytest.mark.filterwarnings("ignore::hoistdyn.AssumptionWarning")
+def test_batched_summaries_on_random_cases():
+    """Sweep rows (cases batched by girder, regimes batched by round) equal single runs on 300 random
+    cases at the default 3 s, the rand3018 case of the issue among them (its sweep used to give
+    phi2 = 5.286026 where simulate and an independent model give 5.384670)."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    rng = np.random.default_rng(20261213)
+    cases = random_cases(rng, 299) + [hd.loads_case(RAND3018)]
+    rows = summaries(cases)
+    with ProcessPoolExecutor(max_workers=2) as pool:  # the single runs, on both cores
+        singles = list(pool.map(_single, cases, chunksize=10))
+    for b, (single, error) in zip(rows, singles):
+        if error is not None:
+            assert b["error"] == error
+            continue
+        assert b["error"] is None
+        _agree(b, single)
+    # tension-only ropes (the default) go slack in it; with the paper's linear ropes it is the issue's
+    linear = hd.loads_case(RAND3018).replace(analysis={"ropes": "linear"})
+    (row,) = summaries([linear])
+    assert row["phi2"] == pytest.approx(5.384670, rel=1e-6)
+    _agree(row, hd.simulate(linear).summary)
+    assert rows[-1]["slack_events"] > 0 and rows[-1]["phi2"] < row["phi2"]
 
 
 def test_peak_at_the_end_of_the_simulated_time(paper):

@@ -43,6 +43,7 @@ class Segment:
     system: RegimeSystem
     solution: object  # ClosedForm (exact) or the RK4 solution, batched like ``cases``
     lifting: NDArray  # (len(cases),) bool: after lift-off
+    ended_by: list = field(default_factory=list)  # per case: the elements whose events ended it
 
 
 @dataclass
@@ -171,7 +172,8 @@ def run(
                     errors[b] = str(exc)
                 done[rows] = True
                 continue
-            segments.append(Segment(rows, t[rows].copy(), tau_e, regime, sys, sol, lifted[rows].copy()))
+            seg = Segment(rows, t[rows].copy(), tau_e, regime, sys, sol, lifted[rows].copy())
+            segments.append(seg)
             nseg[rows] += 1
             nzero[rows] = np.where(tau_e <= 1e-12 * np.maximum(t[rows], 1.0), nzero[rows] + 1, 0)
             z1, zd1 = solver.state(sol, tau_e)
@@ -179,6 +181,7 @@ def run(
             t[rows], z[rows], zd[rows] = t_new, z1, zd1
             tol = 1e-12 * np.maximum(tau_e, 1e-3) + 1e-15
             fired = roots <= (tau_e + tol)[:, None]  # (R, E) elements switching now
+            seg.ended_by = [[n for n, f in zip(names, row) if f] for row in fired]
             at_end = ~fired.any(axis=1) & (t_new >= limit - 1e-12 * np.maximum(limit, 1.0))
             # the run ends; or it failed to lift off
             stop = at_end & lifted[rows]
@@ -363,7 +366,7 @@ def violations(sys: RegimeSystem, z: NDArray, zd: NDArray) -> NDArray:
         return np.zeros(len(z), int)
     series = sys.taylor(z, zd, K + 2)  # (R, K + 3, nz)
     fn = Functional.stack([e.parts for e in events])
-    sign = first_signs(fn, series, K)  # (R, parts)
+    sign = first_signs(fn, series, K, time_scale(sys))  # (R, parts)
     out = np.zeros(len(z), int)
     c = 0
     for ev in events:
@@ -372,20 +375,38 @@ def violations(sys: RegimeSystem, z: NDArray, zd: NDArray) -> NDArray:
     return out
 
 
-def first_signs(fn: Functional, series: NDArray, K: int) -> NDArray:
-    """Sign of the first non-zero Taylor coefficient g^(k)(0), k = 0..K, of each functional (R, F)."""
+def time_scale(sys: RegimeSystem) -> NDArray:
+    """1 / (the regime's fastest rate) per case, by Gershgorin on M^-1 K and M^-1 C (R,)."""
+    m = sys.mass
+    w2 = np.max(np.abs(sys.K).sum(axis=2) / m, axis=1)
+    c = np.max(np.abs(sys.C).sum(axis=2) / m, axis=1)
+    return 1.0 / np.maximum(np.sqrt(w2) + c, 1e-300)
+
+
+def first_signs(fn: Functional, series: NDArray, K: int, tau: NDArray) -> NDArray:
+    """Sign of the first non-zero Taylor coefficient g^(k)(0), k = 0..K, of each functional (R, F).
+
+    A coefficient is zero when it is below TIE_RTOL of the magnitude of its own terms (cancellation)
+    or when its contribution g^(k) tau^k / k! over the regime's time scale tau is below TIE_RTOL of
+    the largest contribution of any order (roundoff left in a rate that is 0, e.g. after an impact).
+    """
     from math import factorial
 
     R, F = fn.E0.shape[:2]
-    sign = np.zeros((R, F))
-    undecided = np.ones((R, F), bool)
+    gs, mags = [], []
     for k in range(K + 1):
         terms = [np.einsum("rfi,ri->rfi", E, series[:, k + d]) for d, E in enumerate((fn.E0, fn.E1, fn.E2))]
         dk = fn.D[:, :, k] * factorial(k) if k < 3 else np.zeros((R, F))
-        g = terms[0].sum(2) + terms[1].sum(2) + terms[2].sum(2) + dk
-        mag = np.abs(terms[0]).sum(2) + np.abs(terms[1]).sum(2) + np.abs(terms[2]).sum(2) + np.abs(dk)
-        nonzero = np.abs(g) > TIE_RTOL * mag + 1e-300
-        pick = undecided & nonzero
-        sign[pick] = np.sign(g[pick])
-        undecided &= ~nonzero
-    return sign
+        gs.append(terms[0].sum(2) + terms[1].sum(2) + terms[2].sum(2) + dk)
+        mags.append(np.abs(terms[0]).sum(2) + np.abs(terms[1]).sum(2) + np.abs(terms[2]).sum(2) + np.abs(dk))
+    g, mag = np.stack(gs, axis=2), np.stack(mags, axis=2)  # (R, F, K + 1)
+    weight = np.array([tau_k for tau_k in (tau[:, None] ** np.arange(K + 1)[None, :])]) / np.array(
+        [factorial(k) for k in range(K + 1)]
+    )
+    contrib = np.abs(g) * weight[:, None, :]
+    nonzero = (np.abs(g) > TIE_RTOL * mag + 1e-300) & (
+        contrib > TIE_RTOL * contrib.max(axis=2, keepdims=True)
+    )
+    first = np.argmax(nonzero, axis=2)
+    sign = np.sign(np.take_along_axis(g, first[:, :, None], axis=2)[:, :, 0])
+    return np.where(nonzero.any(axis=2), sign, 0.0)

@@ -169,9 +169,10 @@ def summary_columns(run: Run, cases: Sequence[Case], modes: BeamModes) -> dict[s
         angle_integral[seg.cases] += np.where(seg.lifting, sol.family(ang).integral()[:, 0], 0.0)
     if run.segments:
         kind = type(fams[0])
-        val_all, tau_all = maximize(kind.concat(fams))
+        groups = np.concatenate([seg.cases for seg in run.segments])
+        val_all, tau_all = maximize(kind.concat(fams), groups=groups)
         fv_all, fx_all, ft_all = maximize_field(
-            kind.concat(qfams), shapes, norms, x_lines, [False, True], static
+            kind.concat(qfams), shapes, norms, x_lines, [False, True], static, groups=groups
         )
     for k, seg in enumerate(run.segments):
         rows, lift = seg.cases, seg.lifting
@@ -261,7 +262,7 @@ def column_row(cols: dict[str, NDArray], b: int) -> dict:
                 [float(e) for e in x[~np.isnan(x)]] if name == "frequencies_hz" else [float(e) for e in x]
             )
         elif name in INTEGER_KEYS:
-            out[name] = int(x)
+            out[name] = None if np.isnan(x) else int(x)
         elif name in OPTIONAL_KEYS and np.isnan(x):
             out[name] = None
         else:

@@ -498,15 +498,13 @@ class RegimeSystem:
         if md.tension_only:
             F = self.rope_force()
             pot = self.rope_potential_force()
-            spring = Functional(pot.E0, np.zeros_like(pot.E1), pot.E2, pot.D - _rate_part(md, self.drive))
+            s0, _ = md.rope_drive(self.drive)
+            # k s alone, its polynomial written directly (not k s + c s' minus c s': no roundoff at 0)
+            spring = Functional(
+                pot.E0, np.zeros_like(pot.E1), pot.E2, md.force[:, None, None] * md.K[:, :, None] * s0
+            )
             for i, name in zip(ROPES, ("taut_1", "taut_2")):
                 out.append(
                     EventFunction(name, -F[i] if rg.taut[i] else Functional.stack([spring[i], pot[i]]))
                 )
         return out
-
-
-def _rate_part(md: CraneModel, drive: NDArray) -> NDArray:
-    """The dashpot part c_i s0_i' of the ropes' drive polynomial (B, 2, 3) [N]."""
-    _, s1 = md.rope_drive(drive)
-    return md.force[:, None, None] * md.C[:, :, None] * s1

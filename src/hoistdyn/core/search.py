@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 #: values within RTOL of the function's scale are treated as equal (roundoff of the grid values)
 RTOL = 1e-11
 #: a maximum is certain to PEAK_RTOL of the function's scale (then Newton polishes its time and value)
-PEAK_RTOL = 1e-7
+PEAK_RTOL = 1e-9
 #: grids on which the interval bound is this fraction of a function's size: coarser grids cost less
 #: to scan and leave more intervals to split (the results do not depend on them)
 PEAK_EPS = 2e-3
@@ -218,10 +218,14 @@ def _newton_root(fam, b, f, lo, hi, h) -> NDArray:
     return x
 
 
-def maximize(fam, hi: NDArray | None = None, eps: float = PEAK_EPS) -> tuple[NDArray, NDArray]:
+def maximize(
+    fam, hi: NDArray | None = None, eps: float = PEAK_EPS, groups: NDArray | None = None
+) -> tuple[NDArray, NDArray]:
     """Global maximum of every function on [0, hi] (default: duration): (value, tau), each (B, F).
 
     The grid is the coarsest on which the interval bound stays below ``eps`` of each function's size.
+    ``groups`` (B,): rows that are parts of one quantity (the segments of one case): the tolerance is
+    relative to the largest size in the group, so a segment where the function is ~0 costs nothing.
     """
     if hasattr(fam, "curvature_step"):
         fam = fam.with_step(fam.curvature_step(eps))
@@ -261,6 +265,7 @@ def maximize(fam, hi: NDArray | None = None, eps: float = PEAK_EPS) -> tuple[NDA
                 (rows[r], f, tau[r, jj], tau[r, jj + 1], V[r, f, jj], V[r, f, jj + 1], bnd[r, f, jj])
             )
         k0[rows] += Wn
+    scale = _group_scale(scale, groups)
     if cands:
         b, f, a, c, va, vc, bd = (np.concatenate(x) for x in zip(*cands))
         _refine_1d(fam, best, best_t, scale, b, f, a, c, va, vc, bd)
@@ -268,12 +273,21 @@ def maximize(fam, hi: NDArray | None = None, eps: float = PEAK_EPS) -> tuple[NDA
     return best, best_t
 
 
+def _group_scale(scale: NDArray, groups: NDArray | None) -> NDArray:
+    """Each row's scale raised to the largest of its group (per function)."""
+    if groups is None:
+        return scale
+    top = np.zeros((int(groups.max()) + 1, *scale.shape[1:]))
+    np.maximum.at(top, groups, scale)
+    return np.maximum(scale, top[groups])
+
+
 def _refine_1d(fam, best, best_t, scale, b, f, a, c, va, vc, bd) -> None:
     """Split candidate intervals until none can hold a value above the best by more than the tolerance."""
     for _ in range(MAX_LEVELS):
         tol = PEAK_RTOL * scale[b, f]
         ub = np.maximum(va, vc) + bd * (c - a) ** 2 / 8
-        keep = (ub > best[b, f] + tol) & (c - a > TTOL * np.maximum(c, 1e-300))
+        keep = (ub > best[b, f] + tol) & (c - a > TTOL * np.maximum(c, fam.step[b]))
         if not keep.any():
             return
         b, f, a, c, va, vc, bd = (x[keep] for x in (b, f, a, c, va, vc, bd))
@@ -324,6 +338,7 @@ def maximize_field(
     static=None,
     hi: NDArray | None = None,
     eps: float = 2e-3,
+    groups: NDArray | None = None,
 ):
     """Global maxima over (x, tau) of ``|Y(x)^T Q(tau) + [s(x)]|``, e.g. the girder deflection.
 
@@ -435,22 +450,23 @@ def maximize_field(
             f = f + np.where(with_s[oo], static[0](xs), 0.0)
         return np.abs(f)
 
+    scale = _group_scale(scale, groups)
     if cands:
         c = [np.concatenate(part) for part in zip(*cands)]
-        _refine_2d(value, best, best_x, best_t, scale, *c)
+        _refine_2d(value, best, best_x, best_t, scale, (x[-1] - x[0]) * 1e-13, fam.step, *c)
     _polish_2d(fam, shapes, static, with_s, best, best_x, best_t, x[0], x[-1], hi)
     return best, best_x, best_t
 
 
 def _refine_2d(
-    value, best, best_x, best_t, scale, o, b, x0, x1, t0, t1, f00, f10, f01, f11, mxx, mtt
+    value, best, best_x, best_t, scale, xtol, step, o, b, x0, x1, t0, t1, f00, f10, f01, f11, mxx, mtt
 ) -> None:
     """Split candidate rectangles (across the larger error term) until none can beat the incumbent."""
     for _ in range(MAX_LEVELS):
         ex, et = (x1 - x0) ** 2 * mxx / 8, (t1 - t0) ** 2 * mtt / 8
         ub = np.maximum(np.maximum(f00, f10), np.maximum(f01, f11)) + ex + et
         keep = ub > best[b, o] + PEAK_RTOL * scale[b, o]
-        keep &= (x1 - x0 > 1e-13 * np.abs(x1)) | (t1 - t0 > TTOL * np.maximum(t1, 1e-300))
+        keep &= (x1 - x0 > xtol) | (t1 - t0 > TTOL * np.maximum(t1, step[b]))
         if not keep.any():
             return
         o, b, x0, x1, t0, t1, f00, f10, f01, f11, mxx, mtt, ex, et = (

@@ -204,7 +204,8 @@ def start_after_ties(fam: ExpPolyFamily, rtol: float = 1e-9, orders: int = 4) ->
         mk = fam.bound(b, f, zero, h[b], k)
         nz = tied & ~found & (np.abs(gk) > rtol * mk)
         M = fam.bound(b, f, zero, half, k + 1)
-        ts = np.minimum(half, (k + 1) * np.abs(gk) / (2 * np.maximum(M, 1e-300)))
+        num = (k + 1) * np.abs(gk)
+        ts = np.where(num >= 2 * M * half, half, num / np.where(M > 0, 2 * M, 1.0))
         dec = nz & (gk < 0)
         start[dec] = ts[dec]
         found |= nz
