@@ -412,3 +412,50 @@ def test_acceleration_and_creep_profiles():
     np.testing.assert_allclose(v, [0.003, 0.0133, 0.0133 + 0.003, 0.133], rtol=1e-9)
     creep_alone = hd.simulate(base.replace(hoist={"speed": 0.0133, "acceleration": 0.3})).summary
     assert t1 == pytest.approx(creep_alone["lift_off_time"], rel=1e-12)
+
+
+def test_energy_balance_with_plastic_landings():
+    """A fast hoist whose slack rope lets the payload come down onto the rigid ground again: the
+    kinetic energy the plastic impacts take (the engine's impact record) closes the balance (1e-6)."""
+    from test_lift_off_reference import CASES
+
+    case = hd.loads_case(CASES["fast_hoist_plastic_landing"])
+    traj = hd.simulate(case).trajectory
+    assert traj.run.landings[0] >= 1 and traj.run.impact_energy[0] > 0
+    e0 = _energy(traj, np.array([0.0]))[0]
+    t_land = traj.run.first_landing_time[0]
+    work = _integral(traj, _work(traj), traj.end_time)
+    e = _energy(traj, np.array([traj.end_time]))[0] - e0
+    loss = traj.run.impact_energy[0]
+    assert e + loss == pytest.approx(work, rel=1e-6)
+    # the landing is gentle (0.1 J of 92 kJ), and the balance resolves it: the residual is below 1 %
+    assert abs(e + loss - work) < 0.01 * loss
+    # before the first landing the undamped balance holds on its own
+    w_before = _integral(traj, _work(traj), t_land - 1e-6)
+    e_before = _energy(traj, np.array([t_land - 1e-6]))[0] - e0
+    assert e_before == pytest.approx(w_before, rel=1e-8)
+
+
+@pytest.mark.filterwarnings("ignore::hoistdyn.AssumptionWarning")
+def test_tension_only_ropes_never_push_in_a_sweep():
+    """1,000 sweep cases on the paper-on-ground crane over hoisting speed, rope slack and stiffness:
+    no rope force below 0 anywhere (tension-only), while linear ropes push in a good part of them."""
+    base = hd.builtin_case("paper-on-ground")
+    ranges = {
+        "hoist.speed": ("uniform", 0.02, 1.2),
+        "carriage[0].rope.slack": ("uniform", 0.0, 0.05),
+        "carriage[1].rope.stiffness": ("uniform", 5e5, 1e7),
+    }
+    df = hd.sample(base, ranges, 1000, seed=11)
+    assert (df["error"] == "").all()
+    assert (df[["min_rope_force_1", "min_rope_force_2"]] >= 0).all().all()
+    assert (df["slack_events"] > 0).mean() > 0.3
+    lin = hd.sample(
+        base.replace(
+            analysis={"ropes": "linear"}, carriage=[c.model_dump(exclude_none=True) for c in base.carriage]
+        ),
+        {k: v for k, v in ranges.items() if "slack" not in k},
+        300,
+        seed=11,
+    )
+    assert (lin[["min_rope_force_1", "min_rope_force_2"]].min(axis=1) < 0).mean() > 0.3
