@@ -12,7 +12,25 @@ from hoistdyn.report import html_report
 
 @pytest.fixture(scope="module")
 def figures(paper_result):
-    return run_figures(paper_result)
+    import matplotlib.pyplot as plt
+
+    figs = run_figures(paper_result)
+    yield figs
+    for f in figs.values():
+        plt.close(f)
+
+
+@pytest.fixture(scope="module")
+def slack_data():
+    """Paper-on-ground at 0.6 m/s: the ropes go slack after lift-off."""
+    import warnings
+
+    import hoistdyn as hd
+
+    case = hd.builtin_case("paper-on-ground").replace(hoist={"speed": 0.6}, analysis={"duration": 1.0})
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", hd.AssumptionWarning)
+        return hd.simulate(case).to_xarray()
 
 
 def _texts(ax):
@@ -20,7 +38,7 @@ def _texts(ax):
 
 
 def test_every_figure_has_lines_and_labelled_axes(figures):
-    assert len(figures) == 8
+    assert len(figures) == 11
     for name, fig in figures.items():
         for ax in fig.axes:
             assert ax.lines or ax.collections, name
@@ -92,7 +110,7 @@ def test_html_report_is_self_contained_with_every_table(paper_result):
     ):
         assert any(title in h for h in p.h2), title
     assert p.tables == 5
-    assert len(p.imgs) == 8 and all(src.startswith("data:image/png;base64,") for src in p.imgs)
+    assert len(p.imgs) == 11 and all(src.startswith("data:image/png;base64,") for src in p.imgs)
     assert "http" not in text.replace("data:image", "")
     assert "φ1" in text and "φ2" in text and "eq. 30" in text and "consistent" in text
 
@@ -139,3 +157,40 @@ def test_paper_command(capsys):
     assert main(["paper", "--no-multibody"]) == 0
     out = capsys.readouterr().out
     assert "published MATLAB" in out and "hoistdyn consistent" in out and "hoistdyn paper" in out
+
+
+def test_lift_off_figures_show_the_regimes(slack_data):
+    """Support reactions fall to 0 where each support leaves the ground; slack rope intervals are
+    shaded where the force is 0; the timeline has one bar row per element; the drive speed is drawn."""
+    import matplotlib.pyplot as plt
+
+    from hoistdyn.plots import (
+        hoist_speed_figure,
+        regime_timeline_figure,
+        rope_force_figure,
+        support_reaction_figure,
+    )
+
+    ds = slack_data
+    fig = support_reaction_figure(ds)
+    ax = fig.axes[0]
+    labels = [line.get_label() for line in ax.lines]
+    assert {"support a", "support b"} <= set(labels)
+    assert sum("leaves the ground" in lb for lb in labels) == 2
+    fig2 = rope_force_figure(ds)
+    spans = [p for p in fig2.axes[0].patches if "slack" in (p.get_label() or "")]
+    assert spans, "slack intervals are shaded"
+    slack_times = ds.time.values[~ds.rope_taut.values[:, 0]]
+    assert ds.rope_force.values[~ds.rope_taut.values[:, 0], 0].max() == 0 and len(slack_times)
+    fig3 = regime_timeline_figure(ds)
+    assert [t.get_text() for t in fig3.axes[0].get_yticklabels()] == [
+        "support a on the ground",
+        "support b on the ground",
+        "rope 1 taut",
+        "rope 2 taut",
+    ]
+    assert len(fig3.axes[0].collections) == 4
+    fig4 = hoist_speed_figure(ds)
+    assert fig4.axes[0].lines[0].get_ydata().max() == pytest.approx(0.6)
+    for f in (fig, fig2, fig3, fig4):
+        plt.close(f)

@@ -11,27 +11,34 @@ if TYPE_CHECKING:
     from .simulate import SimulationResult
 
 
-def output_times(t1: float, t_end: float, step: float) -> np.ndarray:
-    """0, step, ... up to t1, then t1 itself, then t1 + step, ... up to t_end."""
+def output_times(t1: float, t_end: float, step: float, events=()) -> np.ndarray:
+    """0, step, ... up to t1, then t1 itself, then t1 + step, ... up to t_end; plus the event times
+    (each regime change, so that a rope going slack or a support opening shows where it happens)."""
     pre = np.arange(0.0, t1, step)
     n = int(np.floor((t_end - t1) / step + 1e-9))
     lift = t1 + step * np.arange(n + 1)
     if lift[-1] < t_end - 1e-12:
         lift = np.append(lift, t_end)
-    return np.concatenate([pre, lift])
+    return np.union1d(np.concatenate([pre, lift]), np.asarray(events, float))
 
 
 def to_dataset(result: SimulationResult, positions: int = 81) -> xr.Dataset:
     traj = result.trajectory
     case = traj.case
     t1 = traj.lift_off_time
-    t = output_times(t1, traj.end_time, result.output.step)
+    t = output_times(t1, traj.end_time, result.output.step, [a for a, _, _ in traj.regimes])
     x = np.union1d(np.linspace(0.0, case.beam.span, positions), traj.modes.carriage_positions)
     yc, vc = traj.carriage_displacement(t)
     forces = traj.rope_forces(t)
     py, pv, th, thd = traj.payload_motion(t)
     q, _ = traj.generalized(t)
     lifting = t >= t1
+    ground = case.ground.kind
+    starts = np.array([a for a, _, _ in traj.regimes])
+    which = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, len(starts) - 1)
+    regimes = [traj.regimes[k][2] for k in which]
+    taut = np.array([r.taut if traj.run.model.tension_only else (True, True) for r in regimes], bool)
+    contact = np.array([(r.hold, r.hold) if ground == "release" else r.contact for r in regimes], bool)
 
     def var(dims, data, units, long_name):
         return (dims, data, {"units": units, "long_name": long_name})
@@ -55,6 +62,17 @@ def to_dataset(result: SimulationResult, positions: int = 81) -> xr.Dataset:
             "payload_angular_velocity": var(("time",), np.degrees(thd), "deg/s", "payload angular velocity"),
             "modal_coordinate": var(("time", "mode"), q[:, : traj.modes.n], "1", "q_j(t), eq. 15"),
             "phase": var(("time",), np.where(lifting, "lifting", "pre-tensing"), "", "phase"),
+            "rope_stretch": var(("time", "rope"), traj.rope_stretch(t), "m", "rope stretch s_i (slack: < 0)"),
+            "rope_taut": var(("time", "rope"), taut, "", "rope taut (carries load)"),
+            "support_reaction": var(
+                ("time", "support"),
+                traj.support_reactions(t),
+                "N",
+                "ground reaction on the support (release model: the holding force m g - F1 - F2)",
+            ),
+            "support_contact": var(("time", "support"), contact, "", "support on the ground"),
+            "hoist_speed": var(("time",), traj.hoist_speed(t), "m/s", "hoist speed du/dt"),
+            "regime": var(("time",), np.array([r.label(ground) for r in regimes]), "", "regime"),
         },
         coords={
             "time": ("time", t, {"units": "s", "long_name": "time from the start of pre-tensing"}),
@@ -71,6 +89,11 @@ def to_dataset(result: SimulationResult, positions: int = 81) -> xr.Dataset:
                 {"long_name": "index of the roped carriage (left rope first)"},
             ),
             "mode": ("mode", np.arange(1, traj.modes.n + 1)),
+            "support": (
+                "support",
+                np.array(["a", "b"]),
+                {"long_name": "payload support on the ground (a left of the centre, b right)"},
+            ),
             "frequency": ("mode", traj.modes.frequencies_hz, {"units": "Hz"}),
         },
         attrs={
@@ -79,6 +102,9 @@ def to_dataset(result: SimulationResult, positions: int = 81) -> xr.Dataset:
             "solver": case.analysis.solver,
             "lift_off_time": t1,
             "payload_weight": case.payload.mass * case.analysis.gravity,
+            "ground_model": ground,
+            "support_lift_off_times": list(map(float, traj.run.support_lift_off_times[traj.index])),
+            "tension_only_ropes": int(traj.run.model.tension_only),
             "source": "hoistdyn",
         },
     )

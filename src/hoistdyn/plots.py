@@ -30,7 +30,12 @@ PAYLOAD = {
 
 def _mark_lift_off(ax, t1: float) -> None:
     ax.axvline(t1, color="k", lw=0.8, ls="--", alpha=0.7, label=f"lift-off t1 = {t1:.4g} s")
-    ax.axvspan(0, t1, color="0.9", zorder=0)
+    ax.axvspan(0, t1, color="0.9", zorder=0, label="payload on the ground (before lift-off)")
+
+
+def _legend_outside(ax) -> None:
+    """The legend to the right of the axes, clear of the curves."""
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
 
 
 def _style(ax, xlabel: str, ylabel: str, title: str | None = None) -> None:
@@ -64,7 +69,7 @@ def payload_full_figure(ds: xr.Dataset):
         _mark_lift_off(ax, t1)
         _style(ax, "", label)
     axes[0].legend(fontsize=8, loc="upper left")
-    axes[-1].set_xlabel("time from the start of pre-tensing (s)")
+    axes[-1].set_xlabel("time from the start of hoisting (s)")
     return fig
 
 
@@ -75,7 +80,7 @@ def carriage_figure(ds: xr.Dataset):
     _mark_lift_off(ax, ds.attrs["lift_off_time"])
     _style(
         ax,
-        "time from the start of pre-tensing (s)",
+        "time from the start of hoisting (s)",
         "carriage displacement (mm, up +)",
         "Carriage displacements",
     )
@@ -83,16 +88,98 @@ def carriage_figure(ds: xr.Dataset):
     return fig
 
 
+def _spans(t: np.ndarray, on: np.ndarray) -> list[tuple[float, float]]:
+    """(start, width) of the runs where ``on`` holds, on the sample times t."""
+    on = np.asarray(on, bool)
+    edges = np.flatnonzero(np.diff(np.r_[False, on, False].astype(int)))
+    return [(float(t[a]), float(t[min(b, len(t) - 1)] - t[a])) for a, b in zip(edges[::2], edges[1::2])]
+
+
 def rope_force_figure(ds: xr.Dataset):
-    fig, ax = plt.subplots(figsize=(7, 3.6))
+    fig, ax = plt.subplots(figsize=(9, 3.6))
+    t = ds.time.values
+    if "rope_taut" in ds:
+        for i, r in enumerate(ds.rope.values):
+            for k, (a, w) in enumerate(_spans(t, ~ds.rope_taut.sel(rope=r).values)):
+                ax.axvspan(
+                    a, a + w, color=f"C{i}", alpha=0.15, lw=0, label=f"rope {i + 1} slack" if k == 0 else None
+                )
     for i, r in enumerate(ds.rope.values):
         ax.plot(ds.time, ds.rope_force.sel(rope=r) / 1e3, lw=1.0, label=f"F{i + 1} (carriage {int(r)})")
     ax.plot(ds.time, ds.rope_force_sum / 1e3, "k", lw=1.3, label="F1 + F2")
     w = ds.attrs["payload_weight"] / 1e3
     ax.axhline(w, color="C3", lw=1.0, ls="-.", label=f"payload weight m g = {w:.4g} kN")
     _mark_lift_off(ax, ds.attrs["lift_off_time"])
-    _style(ax, "time from the start of pre-tensing (s)", "rope force (kN, tension +)", "Rope forces")
-    ax.legend(fontsize=8)
+    _style(ax, "time from the start of hoisting (s)", "rope force (kN, tension +)", "Rope forces")
+    _legend_outside(ax)
+    return fig
+
+
+def support_reaction_figure(ds: xr.Dataset):
+    """Ground reactions on the payload's supports (release model: the holding force), lift-offs marked.
+
+    The time axis ends a little after the ground last carried the payload (it is 0 afterwards).
+    """
+    fig, ax = plt.subplots(figsize=(9, 3.6))
+    t = ds.time.values
+    t1 = ds.attrs["lift_off_time"]
+    R = ds.support_reaction.values
+    if ds.attrs.get("ground_model") == "release":
+        ax.plot(t, R[:, 0] / 1e3, lw=1.4, label="holding force m g - F1 - F2")
+    else:
+        for k, s_ in enumerate(ds.support.values):
+            ax.plot(t, R[:, k] / 1e3, lw=1.4, color=f"C{k}", label=f"support {s_}")
+        for k, (s_, tl) in enumerate(zip(ds.support.values, ds.attrs.get("support_lift_off_times", []))):
+            if np.isfinite(tl):
+                ax.axvline(tl, color=f"C{k}", lw=0.9, ls=":", label=f"{s_} leaves the ground at {tl:.4g} s")
+    ax.axvline(t1, color="k", lw=0.8, ls="--", label=f"lift-off t1 = {t1:.4g} s")
+    loaded = np.flatnonzero(np.abs(R).max(axis=1) > 0)
+    last = t[loaded[-1]] if len(loaded) else t1
+    ax.set_xlim(0, min(t[-1], 1.4 * max(last, t1)))
+    ax.set_ylim(bottom=min(0.0, R.min() / 1e3 * 1.05))
+    _style(ax, "time from the start of hoisting (s)", "reaction (kN)", "Ground reactions on the payload")
+    _legend_outside(ax)
+    return fig
+
+
+def hoist_speed_figure(ds: xr.Dataset):
+    """The drive: hoist speed du/dt against time (ramps, creep)."""
+    fig, ax = plt.subplots(figsize=(9, 3.0))
+    ax.plot(ds.time, ds.hoist_speed, "k", lw=1.3, label="hoist speed")
+    _mark_lift_off(ax, ds.attrs["lift_off_time"])
+    ax.set_ylim(bottom=0)
+    _style(ax, "time from the start of hoisting (s)", "hoist speed du/dt (m/s)", "Hoist drive")
+    _legend_outside(ax)
+    return fig
+
+
+def regime_timeline_figure(ds: xr.Dataset):
+    """What touches the ground and which ropes are taut, when: one bar per element."""
+    t = ds.time.values
+    rows = []
+    if ds.attrs.get("ground_model") == "release":
+        rows.append(("payload held", ds.support_contact.sel(support="a").values, "C2"))
+    else:
+        for s_ in ds.support.values:
+            rows.append((f"support {s_} on the ground", ds.support_contact.sel(support=s_).values, "C2"))
+    for i, r in enumerate(ds.rope.values):
+        rows.append((f"rope {i + 1} taut", ds.rope_taut.sel(rope=r).values, "C0"))
+    fig, ax = plt.subplots(figsize=(7, 0.55 * len(rows) + 1.2))
+    for k, (_, on, color) in enumerate(rows):
+        ax.broken_barh(_spans(t, on), (k - 0.35, 0.7), facecolors=color, alpha=0.8)
+    ax.set_yticks(range(len(rows)), [r[0] for r in rows], fontsize=8)
+    ax.set_ylim(-0.6, len(rows) - 0.4)
+    ax.invert_yaxis()
+    ax.set_xlim(t[0], t[-1])
+    t1 = ds.attrs["lift_off_time"]
+    ax.axvline(t1, color="k", lw=0.8, ls="--")
+    _style(
+        ax,
+        "time from the start of hoisting (s)",
+        "element",
+        f"Regime timeline (dashed: lift-off t1 = {t1:.4g} s)",
+    )
+    ax.grid(alpha=0.3, axis="x")
     return fig
 
 
@@ -159,21 +246,35 @@ def save(fig, path: Path) -> Path:
     return path
 
 
+def _run_figure_makers(result: SimulationResult, ds: xr.Dataset):
+    """(file name, maker) of every figure of ``hoistdyn run --out``."""
+    makers = [
+        (f"fig{no}_{var}.png", lambda var=var: payload_lifting_figure(ds, var))
+        for no, var in zip((5, 6, 7), PAYLOAD)
+    ]
+    makers += [
+        ("payload_whole_time.png", lambda: payload_full_figure(ds)),
+        ("carriage_displacement.png", lambda: carriage_figure(ds)),
+        ("rope_forces.png", lambda: rope_force_figure(ds)),
+        ("support_reactions.png", lambda: support_reaction_figure(ds)),
+        ("hoist_speed.png", lambda: hoist_speed_figure(ds)),
+        ("regime_timeline.png", lambda: regime_timeline_figure(ds)),
+        ("beam_deflection_envelope.png", lambda: envelope_figure(result)),
+        ("mode_shapes.png", lambda: mode_shape_figure(result)),
+    ]
+    return makers
+
+
 def run_figures(result: SimulationResult, ds: xr.Dataset | None = None) -> dict[str, object]:
-    """All figures of ``hoistdyn run --out``, by file name."""
+    """All figures of ``hoistdyn run --out``, by file name (the caller closes them)."""
     ds = result.to_xarray() if ds is None else ds
-    figs = {f"fig{no}_{var}.png": payload_lifting_figure(ds, var) for no, var in zip((5, 6, 7), PAYLOAD)}
-    figs["payload_whole_time.png"] = payload_full_figure(ds)
-    figs["carriage_displacement.png"] = carriage_figure(ds)
-    figs["rope_forces.png"] = rope_force_figure(ds)
-    figs["beam_deflection_envelope.png"] = envelope_figure(result)
-    figs["mode_shapes.png"] = mode_shape_figure(result)
-    return figs
+    return {name: make() for name, make in _run_figure_makers(result, ds)}
 
 
 def run_images(result: SimulationResult, ds: xr.Dataset | None = None) -> dict[str, bytes]:
-    """All run figures rendered as PNG bytes, by file name."""
-    return {name: png_bytes(fig) for name, fig in run_figures(result, ds).items()}
+    """All run figures rendered as PNG bytes, by file name (one figure open at a time)."""
+    ds = result.to_xarray() if ds is None else ds
+    return {name: png_bytes(make()) for name, make in _run_figure_makers(result, ds)}
 
 
 def overlay(datasets: dict[str, xr.Dataset], lift_off_time: float, out: Path) -> list[Path]:
@@ -195,7 +296,7 @@ def overlay(datasets: dict[str, xr.Dataset], lift_off_time: float, out: Path) ->
             else:
                 ax.plot(ds.time, da, ls, lw=1.2, label=model)
         _mark_lift_off(ax, lift_off_time)
-        _style(ax, "time from the start of pre-tensing (s)", label)
+        _style(ax, "time from the start of hoisting (s)", label)
         ax.legend(fontsize=8)
         paths.append(save(fig, out / name))
     return paths

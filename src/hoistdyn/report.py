@@ -126,7 +126,13 @@ def html_report(
         [f"v{i + 1}0, carriage {i} velocity", float(v), "m/s"]
         for i, v in enumerate(s["carriage_velocity_at_lift_off"])
     ]
-    rows.append(["t1, end of pre-tensing (eq. 22)", float(s["lift_off_time"]), "s"])
+    rows.append(
+        [
+            "t1, lift-off: the ground carries nothing (eq. 22 for the release model)",
+            float(s["lift_off_time"]),
+            "s",
+        ]
+    )
     parts.append(_table("State at lift-off (Table 5 analogue)", ["quantity", "value", "unit"], rows))
     rows = [
         [f"D{i + 1}, max |carriage {i} displacement|", float(d), "m"]
@@ -136,7 +142,17 @@ def html_report(
         ["D3, max |girder deflection|", float(s["max_beam_deflection"]), "m"],
         ["x of D3", float(s["max_beam_deflection_position"]), "m"],
         ["y_s, static deflection at x of D3", float(s["static_deflection"]), "m"],
-        ["F, max (F1 + F2) while lifting", float(s["max_rope_force_sum"]), "N"],
+        ["F, max (F1 + F2)", float(s["max_rope_force_sum"]), "N"],
+        ["max F1, F2", " / ".join(f"{v:.6g}" for v in s["max_rope_force"]), "N"],
+        ["min F1, F2 after lift-off", " / ".join(f"{v:.6g}" for v in s["min_rope_force"]), "N"],
+        [
+            "supports leave the ground (a / b)",
+            " / ".join(f"{v:.6g}" for v in s["support_lift_off_times"]),
+            "s",
+        ],
+        ["max support reaction", float(s["max_support_reaction"]), "N"],
+        ["rope slack events / landings", f"{s['slack_events']} / {s['landings']}", ""],
+        ["max |girder deflection| with self-weight", float(s["total_max_beam_deflection"]), "m"],
         ["φ1 = D3 / y_s (eq. 32)", float(s["phi1"]), ""],
         ["φ2 = F / (m g) (eq. 33)", float(s["phi2"]), ""],
         [
@@ -171,14 +187,25 @@ def html_report(
                 ("converged (< 1 %)", "ok") if rel < 0.01 else ("add modes (≥ 1 %)", "bad"),
             ]
         )
-    slack = min(s["min_rope_force"]) < 0
-    checks.append(
-        [
-            "smallest rope force (ropes are linear springs)",
-            f"{min(s['min_rope_force']):.4g} N",
-            ("a rope would go slack", "bad") if slack else ("ropes stay in tension", "ok"),
-        ]
-    )
+    least = min(s["min_rope_force"])
+    if a.tension_only:
+        checks.append(
+            [
+                "ropes after lift-off (tension-only)",
+                f"least force {least:.4g} N, {s['slack_events']} slack events",
+                ("a rope goes slack", "bad") if least <= 0 else ("ropes stay taut", "ok"),
+            ]
+        )
+    else:
+        checks.append(
+            [
+                "smallest rope force after lift-off (linear ropes may push)",
+                f"{least:.4g} N",
+                ("a rope would push: use tension-only ropes", "bad")
+                if least < 0
+                else ("ropes stay in tension", "ok"),
+            ]
+        )
     parts.append(_table("Assumption checks", ["check", "value", "verdict"], checks))
     parts.append("<h2>Figures</h2>")
     for name, png in images.items():
