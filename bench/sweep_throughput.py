@@ -3,9 +3,9 @@
 Run:  python bench/sweep_throughput.py      (about two minutes)
 
 Side by side in one run: the batched closed form in-process (1 and 2 threads), on a 2-worker
-Dask LocalCluster, and the per-case baseline of integrating the same equations with scipy's
-solve_ivp (DOP853, lift-off as an event) on 10 cases drawn from the same grid, with the
-baseline's accuracy against the closed form.
+Dask LocalCluster, and the per-case baseline of the same engine with every regime integrated by
+scipy's solve_ivp (DOP853, events located by solve_ivp, the same read-outs) on 10 cases drawn from
+the same grid, with the baseline's accuracy against the closed form.
 """
 
 from __future__ import annotations
@@ -82,7 +82,7 @@ def main():
     best = min(t / n for _, t, n in rows)
     for rtol, (t, e) in per_case.items():
         print(
-            f"solve_ivp DOP853 rtol {rtol:g}, integration only: {1e3 * t:8.1f} ms per case "
+            f"solve_ivp DOP853 rtol {rtol:g}, same engine and read-outs: {1e3 * t:8.1f} ms per case "
             f"(largest summary error vs closed form {e:.1e}); "
             f"closed-form sweep is {t / best:6.0f}x faster per case"
         )

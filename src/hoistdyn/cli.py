@@ -191,6 +191,8 @@ def _print_validation(d: dict) -> None:
     )
     spec = [
         ("t1 lift-off time (s)", "lift_off_time", None),
+        ("support a leaves the ground (s)", "support_lift_off_times", 0),
+        ("support b leaves the ground (s)", "support_lift_off_times", 1),
         ("D1 max |left carriage| (m)", "max_carriage_displacement", 0),
         ("D2 max |right carriage| (m)", "max_carriage_displacement", 1),
         ("D3 max |beam deflection| (m)", "max_beam_deflection", None),

@@ -94,6 +94,7 @@ def _add_girder(mbs, case: Case, opt: MultibodyOptions, supports: bool = True) -
     b = case.beam
     nodes = [mbs.AddNode(ii.NodePoint2DSlope1(referenceCoordinates=[xi, 0.0, 1.0, 0.0])) for xi in x]
     ea = axial_stiffness(case, opt.steel_density)
+    damping = bending_damping(case, opt) if b.damping_ratio > 0 else 0.0
     elements = [
         mbs.AddObject(
             ii.ObjectANCFCable2D(
@@ -101,6 +102,7 @@ def _add_girder(mbs, case: Case, opt: MultibodyOptions, supports: bool = True) -
                 massPerLength=b.mass_per_length,
                 bendingStiffness=b.bending_stiffness,
                 axialStiffness=ea,
+                bendingDamping=damping,
                 nodeNumbers=[n0, n1],
             )
         )
@@ -121,6 +123,17 @@ def _fix(mbs, ground_marker: int, node: int, coordinate: int, **kw) -> int:
     _, ii = _exudyn()
     mk = mbs.AddMarker(ii.MarkerNodeCoordinate(nodeNumber=node, coordinate=coordinate))
     return mbs.AddObject(ii.ObjectConnectorCoordinate(markerNumbers=[ground_marker, mk], **kw))
+
+
+def bending_damping(case: Case, opt: MultibodyOptions) -> float:
+    """The ANCF girder's bending damping d (moment d * curvature rate) for the case's damping ratio.
+
+    Material damping of this kind is stiffness-proportional, zeta_j = d omega_j / (2 EI): it is matched
+    at the first bending mode (from Exudyn's own eigen solver); higher modes are damped more than the
+    analytical model's constant modal ratio.
+    """
+    f1 = multibody_frequencies(case.replace(beam={"damping_ratio": 0.0}), 1, opt)[0][0]
+    return 2.0 * case.beam.damping_ratio * case.beam.bending_stiffness / (2 * np.pi * f1)
 
 
 def multibody_frequencies(case: Case, n: int, opt: MultibodyOptions | None = None) -> tuple[np.ndarray, int]:
@@ -215,6 +228,7 @@ class MultibodyResult:
     frequencies_hz: np.ndarray
     axial_modes_skipped: int
     wall_time: float
+    support_reaction: np.ndarray | None = None  # (time, 2): ground contact forces (release: holding force)
     summary: dict = field(default_factory=dict)
 
     @property
@@ -247,7 +261,7 @@ class MultibodyResult:
         )
 
 
-def _add_ropes(mbs, case, opt, g, payload_body, v0):
+def _add_ropes(mbs, case, opt, g, payload_body, drive):
     """Ropes between carriage nodes and payload suspension points.
 
     Returns ``forces(t)`` (the current rope forces, for the release check) and
@@ -267,42 +281,64 @@ def _add_ropes(mbs, case, opt, g, payload_body, v0):
     ]
     if opt.rope == "spring":
         tops = [mbs.AddMarker(ii.MarkerNodePosition(nodeNumber=g.carriage_nodes[i])) for i in roped]
+        tension_only = case.analysis.tension_only
+
+        def law(s_, sd_, r):
+            """Rope force from stretch and its rate: k s + c s', tension-only unless linear ropes."""
+            f = r.spring_rate * s_ + r.damping * sd_
+            if tension_only and (s_ <= 0 or f <= 0):
+                return 0.0
+            return f
+
         for top, bot, r in zip(tops, bottoms, ropes):
-            k = r.spring_rate
             mbs.AddObject(
                 ii.ObjectConnectorSpringDamper(
                     markerNumbers=[top, bot],
                     referenceLength=r.length,
-                    stiffness=k,
-                    # deltaL = current length - l0; the hoist shortens the unstretched length by v0 t
-                    springForceUserFunction=lambda mbs_, t, i, dl, dlt, k_, d_, f_, k=k: k * (dl + v0 * t),
+                    stiffness=r.spring_rate,
+                    # deltaL = current length - l0; the hoist shortens the unstretched length by u(t)
+                    springForceUserFunction=lambda mbs_, t, i, dl, dlt, k_, d_, f_, r=r: law(
+                        dl + drive.u(t) - r.slack, dlt + drive.du(t), r
+                    ),
                 )
             )
+
+        def stretch(a, b, t, r):
+            return np.linalg.norm(a - b) - r.length + drive.u(t) - r.slack
 
         def forces(t):
             out = []
             for top, bot, r in zip(tops, bottoms, ropes):
                 a = np.asarray(mbs.GetMarkerOutput(top, exu.OutputVariableType.Position))
                 b = np.asarray(mbs.GetMarkerOutput(bot, exu.OutputVariableType.Position))
-                out.append(r.spring_rate * (np.linalg.norm(a - b) - r.length + v0 * t))
+                va = np.asarray(mbs.GetMarkerOutput(top, exu.OutputVariableType.Velocity))
+                vb = np.asarray(mbs.GetMarkerOutput(bot, exu.OutputVariableType.Velocity))
+                e = (a - b) / max(np.linalg.norm(a - b), 1e-300)
+                out.append(law(stretch(a, b, t, r), float(e @ (va - vb)) + drive.du(t), r))
             return np.array(out)
 
-        pos = exu.OutputVariableType.Position
+        pos, vel = exu.OutputVariableType.Position, exu.OutputVariableType.Velocity
         sensors = [
             [
-                mbs.AddSensor(ii.SensorMarker(markerNumber=mk, outputVariableType=pos, storeInternal=True))
+                mbs.AddSensor(ii.SensorMarker(markerNumber=mk, outputVariableType=o, storeInternal=True))
                 for mk in pair
+                for o in (pos, vel)
             ]
             for pair in zip(tops, bottoms)
         ]
 
         def history():
             cols = []
-            for (st, sb), r in zip(sensors, ropes):
-                a, b = np.asarray(mbs.GetSensorStoredData(st)), np.asarray(mbs.GetSensorStoredData(sb))
-                cols.append(
-                    r.spring_rate * (np.linalg.norm(a[:, 1:3] - b[:, 1:3], axis=1) - r.length + v0 * a[:, 0])
-                )
+            for (sp, sv, bp, bv), r in zip(sensors, ropes):
+                a, va = np.asarray(mbs.GetSensorStoredData(sp)), np.asarray(mbs.GetSensorStoredData(sv))
+                b, vb = np.asarray(mbs.GetSensorStoredData(bp)), np.asarray(mbs.GetSensorStoredData(bv))
+                t = a[:, 0]
+                d = a[:, 1:3] - b[:, 1:3]
+                length = np.linalg.norm(d, axis=1)
+                rate = np.einsum("ij,ij->i", d / length[:, None], va[:, 1:3] - vb[:, 1:3])
+                st = length - r.length + drive.u(t) - r.slack
+                f = r.spring_rate * st + r.damping * (rate + drive.du(t))
+                cols.append(np.where((st > 0) & (f > 0), f, 0.0) if tension_only else f)
             return np.stack(cols, axis=1)
 
         return forces, history
@@ -333,7 +369,7 @@ def _add_ropes(mbs, case, opt, g, payload_body, v0):
         for c in (0, 1):  # rope top follows the carriage; the drum winds in at v0
             m0 = mbs.AddMarker(ii.MarkerNodeCoordinate(nodeNumber=car, coordinate=c))
             m1 = mbs.AddMarker(ii.MarkerNodeCoordinate(nodeNumber=rn[0], coordinate=c))
-            kw = {"offsetUserFunction": lambda mbs_, t, item, off: v0 * t} if c == 1 else {}
+            kw = {"offsetUserFunction": lambda mbs_, t, item, off: drive.u(t)} if c == 1 else {}
             mbs.AddObject(ii.ObjectConnectorCoordinate(markerNumbers=[m0, m1], **kw))
         mbs.AddObject(
             ii.ObjectJointRevolute2D(
@@ -366,16 +402,155 @@ def _add_ropes(mbs, case, opt, g, payload_body, v0):
     return forces, history
 
 
+class _Drive:
+    """The hoist profile u(t) for the multibody user functions (written here, not taken from the kernel).
+
+    From rest the speed moves at the acceleration towards the creep speed, then the rated speed
+    (jumps without an acceleration); the creep ends at a time or, set once known, at lift-off.
+    """
+
+    def __init__(self, case: Case):
+        h = case.hoist
+        self.v, self.a, self.vc = h.speed, h.acceleration, h.creep_speed
+        self.switch = None if h.creep_end in (None, "lift-off") else float(h.creep_end)
+        self._key, self._pieces = object(), []
+
+    def pieces(self):
+        if self._key != self.switch:
+            self._key, self._pieces = self.switch, self._build()
+        return self._pieces
+
+    def _build(self):
+        targets = [(0.0, self.v)] if self.vc is None else [(0.0, self.vc)]
+        if self.vc is not None and self.switch is not None:
+            targets.append((self.switch, self.v))
+        out, u, v, t = [], 0.0, 0.0, 0.0
+        for k, (start, target) in enumerate(targets):
+            end = targets[k + 1][0] if k + 1 < len(targets) else np.inf
+            if out and start > t:
+                t0, u0, v0, a0 = out[-1]
+                u, v, t = u0 + v0 * (start - t0) + a0 * (start - t0) ** 2 / 2, v0 + a0 * (start - t0), start
+            if self.a is None or v == target:
+                out.append((t, u, target, 0.0))
+                v = target
+                continue
+            acc = self.a if target > v else -self.a
+            ramp = t + (target - v) / acc
+            out.append((t, u, v, acc))
+            if ramp < end:
+                u, v, t = u + v * (ramp - t) + acc * (ramp - t) ** 2 / 2, target, ramp
+                out.append((t, u, v, 0.0))
+        return out
+
+    def _piece(self, t):
+        for p in reversed(self.pieces()):
+            if t >= p[0]:
+                return p
+        return self.pieces()[0]
+
+    def u(self, t):
+        if np.ndim(t):
+            return np.array([self.u(x) for x in np.asarray(t)])
+        t0, u0, v0, a0 = self._piece(t)
+        return u0 + v0 * (t - t0) + a0 * (t - t0) ** 2 / 2
+
+    def du(self, t):
+        if np.ndim(t):
+            return np.array([self.du(x) for x in np.asarray(t)])
+        t0, _, v0, a0 = self._piece(t)
+        return v0 + a0 * (t - t0)
+
+
+#: penalty stiffness of a rigid ground per support, relative to the ropes' total stiffness
+RIGID_GROUND_PENALTY = 4.0e3
+
+
+def _add_ground(mbs, case: Case, g: _Girder, pn: int, pb: int, l0: float):
+    """Compression-only contact at the payload's two supports (rigid: a stiff penalty), x held.
+
+    Returns ``reactions()`` (the current contact forces) and ``history()`` (sampled, (time, 2)).
+    """
+    exu, ii = _exudyn()
+    gr = case.ground
+    xc, (xa, xb) = case.payload.centre, gr.supports
+    mg = case.payload.mass * case.analysis.gravity
+    react0 = np.array([mg * (xb - xc), mg * (xc - xa)]) / (xb - xa)
+    k_ropes = sum(case.carriage[i].rope.spring_rate for i in case.roped_carriages)
+    if gr.kind == "compliant":
+        kc, cc = gr.stiffness, gr.damping or 0.0
+    else:  # stiff and, for a plastic landing, critically damped on the payload's mass
+        kc = RIGID_GROUND_PENALTY * k_ropes
+        cc = 2.0 * np.sqrt(kc * case.payload.mass)
+    delta0 = react0 / kc
+    _fix(mbs, g.ground_marker, pn, 0)  # ropes vertical: no horizontal motion of the payload
+    markers, nodes = [], []
+    for x_s in (xa, xb):
+        nd = mbs.AddNode(ii.NodePointGround(referenceCoordinates=[x_s, -l0, 0.0]))
+        m0 = mbs.AddMarker(ii.MarkerNodePosition(nodeNumber=nd))
+        m1 = mbs.AddMarker(ii.MarkerBodyPosition(bodyNumber=pb, localPosition=[x_s - xc, 0.0, 0.0]))
+        markers.append(m1)
+        nodes.append(nd)
+
+    def law(rise, rate, k):
+        d = delta0[k] - rise
+        f = kc * d - cc * rate
+        return f if (d > 0 and f > 0) else 0.0
+
+    for k, m1 in enumerate(markers):
+        m0 = mbs.AddMarker(ii.MarkerNodePosition(nodeNumber=nodes[k]))
+        mbs.AddObject(
+            ii.ObjectConnectorCartesianSpringDamper(
+                markerNumbers=[m0, m1],
+                stiffness=[0.0, 0.0, 0.0],
+                # the connector's force acts against the displacement of marker 1: return -F to push up
+                springForceUserFunction=lambda mbs_, t, i, u, v, k_, d_, off, k=k: [
+                    0.0,
+                    -law(u[1], v[1], k),
+                    0.0,
+                ],
+            )
+        )
+    pos, vel = exu.OutputVariableType.Position, exu.OutputVariableType.Velocity
+    sensors = [
+        [
+            mbs.AddSensor(ii.SensorMarker(markerNumber=m1, outputVariableType=o, storeInternal=True))
+            for o in (pos, vel)
+        ]
+        for m1 in markers
+    ]
+
+    def reactions():
+        out = []
+        for k, m1 in enumerate(markers):
+            p = np.asarray(mbs.GetMarkerOutput(m1, pos))[1] + l0
+            v = np.asarray(mbs.GetMarkerOutput(m1, vel))[1]
+            out.append(law(p, v, k))
+        return np.array(out)
+
+    def history():
+        cols = []
+        for k, (sp, sv) in enumerate(sensors):
+            p = np.asarray(mbs.GetSensorStoredData(sp))[:, 2] + l0
+            v = np.asarray(mbs.GetSensorStoredData(sv))[:, 2]
+            d = delta0[k] - p
+            f = kc * d - cc * v
+            cols.append(np.where((d > 0) & (f > 0), f, 0.0))
+        return np.stack(cols, axis=1)
+
+    return reactions, history
+
+
 def simulate_multibody(
     case: Case, opt: MultibodyOptions | None = None, progress: bool = False
 ) -> MultibodyResult:
-    """Pre-tensing with the payload on the ground, release at F1 + F2 = m g, then ``duration`` of lifting."""
+    """Hoisting from rest, the lift-off (release at F1 + F2 = m g, or off two ground supports), then
+    ``duration`` of lifting."""
     import time
 
     exu, ii = _exudyn()
     opt = opt or MultibodyOptions()
     a = case.analysis
-    v0, m, g_acc = case.hoist.speed, case.payload.mass, a.gravity
+    m, g_acc = case.payload.mass, a.gravity
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
     g = _add_girder(mbs, case, opt)
@@ -388,8 +563,13 @@ def simulate_multibody(
             loadVector=[0.0, -m * g_acc, 0.0],
         )
     )
-    holds = [_fix(mbs, g.ground_marker, pn, c) for c in range(3)]  # the ground holds x, y, rotation
-    forces, rope_history = _add_ropes(mbs, case, opt, g, pb, v0)
+    drive = _Drive(case)
+    release = case.ground.kind == "release"
+    if release:
+        holds = [_fix(mbs, g.ground_marker, pn, c) for c in range(3)]  # the ground holds x, y, rotation
+    else:
+        reactions, reaction_history = _add_ground(mbs, case, g, pn, pb, l0)
+    forces, rope_history = _add_ropes(mbs, case, opt, g, pb, drive)
     ov = exu.OutputVariableType
     s_nodes = [
         mbs.AddSensor(ii.SensorNode(nodeNumber=nd, outputVariableType=ov.Coordinates, storeInternal=True))
@@ -405,8 +585,14 @@ def simulate_multibody(
     ]
     state: dict = {"t1": None, "previous": None, "steps": 0}
     weight = m * g_acc
-    # generous bound on the pre-tensing time: rigid estimate m g / (sum k v0) times 20
-    t_bound = 20 * weight / (sum(case.carriage[i].rope.spring_rate for i in case.roped_carriages) * v0)
+    k_sum = sum(case.carriage[i].rope.spring_rate for i in case.roped_carriages)
+    slack = max(case.carriage[i].rope.slack for i in case.roped_carriages)
+    # generous bound on the time to lift-off: the slack and 20 times the rigid stretch m g / sum k, wound in
+    need = slack + 20 * weight / k_sum
+    t_bound, t_probe = 0.0, 1e-3
+    while drive.u(t_probe) < need and t_probe < 1e4:
+        t_probe *= 1.5
+    t_bound = t_probe + 1.0
     bar = None
     if progress:
         from tqdm import tqdm
@@ -419,20 +605,37 @@ def simulate_multibody(
             bar_format="{desc}: {n:.3f} sim-s [{elapsed}]",
         )
 
+    def lifted(t):
+        """Whether the ground carries nothing now; t1 interpolated within the last step."""
+        if release:
+            s = float(forces(t).sum())
+            if s >= weight:  # released at the start of this step
+                tp, sp = state["previous"] or (t, s)
+                state["t1"] = tp + (weight - sp) / (s - sp) * (t - tp) if s > sp else t
+                for o in holds:
+                    mbs.SetObjectParameter(o, "activeConnector", False)
+                return True
+            state["previous"] = (t, s)
+            return False
+        r = reactions()
+        if np.all(r <= 0):
+            tp, rp = state["previous"] or (t, r)
+            last = int(np.argmax(rp))  # the support that let go last
+            state["t1"] = tp + rp[last] / (rp[last] - r[last]) * (t - tp) if rp[last] > 0 else t
+            return True
+        state["previous"] = (t, r)
+        return False
+
     def pre_step(mbs_, t):
         state["steps"] += 1
         if bar is not None and state["steps"] % 200 == 0:
             bar.n = round(t, 3)
             bar.refresh()
         if state["t1"] is None:
-            s = float(forces(t).sum())
-            if s >= weight:  # released at the start of this step; t1 interpolated within the last step
-                tp, sp = state["previous"] or (t, s)
-                state["t1"] = tp + (weight - sp) / (s - sp) * (t - tp) if s > sp else t
+            if lifted(t):
                 state["release"] = t
-                for o in holds:
-                    mbs.SetObjectParameter(o, "activeConnector", False)
-            state["previous"] = (t, s)
+                if drive.vc is not None and drive.switch is None:  # HD3: creep until lift-off
+                    drive.switch = state["t1"]
             return True
         return t < state["release"] + a.duration - 0.5 * opt.step
 
@@ -464,6 +667,11 @@ def simulate_multibody(
     cvel = np.stack([np.asarray(mbs.GetSensorStoredData(s))[:, 2] for s in s_cvel], axis=1)
     pd, pv, pr = (np.asarray(mbs.GetSensorStoredData(s)) for s in s_pay)
     rope = rope_history()
+    if release:
+        held = (t < state["release"])[:, None]
+        react = np.where(held, np.maximum(weight - rope.sum(axis=1), 0.0)[:, None], 0.0) * np.ones((1, 2))
+    else:
+        react = reaction_history()
     freqs, skipped = multibody_frequencies(case, a.modes, opt)
     res = MultibodyResult(
         case,
@@ -482,6 +690,7 @@ def simulate_multibody(
         freqs,
         skipped,
         wall,  # Exudyn's rotation is counter-clockwise
+        react,
     )
     res.summary = multibody_summary(res)
     return res
@@ -508,8 +717,25 @@ def multibody_summary(r: MultibodyResult) -> dict:
     vt = [float(np.interp(t1, t, r.carriage_velocity[:, i])) for i in range(yc.shape[1])]
     d3, x3, it = _max_deflection(r)
     ys = static_deflection_multibody(case, x3, r.options)
-    fsum = r.rope_force.sum(axis=1)[lifting]
+    fsum = r.rope_force.sum(axis=1)  # over the whole time, as the analytical model's
     weight = case.payload.mass * case.analysis.gravity
+    after = t >= t1
+    R = r.support_reaction if r.support_reaction is not None else np.zeros((len(t), 2))
+    opened = []
+    for k in range(2):
+        if case.ground.kind == "release":
+            opened.append(t1)
+            continue
+        z = np.flatnonzero(R[:, k] <= 0)
+        if not len(z):
+            opened.append(float("nan"))
+            continue
+        i = z[0]  # interpolated within the last step, as t1
+        opened.append(
+            float(t[i - 1] + R[i - 1, k] / (R[i - 1, k] - R[i, k]) * (t[i] - t[i - 1])) if i else float(t[i])
+        )
+    taut = r.rope_force > 0
+    contact = R > 0
     ang = r.payload_angle[lifting]
     tl = t[lifting]
     return {
@@ -526,7 +752,12 @@ def multibody_summary(r: MultibodyResult) -> dict:
         "max_beam_deflection_time": float(t[it]),
         "static_deflection": ys,
         "max_rope_force_sum": float(fsum.max()),
-        "min_rope_force": r.rope_force.min(axis=0).tolist(),
+        "max_rope_force": r.rope_force.max(axis=0).tolist(),
+        "min_rope_force": r.rope_force[after].min(axis=0).tolist(),
+        "support_lift_off_times": opened,
+        "max_support_reaction": float(R.max()),
+        "slack_events": int(np.sum(taut[:-1] & ~taut[1:])),
+        "landings": int(np.sum(~contact[:-1] & contact[1:] & after[1:, None])),
         "phi1": d3 / ys,
         "phi2": float(fsum.max()) / weight,
         "payload_velocity_range": [

@@ -14,6 +14,7 @@ from .simulate import SimulationResult, simulate
 COMPARED = (
     "frequencies_hz",
     "lift_off_time",
+    "support_lift_off_times",
     "carriage_displacement_at_lift_off",
     "carriage_velocity_at_lift_off",
     "max_carriage_displacement",
@@ -33,7 +34,8 @@ def relative_error_percent(analytical: dict, multibody: dict) -> dict:
     out = {}
     for k in COMPARED:
         a, b = np.asarray(analytical[k], float), np.asarray(multibody[k], float)
-        err = 100 * np.abs(b - a) / np.abs(a)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            err = 100 * np.abs(b - a) / np.abs(a)
         out[k] = err.tolist() if err.ndim else float(err)
     return out
 
