@@ -23,18 +23,10 @@ sys.path.insert(0, os.path.dirname(__file__))
 import hoistdyn as hd  # noqa: E402
 import hoistdyn.sweeps as sw  # noqa: E402
 from _ivp import simulate_ivp  # noqa: E402
+from _timing import best_of  # noqa: E402
 
 VARY = {"hoist.speed": np.linspace(0.05, 0.5, 40), "hoist.acceleration": np.linspace(0.2, 1.0, 25)}
 KEYS = ["lift_off_time", "max_beam_deflection", "max_rope_force_sum", "phi1", "phi2"]
-
-
-def best_of(f, n=3):
-    out, t_best = None, np.inf
-    for _ in range(n):
-        t = time.perf_counter()
-        out = f()
-        t_best = min(t_best, time.perf_counter() - t)
-    return out, t_best
 
 
 def main():

@@ -21,18 +21,10 @@ sys.path.insert(0, os.path.dirname(__file__))
 import hoistdyn as hd  # noqa: E402
 import hoistdyn.sweeps as sw  # noqa: E402
 from _ivp import simulate_ivp  # noqa: E402
+from _timing import best_of  # noqa: E402
 
 VARY = {"hoist.speed": np.linspace(0.05, 0.5, 50), "payload.centre": np.linspace(3.0, 5.0, 40)}
 KEYS = ["lift_off_time", "max_beam_deflection", "max_rope_force_sum", "phi1", "phi2"]
-
-
-def timed(f, repeat=3):
-    best, out = np.inf, None
-    for _ in range(repeat):
-        t = time.perf_counter()
-        out = f()
-        best = min(best, time.perf_counter() - t)
-    return out, best
 
 
 def main():
@@ -45,7 +37,7 @@ def main():
     rows = []
     for threads in (1, 2):
         sw.THREADS = threads
-        df, t = timed(lambda: sw.sweep(case, VARY))
+        df, t = best_of(lambda: sw.sweep(case, VARY))
         rows.append((f"batched closed form, in-process, {threads} thread(s)", t, len(df)))
     from dask.distributed import Client, LocalCluster
 
@@ -56,7 +48,7 @@ def main():
     ):
         start = time.perf_counter() - t0
         client.run(lambda: sw.sweep(hd.paper_case(), {"hoist.speed": [0.1]}))  # warm each worker's cache
-        dist, t = timed(lambda: sw.sweep(case, VARY, scheduler=client))
+        dist, t = best_of(lambda: sw.sweep(case, VARY, scheduler=client))
     rows.append(("batched closed form, Dask LocalCluster, 2 workers", t, len(dist)))
     same = dist.equals(df)
     rng = np.random.default_rng(1)

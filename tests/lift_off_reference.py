@@ -71,6 +71,7 @@ def read_case(text: str) -> dict:
         "T": a.get("duration", 3.0),
         "g": a.get("gravity", 9.81),
         "linear": a.get("ropes") == "linear",
+        "release": d["payload"].get("release"),
     }
 
 
@@ -228,6 +229,7 @@ def reference(d: dict, dt: float = 2e-5) -> dict:
     def accel(t, s, mode):
         """Accelerations and the reactions of the closed rigid supports (or the hold force); s may be (N, nt)."""
         eta, deta, y, th, dy, dth = unpack(s)
+        m, J = mode["m"], mode["J"]  # the payload's, which a release changes
         _, _, F, _ = rope(t, s, mode)
         F2 = np.atleast_2d(F.T).T.reshape(2, -1)
         ddeta = (
@@ -315,7 +317,14 @@ def reference(d: dict, dt: float = 2e-5) -> dict:
                     )
         return ev
 
-    mode = {"hold": ground == "release", "contact": [ground == "supports"] * 2, "taut": list(slack <= 0)}
+    mode = {
+        "hold": ground == "release",
+        "contact": [ground == "supports"] * 2,
+        "taut": list(slack <= 0),
+        "m": m,
+        "J": J,
+    }
+    t_rel = None  # when part of the payload is let go
     s = np.zeros(N)
     t = 0.0
     t1 = None
@@ -325,7 +334,8 @@ def reference(d: dict, dt: float = 2e-5) -> dict:
     landings, first_landing, slack_events = 0, None, 0
     while t < t_end - 1e-12:
         limit = t_end if t1 is not None else 200.0
-        nxt = min([b for b in drive.breaks() if b > t + 1e-12] + [limit])
+        pending = [t_rel] if t_rel is not None and t_rel > t + 1e-12 else []
+        nxt = min([b for b in drive.breaks() if b > t + 1e-12] + [limit] + pending)
         ev = events(mode)
         sol = solve_ivp(
             rhs(mode),
@@ -344,7 +354,10 @@ def reference(d: dict, dt: float = 2e-5) -> dict:
         s = sol.y[:, -1].copy()
         t = t_new
         if not hit:
-            continue  # a drive breakpoint or the end
+            if t_rel is not None and abs(t - t_rel) <= 1e-12 and mode["m"] == m:
+                keep = 1 - d["release"]["mass"] / m
+                mode["m"], mode["J"] = m * keep, J * keep
+            continue  # a drive breakpoint, the release or the end
         names = [h for h, th in hit if abs(th - t) <= 1e-12 + 1e-10 * t]
         for name in names:
             if name == "hold":
@@ -366,7 +379,7 @@ def reference(d: dict, dt: float = 2e-5) -> dict:
                         landings += 1
                         first_landing = t if first_landing is None else first_landing
                     if rigid:
-                        s = _impact(s, n, m, J, ds, mode, i, d["e"])
+                        s = _impact(s, n, mode["m"], mode["J"], ds, mode, i, d["e"])
                         # a landing support that is pulled off at once stays open
                         if accel(t, s, mode)[3][i] < 0:
                             mode["contact"][i] = False
@@ -374,6 +387,8 @@ def reference(d: dict, dt: float = 2e-5) -> dict:
         if t1 is None and not on_ground:
             t1 = t
             t_end = t1 + d["T"]
+            if d["release"] is not None:
+                t_rel = t1 + d["release"]["at"]
             if ground == "release":
                 opened = [t, t]
             if drive.creep == "until-lift-off":
@@ -399,6 +414,7 @@ def reference(d: dict, dt: float = 2e-5) -> dict:
         dt,
         n,
         Yr,
+        t_rel,
     )
 
 
@@ -452,6 +468,7 @@ def _summary(
     dt,
     n,
     Yr,
+    t_rel=None,
 ):
     W, Wslope = Ws
     m, g = d["m"], d["g"]
@@ -518,4 +535,13 @@ def _summary(
         "first_landing_time": first_landing,
         "slack_events": slack_events,
         "rise_at_end": float(y[-1]),
+        **(
+            {}
+            if t_rel is None
+            else {
+                "release_time": t_rel,
+                "min_rope_force_sum_after_release": float(fsum[T >= t_rel - 1e-12].min()),
+                "phi3": float(fsum[T >= t_rel - 1e-12].min()) / (m * g),
+            }
+        ),
     }

@@ -3,7 +3,8 @@
 Cases other than the paper's, each feature alone and combined: rigid supports with an accelerating
 drive on a three-carriage girder; slack ropes with dashpots, a damped girder on a damped compliant
 ground and a creep until lift-off (HD3); a fast hoist whose slack rope lets the payload come down
-onto the ground again (plastic landing); the release model with a timed creep (HD2) and damping.
+onto the ground again (plastic landing); the release model with a timed creep (HD2) and damping;
+a grab that lets 65 % of its load go 0.6 s after lift-off (the phi3 event), so that a rope slackens.
 
 Asked: frequencies 1e-6, every summary quantity 1e-4 relative. The reference's own resolution: its
 Hermite FE girder (12 elements/m) errs by ~1e-8 on the frequencies; its peaks come from a sample at
@@ -150,6 +151,36 @@ duration = 2.0
 """,
 }
 
+CASES["grab_release_slack"] = """name = "grab lets 65 % go after lift-off"
+[beam]
+span = 20.0
+mass = 1.1e4
+elastic_modulus = 2.06e11
+second_moment = 9.0e-3
+damping_ratio = 0.01
+[[carriage]]
+position = 7.5
+mass = 2.0e3
+rope = { stiffness = 3.0e6, length = 10.0 }
+[[carriage]]
+position = 12.0
+mass = 2.4e3
+rope = { stiffness = 2.2e6, length = 10.0, damping = 2.0e3 }
+[payload]
+mass = 1.2e4
+rotary_inertia = 3.0e4
+centre = 9.4
+release = { mass = 7.8e3, at = 0.6 }
+[ground]
+model = "supports"
+supports = [8.4, 11.0]
+[hoist]
+speed = 0.25
+acceleration = 0.5
+[analysis]
+duration = 1.6
+"""
+
 EXACT = [
     "lift_off_time",
     "max_beam_deflection",
@@ -198,6 +229,15 @@ def test_every_summary_quantity(pair):
     )
     for key in ("landings", "slack_events"):
         assert ours[key] == ref[key], key
+    if "release_time" in ref:
+        for key in ("release_time", "phi3"):
+            assert ours[key] == pytest.approx(ref[key], rel=1e-4), key
+        # the least hoist load may be 0 (a slack rope): measured against the largest
+        assert ours["min_rope_force_sum_after_release"] == pytest.approx(
+            ref["min_rope_force_sum_after_release"], abs=1e-4 * ref["max_rope_force_sum"]
+        )
+    else:
+        assert ours["release_time"] is None and ours["phi3"] is None
     if ref["first_landing_time"] is None:
         assert ours["first_landing_time"] is None
     else:
@@ -212,6 +252,9 @@ def test_the_cases_exercise_what_they_are_named_for(pair):
     if name == "slack_dashpots_compliant_creep":
         a, b = ours["support_lift_off_times"]
         assert a != b and ours["lift_off_time"] == pytest.approx(max(a, b))
+    if name == "grab_release_slack":
+        # the release is what brings a rope to slack: phi3 well below the code's rapid release
+        assert ours["slack_events"] >= 1 and ours["phi3"] < 1 - 0.65 * 1.5
     if name == "supports_ramp_three_carriages":
         a, b = ours["support_lift_off_times"]
         assert abs(a - b) > 0.1  # the supports leave the ground one after the other

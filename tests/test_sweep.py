@@ -8,10 +8,10 @@ import hoistdyn as hd
 from conftest import edit
 from hoistdyn.batch import summaries
 from hoistdyn.cli import main
+from hoistdyn.codes import en13001_phi2
+from hoistdyn.codes import hoisting_class_of as hoisting_class
 from hoistdyn.sweeps import (
     ParameterPathError,
-    en13001_phi2,
-    hoisting_class,
     parse_path,
     parse_vary,
     sample,

@@ -5,12 +5,14 @@ from .case import (
     Case,
     CaseError,
     builtin_case,
+    builtin_case_text,
     case_from_dict,
     load_case,
     loads_case,
     paper_case,
     paper_case_text,
 )
+from .design import DesignResult, design
 from .modes import BeamModes, beam_modes
 from .options import RK4, Exact, OutputGrid
 from .simulate import AssumptionWarning, SimulationError, SimulationResult, simulate
@@ -22,6 +24,7 @@ __all__ = [
     "BeamModes",
     "Case",
     "CaseError",
+    "DesignResult",
     "Exact",
     "OutputGrid",
     "ParameterPathError",
@@ -30,7 +33,9 @@ __all__ = [
     "SimulationResult",
     "beam_modes",
     "builtin_case",
+    "builtin_case_text",
     "case_from_dict",
+    "design",
     "load_case",
     "loads_case",
     "paper_case",

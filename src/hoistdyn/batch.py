@@ -54,11 +54,29 @@ def solve_group(cases: Sequence[Case], solver, modes: BeamModes | None = None) -
     bounds = np.array([lift_off_bound(c) for c in cases])
     if hasattr(solver, "prepare"):
         solver.prepare(model)
-    return run(model, drives, durations, bounds, solver), modes
+    return run(model, drives, durations, bounds, solver, _releases(cases, model)), modes
 
 
-def summary_columns(cases: Sequence[Case], solver=None) -> tuple[dict[str, NDArray], list]:
-    """Summary quantities of ``cases`` as arrays in case order, and each case's error (or None)."""
+def _releases(cases: Sequence[Case], model) -> NDArray | None:
+    """(B, 3) [delay s, M, J after the release] in the model's units; None when no case lets go."""
+    if all(c.payload.release is None for c in cases):
+        return None
+    out = np.full((len(cases), 3), np.nan)
+    for b, c in enumerate(cases):
+        rel = c.payload.release
+        if rel is not None:
+            keep = 1.0 - rel.mass / c.payload.mass
+            out[b] = (rel.at, model.M[b] * keep, model.J[b] * keep)
+    return out
+
+
+def summary_columns(
+    cases: Sequence[Case], solver=None, quantities: str = "all"
+) -> tuple[dict[str, NDArray], list]:
+    """Summary quantities of ``cases`` as arrays in case order, and each case's error (or None).
+
+    ``quantities``: "all", or "phi2" for the hoist load alone (:data:`hoistdyn.metrics.PHI2_KEYS`).
+    """
     from .solvers.exact import ExactSolver
 
     solver = solver or ExactSolver()
@@ -67,7 +85,7 @@ def summary_columns(cases: Sequence[Case], solver=None) -> tuple[dict[str, NDArr
     for idx in groups(cases).values():
         group = [cases[i] for i in idx]
         r, modes = solve_group(group, solver)
-        parts.append((idx, _columns(r, group, modes)))
+        parts.append((idx, _columns(r, group, modes, quantities)))
         for i, e in zip(idx, r.errors):
             errors[i] = e
     out: dict[str, NDArray] = {}

@@ -118,10 +118,29 @@ class Carriage(_Strict):
     rope: Rope | None = None
 
 
+class Release(_Strict):
+    """Part of the payload let go in the air (grab or magnet; EN 13001-2 4.2.2.3, the phi3 event)."""
+
+    #: kg let go; the rest keeps its centre, and its rotary inertia in proportion to its mass
+    mass: Positive
+    #: s after lift-off
+    at: NonNegative
+
+
 class Payload(_Strict):
     mass: Positive
     rotary_inertia: Positive
     centre: Positive
+    release: Release | None = None
+
+    @model_validator(mode="after")
+    def _release_fits(self) -> Payload:
+        if self.release is not None and not self.release.mass < self.mass:
+            raise ValueError(
+                f"payload.release.mass = {self.release.mass:g} kg must be below "
+                f"payload.mass = {self.mass:g} kg"
+            )
+        return self
 
 
 class Hoist(_Strict):
@@ -235,6 +254,49 @@ class Analysis(_Strict):
         return self.ropes == "tension-only"
 
 
+Distribution = tuple[Literal["uniform", "normal"], float, float]
+
+
+class Design(_Strict):
+    """``[design]``: dynamic factors for the hoist drive classes of EN 13001-2 (``hoistdyn design``)."""
+
+    #: HD1..HD5; absent: every class is simulated and tabled, none is checked
+    drive_class: Literal["HD1", "HD2", "HD3", "HD4", "HD5"] | None = None
+    #: the class the designer assumes; absent: the table shows all four and the class reached
+    hoisting_class: Literal["HC1", "HC2", "HC3", "HC4"] | None = None
+    #: v_h,max (m/s); absent: hoist.speed
+    rated_speed: Positive | None = None
+    #: v_h,cs (m/s) of HD2/HD3; absent: hoist.creep_speed, else a tenth of the rated speed
+    creep_speed: Positive | None = None
+    #: m/s^2 of the drive; absent: hoist.acceleration (absent too: every speed step is a jump)
+    acceleration: Positive | None = None
+    #: HD2: how long the operator creeps (s); absent: until the load has left the ground
+    creep_time: Positive | None = None
+    #: parameter path -> ["uniform", low, high] or ["normal", mean, std]: a Monte Carlo envelope
+    uncertain: dict[str, Distribution] = {}
+    samples: Annotated[int, Field(ge=1, le=1_000_000)] = 2000
+    #: the percentile of the Monte Carlo sample taken as the design value
+    percentile: Annotated[float, Field(gt=0, le=100, allow_inf_nan=False)] = 95.0
+    seed: Annotated[int, Field(ge=0)] = 0
+    #: part of the payload let go after lift-off, for phi3 (EN 13001-2 4.2.2.3)
+    release: Release | None = None
+    #: beta3 of EN 13001-2 4.2.2.3: "slow" (0.5, grabs, slow-release devices) or "rapid" (1.0)
+    release_rate: Literal["slow", "rapid"] = "rapid"
+
+    @model_validator(mode="after")
+    def _consistent(self) -> Design:
+        if self.uncertain and self.drive_class is None:
+            raise ValueError("design.uncertain needs design.drive_class (the class whose envelope is wanted)")
+        for path, (dist, a, b) in self.uncertain.items():
+            if not (math.isfinite(a) and math.isfinite(b)):
+                raise ValueError(f"design.uncertain['{path}']: the two numbers must be finite")
+            if dist == "uniform" and not a < b:
+                raise ValueError(f"design.uncertain['{path}']: uniform needs low < high (got {a:g}, {b:g})")
+            if dist == "normal" and not b > 0:
+                raise ValueError(f"design.uncertain['{path}']: normal needs a std > 0 (got {b:g})")
+        return self
+
+
 class Case(_Strict):
     """One crane analysis. ``carriage`` lists lumped masses; exactly two carry the payload's ropes."""
 
@@ -245,6 +307,7 @@ class Case(_Strict):
     hoist: Hoist
     ground: Ground = Ground()
     analysis: Analysis = Analysis()
+    design: Design | None = None
 
     @model_validator(mode="after")
     def _geometry(self) -> Case:
@@ -279,6 +342,13 @@ class Case(_Strict):
                     f"either side of payload.centre = {self.payload.centre:g} m"
                 )
         self._physics_fits_formulation()
+        self._design_fits()
+        rel = self.payload.release
+        if rel is not None and not rel.at < self.analysis.duration:
+            raise ValueError(
+                f"payload.release.at = {rel.at:g} s must fall within analysis.duration = "
+                f"{self.analysis.duration:g} s after lift-off"
+            )
         for i in roped:
             if self.carriage[i].rope.slack > 0 and not self.analysis.tension_only:
                 raise ValueError(
@@ -286,6 +356,35 @@ class Case(_Strict):
                     '(analysis.ropes = "linear" would push the payload at t = 0)'
                 )
         return self
+
+    def _design_fits(self) -> None:
+        d = self.design
+        if d is None:
+            return
+        rated = d.rated_speed or self.hoist.speed
+        creep = d.creep_speed or self.hoist.creep_speed
+        if creep is not None and not creep < rated:
+            raise ValueError(
+                f"design.creep_speed = {creep:g} m/s must be below the rated speed {rated:g} m/s "
+                "(design.rated_speed, or hoist.speed)"
+            )
+        if d.creep_time is not None and d.drive_class not in (None, "HD2"):
+            raise ValueError(f"design.creep_time applies to HD2 (the operator's creep), not {d.drive_class}")
+        if d.release is not None:
+            if not d.release.mass < self.payload.mass:
+                raise ValueError(
+                    f"design.release.mass = {d.release.mass:g} kg must be below "
+                    f"payload.mass = {self.payload.mass:g} kg"
+                )
+            if not d.release.at < self.analysis.duration:
+                raise ValueError(
+                    f"design.release.at = {d.release.at:g} s must fall within analysis.duration = "
+                    f"{self.analysis.duration:g} s after lift-off"
+                )
+        if self.analysis.formulation == "paper":
+            raise ValueError(
+                'design: the design study runs the lift-off physics; use formulation = "consistent"'
+            )
 
     def _physics_fits_formulation(self) -> None:
         """The paper formulation is the printed eq. 21, 27-28: none of the lift-off physics applies."""
@@ -301,6 +400,8 @@ class Case(_Strict):
                 new.append(f"carriage[{i}].rope.slack")
         if self.ground.model != "release":
             new.append("ground.model")
+        if self.payload.release is not None:
+            new.append("payload.release")
         for k in ("acceleration", "creep_speed"):
             if getattr(self.hoist, k) is not None:
                 new.append(f"hoist.{k}")

@@ -240,7 +240,8 @@ def _cmd_validate(args) -> int:
 
 
 def _cmd_sweep(args) -> int:
-    from .sweeps import hoisting_class, parse_vary, sweep
+    from .codes import hoisting_class_of
+    from .sweeps import parse_vary, sweep
 
     case = _case(args.case)
     if not args.vary:
@@ -283,10 +284,118 @@ def _cmd_sweep(args) -> int:
         ok = df[df["error"] == ""]
         for v, g in ok.groupby("hoist.speed"):
             lo, hi = g["phi2"].min(), g["phi2"].max()
-            cls = hoisting_class(hi, v)
+            cls = hoisting_class_of(hi, v)
             rng = f"{lo:.3f}..{hi:.3f}" if hi > lo else f"{hi:.3f}"
             print(f"  v_h = {v:.4g} m/s: phi2 = {rng} -> EN 13001-2 {cls}")
     return 0
+
+
+def _print_design(d: dict) -> None:
+    print(f"hoistdyn design: case '{d['case']}'")
+    print(
+        f"  drive class {d['drive_class'] or '(all)'}, "
+        f"hoisting class {d['hoisting_class'] or '(not assumed)'}, "
+        f"v_h,max = {d['rated_speed']:.4g} m/s, v_h,cs = {d['creep_speed']:.4g} m/s"
+    )
+    for a in d["assumptions"]:
+        print(f"  assumed: {a}")
+    rows = []
+    for lc in d["load_cases"]:
+        sim = lc["simulated"]
+        en = lc["en13001_phi2"]
+        mc = lc["monte_carlo"]
+        rows.append(
+            (
+                lc["drive_class"],
+                lc["load_combination"],
+                lc["speed_rule"],
+                f"{lc['characteristic_speed']:.4g}",
+                f"{lc['design_phi2']:.4f}" + (f" (p{mc['percentile']:g})" if mc else ""),
+                *(f"{en[h]:.4f}" for h in ("HC1", "HC2", "HC3", "HC4")),
+                lc["hoisting_class_reached"] or "failed",
+                f"{sim['deflection_amplification']:.4f}",
+            )
+        )
+    _table(
+        "phi2 by simulation beside EN 13001-2:2014 4.2.2.2 (Tables 2A, 2B)",
+        (
+            "class",
+            "comb.",
+            "v_h",
+            "v_h m/s",
+            "phi2 sim.",
+            "HC1",
+            "HC2",
+            "HC3",
+            "HC4",
+            "reached",
+            "defl. ampl.",
+        ),
+        rows,
+    )
+    for lc in d["load_cases"]:
+        mc = lc["monte_carlo"]
+        if mc:
+            print(
+                f"  Monte Carlo {lc['drive_class']} {lc['load_combination']}: {mc['valid']} samples "
+                f"({mc['failed']} failed): mean {mc['mean']:.4f}, 95th {mc['p95']:.4f}, "
+                f"99th {mc['p99']:.4f}, max {mc['max']:.4f}"
+            )
+    if d["phi3"]:
+        p3 = d["phi3"]
+        print(
+            f"  phi3: {p3['released_mass']:g} kg let go {p3['after_lift_off']:g} s after lift-off: simulated "
+            f"{p3['simulated']:.4f}, EN 13001-2 4.2.2.3 {p3['en13001_phi3']:.4f} (beta3 = {p3['beta3']:g})"
+        )
+    if d["checks"]:
+        _table(
+            "checks",
+            ("", "check", "simulated", "limit", "clause"),
+            [
+                (
+                    "ok" if c["ok"] else "FAIL",
+                    c["check"],
+                    f"{c['simulated']:.5g}",
+                    f"{c['limit']:.5g}",
+                    c["clause"],
+                )
+                for c in d["checks"]
+            ],
+        )
+    print(
+        "  other codes at the rated speed: "
+        + ", ".join(f"{k} {v:.4f}" for k, v in d["other_codes_at_rated_speed"].items())
+    )
+    for e in d["errors"]:
+        print(f"  failed: {e}")
+
+
+def _cmd_design(args) -> int:
+    from .design import design
+
+    case = _case(args.case)
+    if args.samples is not None:
+        if case.design is None or not case.design.uncertain:
+            raise CaseError("--samples needs [design] uncertain = {...} in the case")
+        case = case.replace(design={"samples": args.samples})
+    total = case.design.samples * 2 if case.design and case.design.uncertain else 0
+    with _progress(total, "hoistdyn design") as bar:
+        result = design(case, scheduler=args.scheduler, progress=bar.update if total else None)
+    d = result.to_dict()
+    if args.out:
+        from .design_note import design_html, design_images
+
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        images = design_images(result)
+        for name, png in images.items():
+            (out / name).write_bytes(png)
+        text = (
+            Path(args.case).read_text() if args.case and Path(args.case).exists() else case.model_dump_json()
+        )
+        (out / "design.html").write_text(design_html(result, images, args.case, text), encoding="utf-8")
+        (out / "design.json").write_text(json.dumps(d, indent=2) + "\n")
+    return _emit(args, d, _print_design, "design.html, design.json and figures")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -347,6 +456,15 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sw.add_argument("--workers", type=int, metavar="N", help="run on a local Dask cluster of N processes")
     sw.set_defaults(func=_cmd_sweep)
+    de = sub.add_parser(
+        "design", help="phi2 (and phi3) by simulation for the hoist drive classes, beside EN 13001-2"
+    )
+    de.add_argument("case", nargs="?", help="TOML case file (with a [design] table) or a built-in case name")
+    de.add_argument("--out", metavar="DIR", help="write design.html, design.json and the figures")
+    de.add_argument("--json", action="store_true", help="print only the results as JSON")
+    de.add_argument("--samples", type=int, metavar="N", help="Monte Carlo samples (overrides design.samples)")
+    de.add_argument("--scheduler", metavar="ADDRESS", help="run the Monte Carlo on a Dask scheduler")
+    de.set_defaults(func=_cmd_design)
     c = sub.add_parser("case", help="print a built-in case file to copy and edit")
     c.add_argument("name", choices=list(BUILTIN_CASES))
     c.set_defaults(func=_cmd_case)

@@ -64,6 +64,7 @@ class Run:
     drive_switch: list  # creep end per case (time or None)
     drive_offset: NDArray  # paper formulation: u / l_b restarted at lift-off
     errors: list = field(default_factory=list)
+    release_time: NDArray | None = None  # (B,) when part of the payload was let go [s], NaN: never
 
     def segments_of(self, case: int) -> list[tuple[Segment, int]]:
         """(segment, row) pairs of one case in time order."""
@@ -96,12 +97,22 @@ def run(
     durations: NDArray,
     bounds: NDArray,
     solver,
+    releases: NDArray | None = None,
 ) -> Run:
     """Carry B cases from rest at t = 0 to ``durations`` after lift-off.
 
     bounds (B,): a time by which the payload must have left the ground (else the case fails).
+    releases (B, 3): [delay after lift-off s, M, J of the payload after it lets part go] (NaN: no
+    release). The release is a breakpoint: the state is continuous (the part let go leaves with the
+    payload's velocity), the mass and rotary inertia drop, and the regime is settled anew.
     """
     B, nz = model.B, model.nz
+    run_model = model
+    release_at = np.full(B, np.inf)
+    released = np.full(B, np.nan)  # when the payload let part go
+    if releases is not None and np.isfinite(releases[:, 0]).any():
+        releases = np.asarray(releases, float)
+        model = model[np.arange(B)]  # a working copy (fancy indexing copies) whose payload masses change
     t = np.zeros(B)
     z = np.zeros((B, nz))
     zd = np.zeros((B, nz))
@@ -163,7 +174,7 @@ def run(
             D, nxt = drive_coeffs(rows)
             sub = model[rows]
             sys = sub.system(regime, D, lifted[rows])
-            limit = np.where(lifted[rows], t_end[rows], bounds[rows])
+            limit = np.where(lifted[rows], np.minimum(t_end[rows], release_at[rows]), bounds[rows])
             tau_max = np.maximum(np.minimum(nxt, limit) - t[rows], 0.0)
             try:
                 sol, tau_e, roots, names = solver.advance(sys, z[rows], zd[rows], nr, tau_max)
@@ -183,6 +194,14 @@ def run(
             fired = roots <= (tau_e + tol)[:, None]  # (R, E) elements switching now
             seg.ended_by = [[n for n, f in zip(names, row) if f] for row in fired]
             at_end = ~fired.any(axis=1) & (t_new >= limit - 1e-12 * np.maximum(limit, 1.0))
+            # the payload lets part of itself go: not an end, a breakpoint with the lighter payload
+            drop = at_end & lifted[rows] & (limit == release_at[rows])
+            if drop.any():
+                b = rows[drop]
+                model.M[b], model.J[b] = releases[b, 1], releases[b, 2]
+                released[b] = t_new[drop]
+                release_at[b] = np.inf
+                at_end = at_end & ~drop
             # the run ends; or it failed to lift off
             stop = at_end & lifted[rows]
             fail = at_end & ~lifted[rows]
@@ -198,7 +217,7 @@ def run(
                 done[rows[k]] = True
             live = ~done[rows] & fired.any(axis=1)
             # otherwise a drive breakpoint: re-settle the ropes (their rate may jump)
-            brk = ~done[rows] & ~fired.any(axis=1) & ~at_end
+            brk = (~done[rows] & ~fired.any(axis=1) & ~at_end) | drop
             if not (live | brk).any():
                 continue
             cur = reg[rows].copy()
@@ -237,6 +256,8 @@ def run(
                 lifted[b] = True
                 t1[b] = t[b]
                 t_end[b] = t[b] + durations[b]
+                if releases is not None and np.isfinite(releases[b, 0]):
+                    release_at[b] = t[b] + releases[b, 0]
                 state_t1[b] = (z[b], zd[b])
                 if model.ground == "release":
                     sup_open[b] = t[b]
@@ -245,7 +266,7 @@ def run(
                 if model.formulation == "paper":  # eq. 27-28 restart the stretch at lift-off
                     offset[b] = drives[b].wound_in(np.array([t[b]]))[0]
     return Run(
-        model,
+        run_model,
         list(drives),
         segments,
         t1,
@@ -259,6 +280,7 @@ def run(
         switch,
         offset,
         errors,
+        released,
     )
 
 

@@ -129,8 +129,26 @@ def _field_x(modes: BeamModes) -> NDArray:
     return np.union1d(np.linspace(0.0, modes.span, max(17, 4 * modes.n + 1)), modes.carriage_positions)
 
 
-def summary_columns(run: Run, cases: Sequence[Case], modes: BeamModes) -> dict[str, NDArray]:
-    """The summary quantities of the cases of ``run`` as arrays over the cases (NaN where a case failed)."""
+def _rope_force_sum(sys) -> Functional:
+    """F1 + F2 (eq. 33's hoist load) as one read-out."""
+    F = sys.rope_force()
+    return Functional(*(getattr(F, k).sum(axis=1, keepdims=True) for k in ("E0", "E1", "E2", "D")))
+
+
+#: what ``quantities="phi2"`` reports: the hoist load alone (a Monte Carlo of phi2 needs no more)
+PHI2_KEYS = ("lift_off_time", "max_rope_force_sum", "phi2")
+
+
+def summary_columns(
+    run: Run, cases: Sequence[Case], modes: BeamModes, quantities: str = "all"
+) -> dict[str, NDArray]:
+    """The summary quantities of the cases of ``run`` as arrays over the cases (NaN where a case failed).
+
+    ``quantities = "phi2"``: only :data:`PHI2_KEYS`, by the same read-out and peak search (about
+    four times faster: no girder field, no other read-outs).
+    """
+    if quantities == "phi2":
+        return _phi2_columns(run)
     md = run.model
     B, n = md.B, md.n
     ncar = md.carriage_modes.shape[1]
@@ -146,23 +164,27 @@ def summary_columns(run: Run, cases: Sequence[Case], modes: BeamModes) -> dict[s
         "amax": _Peak(B, 1.0),
         "d3": _Peak(B, 1.0),
         "total": _Peak(B, 1.0),
+        "fsum_min": _Peak(B, -1.0),  # after a release
     }
     angle_integral = np.zeros(B)
     paper = md.formulation == "paper"
     shapes, norms = field_shapes(modes)
     static = self_weight_deflection(cases[0])
     x_lines = _field_x(modes)
+    released = run.release_time if run.release_time is not None else np.full(B, np.nan)
     # every segment's read-outs in one family, so each search runs once over all of them
     fams, qfams, offsets = [], [], [0]
     for seg in run.segments:
         sys, sol = seg.system, seg.solution
         cd = sys.carriage_displacement()
         F = sys.rope_force()
-        fsum = Functional(*(getattr(F, k).sum(axis=1, keepdims=True) for k in ("E0", "E1", "E2", "D")))
+        fsum = _rope_force_sum(sys)
         vel = sys.coordinate(n, 1, md.length[seg.cases])
         ang = sys.coordinate(n + 1, 0, 1.0)
         fams.append(
-            sol.family(Functional.stack([cd, -cd, F, -F, fsum, sys.support_reaction(), -vel, vel, -ang, ang]))
+            sol.family(
+                Functional.stack([cd, -cd, F, -F, fsum, sys.support_reaction(), -vel, vel, -ang, ang, -fsum])
+            )
         )
         qfams.append(sol.family(sys.coordinate_block(n)))
         offsets.append(offsets[-1] + len(seg.cases))
@@ -191,6 +213,8 @@ def summary_columns(run: Run, cases: Sequence[Case], modes: BeamModes) -> dict[s
         peaks["react"].merge(rows, val[:, c + 5 : c + 7], t[:, c + 5 : c + 7])
         for i, name in enumerate(("vmin", "vmax", "amin", "amax")):
             peaks[name].merge(rows, np.where(lift, val[:, c + 7 + i], -np.inf), t[:, c + 7 + i])
+        after_release = seg.t0 >= released[rows]  # NaN (no release): False
+        peaks["fsum_min"].merge(rows, np.where(after_release, val[:, c + 11], -np.inf), t[:, c + 11])
         # the girder: largest |y(x, t)|, dynamic and with the self-weight
         fv, fx, ft = fv_all[part], fx_all[part], ft_all[part]
         peaks["d3"].merge(rows, fv[:, 0], seg.t0 + ft[:, 0], fx[:, 0])
@@ -213,6 +237,9 @@ def summary_columns(run: Run, cases: Sequence[Case], modes: BeamModes) -> dict[s
     )
     l0 = np.array([[cs.carriage[i].rope.length for i in cs.roped_carriages] for cs in cases])
     ok = np.array([e is None for e in run.errors])
+    fmin_rel = peaks["fsum_min"].result
+    if md.tension_only:
+        fmin_rel = np.maximum(fmin_rel, 0.0)
     cols = {
         "modes": np.full(B, n),
         "frequencies_hz": np.broadcast_to(modes.frequencies_hz, (B, n)),
@@ -238,6 +265,10 @@ def summary_columns(run: Run, cases: Sequence[Case], modes: BeamModes) -> dict[s
         "first_landing_time": run.first_landing_time,
         "slack_events": run.slack_events.astype(float),
         "max_support_reaction": np.max(peaks["react"].result, axis=1),
+        "release_time": released,
+        "min_rope_force_sum_after_release": fmin_rel,
+        # EN 13001-2 4.2.2.3: the least hoist load after the release over the whole payload's weight
+        "phi3": fmin_rel / weight,
         "rope_length_change": np.max(wound[:, None] * md.length[:, None] / l0, axis=1),
     }
     for k, v in cols.items():
@@ -247,9 +278,32 @@ def summary_columns(run: Run, cases: Sequence[Case], modes: BeamModes) -> dict[s
     return cols
 
 
+def _phi2_columns(run: Run) -> dict[str, NDArray]:
+    md = run.model
+    peak = _Peak(md.B, 1.0)
+    if run.segments:
+        fams = [seg.solution.family(_rope_force_sum(seg.system)) for seg in run.segments]
+        groups = np.concatenate([seg.cases for seg in run.segments])
+        val_all, tau_all = maximize(type(fams[0]).concat(fams), groups=groups)
+        start = 0
+        for seg in run.segments:
+            part = slice(start, start + len(seg.cases))
+            start = part.stop
+            use = seg.lifting if md.formulation == "paper" else np.ones(len(seg.cases), bool)
+            peak.merge(seg.cases, np.where(use, val_all[part, 0], -np.inf), seg.t0 + tau_all[part, 0])
+    fmax = peak.result
+    ok = np.array([e is None for e in run.errors])
+    cols = {
+        "lift_off_time": run.lift_off_time,
+        "max_rope_force_sum": fmax,
+        "phi2": fmax / (md.M * md.Omega2 * md.force),
+    }
+    return {k: np.where(ok, np.asarray(v, float), np.nan) for k, v in cols.items()}
+
+
 #: summary keys that are counts (ints in the JSON) and ones that may be absent (None in the JSON)
 INTEGER_KEYS = ("modes", "landings", "slack_events")
-OPTIONAL_KEYS = ("first_landing_time",)
+OPTIONAL_KEYS = ("first_landing_time", "release_time", "min_rope_force_sum_after_release", "phi3")
 
 
 def column_row(cols: dict[str, NDArray], b: int) -> dict:

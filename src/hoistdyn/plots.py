@@ -304,7 +304,7 @@ def overlay(datasets: dict[str, xr.Dataset], lift_off_time: float, out: Path) ->
 
 def phi2_speed_figure(df, speed: str = "hoist.speed", group_by: list[str] | None = None):
     """phi2 against hoisting speed with the EN 13001-2 lines phi2 = phi2_min + beta2 v_h (HC1-HC4)."""
-    from .sweeps import HOISTING_CLASSES, en13001_phi2
+    from .codes import HOISTING_CLASSES, en13001_phi2
 
     ok = df[df["error"] == ""]
     fig, ax = plt.subplots(figsize=(7, 4.2))

@@ -96,7 +96,7 @@ def _set(data: dict, keys: list[str | int], value) -> None:
 
 
 def run_combinations(
-    base: dict, paths: Sequence[str], keys: Sequence[list], combos: Sequence[tuple]
+    base: dict, paths: Sequence[str], keys: Sequence[list], combos: Sequence[tuple], quantities: str = "all"
 ) -> pd.DataFrame:
     """Rows for explicit value combinations (one task; picklable for Dask)."""
     import warnings
@@ -117,7 +117,7 @@ def run_combinations(
     table = {p: [c[j] for c in combos] for j, p in enumerate(paths)}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the eq. 30 check is a column here (rope_length_change)
-        cols, failed = summary_columns(cases) if cases else ({}, [])
+        cols, failed = summary_columns(cases, quantities=quantities) if cases else ({}, [])
     for i, msg in zip(valid, failed):
         if msg is not None:
             errors[i] = msg
@@ -154,6 +154,7 @@ def _run(
     combos: list[tuple],
     scheduler=None,
     progress: Callable[[int], None] | None = None,
+    quantities: str = "all",
 ) -> pd.DataFrame:
     if case.analysis.solver != "exact":
         raise CaseError(
@@ -165,7 +166,7 @@ def _run(
     chunks = [combos[i : i + CHUNK] for i in range(0, len(combos), CHUNK)]
     client = _client(scheduler)
     try:
-        frames = _run_chunks(client, base, paths, keys, chunks, progress)
+        frames = _run_chunks(client, base, paths, keys, chunks, progress, quantities)
     finally:
         if client is not None and client is not scheduler:  # we opened it from an address
             client.close()
@@ -174,14 +175,14 @@ def _run(
     return df[cols]
 
 
-def _run_chunks(client, base, paths, keys, chunks, progress) -> list[pd.DataFrame]:
+def _run_chunks(client, base, paths, keys, chunks, progress, quantities="all") -> list[pd.DataFrame]:
     """The chunks' tables in chunk order: on threads in-process, or as tasks on ``client``."""
     if client is None:
         from concurrent.futures import ThreadPoolExecutor
 
         # NumPy releases the GIL in its array kernels: the chunks run side by side on the cores
         with ThreadPoolExecutor(max_workers=min(THREADS, max(len(chunks), 1))) as pool:
-            futures = [pool.submit(run_combinations, base, paths, keys, ch) for ch in chunks]
+            futures = [pool.submit(run_combinations, base, paths, keys, ch, quantities) for ch in chunks]
             frames = []
             for fut, ch in zip(futures, chunks):
                 frames.append(fut.result())
@@ -191,7 +192,8 @@ def _run_chunks(client, base, paths, keys, chunks, progress) -> list[pd.DataFram
     from dask.distributed import as_completed
 
     futures = {
-        client.submit(run_combinations, base, paths, keys, ch, pure=False): i for i, ch in enumerate(chunks)
+        client.submit(run_combinations, base, paths, keys, ch, quantities, pure=False): i
+        for i, ch in enumerate(chunks)
     }
     done = {}
     for fut in as_completed(futures):
@@ -227,8 +229,12 @@ def sample(
     *,
     scheduler=None,
     progress: Callable[[int], None] | None = None,
+    quantities: str = "all",
 ) -> pd.DataFrame:
-    """``n`` random cases; ``ranges``: path -> ``("uniform", low, high)`` or ``("normal", mean, std)``."""
+    """``n`` random cases; ``ranges``: path -> ``("uniform", low, high)`` or ``("normal", mean, std)``.
+
+    ``quantities = "phi2"`` reports only the hoist load (lift_off_time, max_rope_force_sum, phi2).
+    """
     rng = np.random.default_rng(seed)
     paths = list(ranges)
     cols = []
@@ -244,7 +250,7 @@ def sample(
             cols.append(rng.normal(a, b, n))
         else:
             raise ValueError(f"{p}: distribution must be 'uniform' or 'normal' (got {dist!r})")
-    return _run(case, paths, list(zip(*cols)), scheduler, progress)
+    return _run(case, paths, list(zip(*cols)), scheduler, progress, quantities)
 
 
 def sensitivity(
@@ -264,23 +270,6 @@ def sensitivity(
     return out.reindex(out[list(outputs)].abs().max(axis=1).sort_values(ascending=False).index).reset_index(
         drop=True
     )
-
-
-#: EN 13001-2 hoisting classes: (beta2 [s/m], phi2_min); phi2 = phi2_min + beta2 v_h
-HOISTING_CLASSES = {"HC1": (0.17, 1.05), "HC2": (0.34, 1.10), "HC3": (0.51, 1.15), "HC4": (0.68, 1.20)}
-
-
-def en13001_phi2(speed: float | np.ndarray, hoisting_class: str):
-    beta2, phi2_min = HOISTING_CLASSES[hoisting_class]
-    return phi2_min + beta2 * np.asarray(speed)
-
-
-def hoisting_class(phi2: float, speed: float) -> str:
-    """The lowest EN 13001-2 class whose phi2 at this hoisting speed covers ``phi2`` ("above HC4" if none)."""
-    for name in HOISTING_CLASSES:
-        if phi2 <= en13001_phi2(speed, name):
-            return name
-    return "above HC4"
 
 
 def parse_vary(text: str) -> tuple[str, np.ndarray]:

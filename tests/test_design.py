@@ -1,0 +1,223 @@
+"""hoistdyn design: the codes' formulas by hand, the simulation's limits, the Monte Carlo, bad input."""
+
+import json
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import hoistdyn as hd
+from hoistdyn import codes
+from hoistdyn.cli import main
+from hoistdyn.design import design, design_inputs, drive_profile, profile_case
+
+V_MAX, V_CS = 8 / 60, 0.8 / 60  # 8 m/min and 0.8 m/min in m/s
+
+
+@pytest.mark.parametrize(
+    "drive_class, expected", [("HD1", 1.145), ("HD2", 1.105), ("HD3", 1.055), ("HD4", 1.123), ("HD5", 1.05)]
+)
+def test_en13001_phi2_by_hand(drive_class, expected):
+    """HC2, A1/B1: phi2,min + beta2 v_h with v_h of Table 2B (issue 11's hand calculation, 3 decimals)."""
+    vh = codes.CHARACTERISTIC_SPEED[drive_class]["A1/B1"].speed(V_MAX, V_CS)
+    assert round(float(codes.en13001_phi2(vh, "HC2", drive_class, "A1/B1")), 3) == expected
+
+
+def test_other_codes_by_hand():
+    assert float(codes.din_psi(V_MAX, "H2")) == pytest.approx(1.2 + 0.0044 * 8, abs=1e-12)  # 1.2352
+    assert float(codes.din_psi(2.0, "H2")) == 1.6  # 120 m/min: the cap above 90 m/min
+    assert float(codes.fem_psi(V_MAX)) == 1.15  # 1 + 0.6 x 0.133 = 1.08: the floor
+    assert float(codes.fem_psi(0.5)) == pytest.approx(1.3)
+    assert float(codes.fem_psi(3.0)) == pytest.approx(1.6)  # capped at 1 m/s
+    assert float(codes.cmaa_factor(V_MAX)) == 1.15  # 26.2 ft/min x 0.005 = 0.131: the floor
+    assert float(codes.cmaa_factor(60 * 0.3048 / 60)) == pytest.approx(1.3)  # 60 ft/min: 0.3
+    assert float(codes.cmaa_factor(5.0)) == 1.5  # the 0.5 cap
+    assert codes.en13001_phi3(2000, 10000, "rapid") == pytest.approx(0.6)
+    assert codes.en13001_phi3(2000, 10000, "slow") == pytest.approx(0.7)
+    assert codes.hoisting_class_of(1.0284, V_CS, "HD3", "A1/B1") == "HC1"
+    assert codes.hoisting_class_of(1.30, V_MAX) == "above HC4"
+
+
+@pytest.fixture(scope="module")
+def ground():
+    return hd.builtin_case("paper-on-ground").replace(hoist={"acceleration": 0.3})
+
+
+@pytest.fixture(scope="module")
+def all_classes(ground):
+    return design(ground.replace(design={"creep_speed": 0.0133}))
+
+
+def test_every_class_and_combination_runs(all_classes):
+    r = all_classes
+    assert [(lc.drive_class, lc.combination) for lc in r.load_cases] == [
+        (d, c) for d in codes.DRIVE_CLASSES for c in ("A1/B1", "C1")
+    ]
+    assert not r.errors and all(np.isfinite(lc.phi2) for lc in r.load_cases)
+    assert r.checks == []  # no class assumed: a table, no verdicts
+
+
+def test_hd3_is_the_single_run_at_creep_speed(ground, all_classes):
+    """HD3 A1/B1 creeps until lift-off and keeps that speed: the single run at the creep speed."""
+    hd3 = all_classes.of_class("HD3")[0]
+    single = hd.simulate(ground.replace(hoist={"speed": 0.0133})).summary
+    assert hd3.phi2 == pytest.approx(single["phi2"], rel=1e-12)
+    assert hd3.characteristic_speed == 0.0133
+
+
+def test_hd5_picks_up_with_phi2_near_one(all_classes):
+    """HD5 A1/B1 (v_h = 0): a load standing on its supports picked up at 1 % of the rated speed."""
+    hd5 = all_classes.of_class("HD5")[0]
+    assert 1.0 < hd5.phi2 < 1.01
+    assert hd5.reached_class == "HC1"
+
+
+def test_c1_is_the_full_speed_start(all_classes):
+    """C1 of HD2, HD3 and HD4 is the lift-off at v_h,max: equal to HD1, and above each class's A1/B1."""
+    hd1 = all_classes.of_class("HD1")[0].phi2
+    for dc in ("HD2", "HD3", "HD4"):
+        a1, c1 = all_classes.of_class(dc)
+        assert c1.phi2 == pytest.approx(hd1, rel=1e-12)
+        assert a1.phi2 < c1.phi2
+
+
+def test_phi2_grows_with_the_characteristic_speed(all_classes):
+    """Across the classes' A1/B1 profiles, a faster lift-off never gives a lower phi2."""
+    a1 = sorted(
+        (lc.characteristic_speed, lc.phi2) for lc in all_classes.load_cases if lc.combination == "A1/B1"
+    )
+    assert all(b[1] >= a[1] - 1e-9 for a, b in zip(a1, a1[1:]))
+
+
+def test_checks_against_the_assumed_class(ground):
+    r = design(ground.replace(design={"drive_class": "HD3", "hoisting_class": "HC2", "creep_speed": 0.0133}))
+    by = {c["check"]: c for c in r.checks}
+    a1 = by["HD3 A1/B1: simulated phi2 <= HC2 phi2 at v_h,cs"]
+    assert a1["ok"] and a1["limit"] == pytest.approx(1.05 + 0.34 * 0.0133)
+    c1 = by["HD3 C1: simulated phi2 <= HC2 phi2 at v_h,max"]
+    assert not c1["ok"] and c1["limit"] == pytest.approx(1.10 + 0.34 * 0.133)
+    for c in r.checks:
+        assert c["ok"] == (c["simulated"] <= c["limit"]) and c["clause"].startswith("EN 13001-2:2014")
+
+
+def test_monte_carlo_is_reproducible_by_seed(ground):
+    spec = {
+        "drive_class": "HD4",
+        "uncertain": {
+            "carriage[0].rope.slack": ["uniform", 0.0, 0.05],
+            "beam.damping_ratio": ["uniform", 0.005, 0.03],
+        },
+        "samples": 40,
+    }
+    a = design(ground.replace(design=spec)).of_class("HD4")[0].monte_carlo
+    b = design(ground.replace(design=spec)).of_class("HD4")[0].monte_carlo
+    c = design(ground.replace(design={**spec, "seed": 1})).of_class("HD4")[0].monte_carlo
+    np.testing.assert_array_equal(a["samples"], b["samples"])
+    assert not np.array_equal(a["samples"], c["samples"])
+    assert a["valid"] == 40 and a["failed"] == 0
+    assert a["mean"] <= a["p95"] <= a["p99"] <= a["max"]
+    assert a["design_value"] == pytest.approx(np.percentile(a["samples"], 95))
+
+
+def test_monte_carlo_samples_are_single_runs(ground):
+    """Each Monte Carlo phi2 is the full single run of that sampled case (the same engine)."""
+    spec = {"drive_class": "HD1", "uncertain": {"beam.damping_ratio": ["uniform", 0.0, 0.04]}, "samples": 3}
+    r = design(ground.replace(design=spec))
+    lc = r.of_class("HD1")[0]
+    rng = np.random.default_rng(0)
+    for zeta, phi2 in zip(rng.uniform(0.0, 0.04, 3), lc.monte_carlo["samples"]):
+        single = hd.simulate(
+            profile_case(ground, drive_profile(design_inputs(ground), "HD1", "A1/B1")[0]).replace(
+                beam={"damping_ratio": zeta}
+            )
+        )
+        assert phi2 == pytest.approx(single.summary["phi2"], rel=1e-9)
+
+
+def test_phi3_release(ground):
+    r = design(ground.replace(design={"drive_class": "HD1", "release": {"mass": 2000.0, "at": 1.0}}))
+    p3 = r.phi3
+    assert p3["en13001_phi3"] == pytest.approx(0.6)
+    # a lighter load oscillating from its old equilibrium: well below 1, not below the rigid 1 - 2 dm/m
+    # less the pre-release swing
+    assert 0.4 < p3["simulated"] < 0.8
+    assert p3["release_time"] == pytest.approx(r.of_class("HD1")[0].summary["lift_off_time"] + 1.0)
+    assert r.checks[-1]["clause"] == "EN 13001-2:2014 4.2.2.3"
+
+
+def test_cli_design_json_and_note(tmp_path, capsys):
+    f = tmp_path / "c.toml"
+    f.write_text(
+        hd.builtin_case_text("paper-on-ground")
+        + '\n[design]\ndrive_class = "HD2"\nhoisting_class = "HC2"\ncreep_speed = 0.0133\n'
+        'uncertain = { "beam.damping_ratio" = ["uniform", 0.0, 0.03] }\nsamples = 8\n'
+    )
+    assert main(["design", str(f), "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["drive_class"] == "HD2" and len(d["load_cases"]) == 10
+    assert d["load_cases"][0]["monte_carlo"]["valid"] == 8
+    assert d["other_codes_at_rated_speed"]["FEM 1.001 psi"] == 1.15
+    assert main(["design", str(f), "--out", str(tmp_path / "o")]) == 0
+    out = capsys.readouterr().out
+    assert "HD2  A1/B1" in out and "checks" in out
+    page = (tmp_path / "o" / "design.html").read_text()
+    assert page.count("data:image/png;base64,") == 2 and "Provenance" in page and "SHA-256" in page
+    assert "http" not in page  # self-contained
+
+
+@pytest.mark.parametrize(
+    "table, message",
+    [
+        ('drive_class = "HD6"', "design.drive_class"),
+        ('drive_class = "HD1"\nuncertain = { "beam.spam" = ["uniform", 0, 1] }', "design.uncertain"),
+        ('uncertain = { "beam.damping_ratio" = ["uniform", 0, 0.1] }', "needs design.drive_class"),
+        ('drive_class = "HD1"\nuncertain = { "beam.damping_ratio" = ["uniform", 0.1, 0] }', "low < high"),
+        ('drive_class = "HD1"\nuncertain = { "beam.damping_ratio" = ["beta", 0, 1] }', "design.uncertain"),
+        ("creep_speed = 0.2", "design.creep_speed = 0.2 m/s must be below"),
+        ('drive_class = "HD3"\ncreep_time = 2.0', "design.creep_time applies to HD2"),
+        ("release = { mass = 2.0e4, at = 1.0 }", "design.release.mass"),
+        ("release = { mass = 2.0e3, at = 9.0 }", "design.release.at"),
+        ("samples = 0", "design.samples"),
+        ("percentile = 120", "design.percentile"),
+        ("rated_speed = -1", "design.rated_speed"),
+        ("colour = 1", "design.colour: unknown key"),
+    ],
+)
+def test_bad_design_tables_are_one_line_errors(tmp_path, capsys, table, message):
+    f = tmp_path / "c.toml"
+    f.write_text(hd.builtin_case_text("paper-on-ground") + "\n[design]\n" + table + "\n")
+    assert main(["design", str(f)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    st.fixed_dictionaries(
+        {},
+        optional={
+            "drive_class": st.sampled_from(["HD1", "HD2", "HD3", "HD4", "HD5", "HD0", ""]),
+            "hoisting_class": st.sampled_from(["HC1", "HC4", "HC9"]),
+            "rated_speed": st.floats(-1, 5) | st.just(float("nan")),
+            "creep_speed": st.floats(-1, 5) | st.just(float("nan")),
+            "acceleration": st.floats(-1, 5),
+            "creep_time": st.floats(-1, 50),
+            "samples": st.integers(-5, 10**7),
+            "percentile": st.floats(-10, 200) | st.just(float("inf")),
+            "release": st.fixed_dictionaries({"mass": st.floats(-1, 1e6), "at": st.floats(-1, 10)}),
+        },
+    )
+)
+def test_any_design_table_is_valid_or_a_case_error(table):
+    case = hd.builtin_case("paper-on-ground")
+    try:
+        c = case.replace(design=table)
+    except hd.CaseError as exc:
+        assert "design" in str(exc)
+        return
+    inputs = design_inputs(c)
+    assert 0 < inputs.creep_speed < inputs.rated_speed
+    for dc in codes.DRIVE_CLASSES:
+        for comb in ("A1/B1", "C1"):
+            profile_case(c, drive_profile(inputs, dc, comb)[0])  # every profile is a valid case
