@@ -32,6 +32,7 @@ def test_run_json_has_the_contract_keys(capsys, paper_result):
     for k in KEYS:
         assert k in s
     assert len(s["carriage_displacement_at_lift_off"]) == 2 and len(s["payload_angle_range_deg"]) == 2
+    assert s.pop("warnings") == []  # the paper case is plausible
     assert s == json.loads(json.dumps(paper_result.summary))  # same computation, bit for bit
 
 

@@ -15,9 +15,9 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
-NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
-Angle = Annotated[float, Field(ge=0, lt=90, allow_inf_nan=False)]
+Positive = Annotated[float, Field(gt=0, allow_inf_nan=False, strict=True)]
+NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False, strict=True)]
+Angle = Annotated[float, Field(ge=0, lt=90, allow_inf_nan=False, strict=True)]
 
 
 class CaseError(ValueError):
@@ -53,7 +53,7 @@ class Beam(_Strict):
     second_moment: Positive | None = None
     section: BoxSection | None = None
     #: modal damping ratio of every mode of the mass-loaded girder (steel: 0.01-0.04)
-    damping_ratio: Annotated[float, Field(ge=0, lt=1, allow_inf_nan=False)] = 0.0
+    damping_ratio: Annotated[float, Field(ge=0, lt=1, allow_inf_nan=False, strict=True)] = 0.0
 
     @model_validator(mode="after")
     def _one_inertia(self) -> Beam:
@@ -182,12 +182,15 @@ class Ground(_Strict):
 
     model: Literal["release", "supports"] = "release"
     supports: (
-        tuple[Annotated[float, Field(allow_inf_nan=False)], Annotated[float, Field(allow_inf_nan=False)]]
+        tuple[
+            Annotated[float, Field(allow_inf_nan=False, strict=True)],
+            Annotated[float, Field(allow_inf_nan=False, strict=True)],
+        ]
         | None
     ) = None
     stiffness: Positive | None = None
     damping: NonNegative | None = None
-    restitution: Annotated[float, Field(ge=0, lt=1, allow_inf_nan=False)] | None = None
+    restitution: Annotated[float, Field(ge=0, lt=1, allow_inf_nan=False, strict=True)] | None = None
 
     @model_validator(mode="after")
     def _consistent(self) -> Ground:
@@ -254,7 +257,8 @@ class Analysis(_Strict):
         return self.ropes == "tension-only"
 
 
-Distribution = tuple[Literal["uniform", "normal"], float, float]
+StrictFloat = Annotated[float, Field(strict=True)]
+Distribution = tuple[Literal["uniform", "normal"], StrictFloat, StrictFloat]
 
 
 class Design(_Strict):
@@ -276,7 +280,7 @@ class Design(_Strict):
     uncertain: dict[str, Distribution] = {}
     samples: Annotated[int, Field(ge=1, le=1_000_000)] = 2000
     #: the percentile of the Monte Carlo sample taken as the design value
-    percentile: Annotated[float, Field(gt=0, le=100, allow_inf_nan=False)] = 95.0
+    percentile: Annotated[float, Field(gt=0, le=100, allow_inf_nan=False, strict=True)] = 95.0
     seed: Annotated[int, Field(ge=0)] = 0
     #: part of the payload let go after lift-off, for phi3 (EN 13001-2 4.2.2.3)
     release: Release | None = None

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import warnings
 from pathlib import Path
@@ -21,6 +22,22 @@ def _case(path: str | None) -> Case:
     if path in BUILTIN_CASES and not Path(path).exists():
         return builtin_case(path)
     return load_case(path)
+
+
+def _out_dir(path: str | None) -> Path | None:
+    """``--out DIR`` checked (and made) before any computation."""
+    if path is None:
+        return None
+    out = Path(path)
+    if out.exists() and not out.is_dir():
+        raise CaseError(f"--out {out}: a file of that name exists; give a directory")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise CaseError(f"--out {out}: cannot create the directory ({exc.strerror})") from None
+    if not os.access(out, os.W_OK):
+        raise CaseError(f"--out {out}: the directory is not writable")
+    return out
 
 
 def _fmt_pair(v) -> str:
@@ -84,20 +101,24 @@ def _emit(args, data, show, wrote: str | None = None) -> int:
 
 
 def _cmd_run(args) -> int:
+    from .plausibility import preflight
     from .simulate import simulate
 
     case = _case(args.case)
-    with _progress(6 if args.out else 2, "hoistdyn run") as bar:
+    out = _out_dir(args.out)
+    preflight(case, output=out is not None)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
         result = simulate(case)
-        bar.update()
         s = result.summary
-        bar.update()
-        if args.out:
+    for w in caught:  # re-issued for main() to print; --json carries them too
+        warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    with _progress(6 if args.out else 2, "hoistdyn run") as bar:
+        bar.update(2)
+        if out is not None:
             from .plots import run_images
             from .report import html_report, modal_convergence
 
-            out = Path(args.out)
-            out.mkdir(parents=True, exist_ok=True)
             (out / "summary.json").write_text(json.dumps(s, indent=2) + "\n")
             ds = result.to_xarray()
             ds.to_netcdf(out / "results.nc", engine="scipy")
@@ -110,17 +131,17 @@ def _cmd_run(args) -> int:
             bar.update()
             (out / "report.html").write_text(html_report(result, conv, images), encoding="utf-8")
             bar.update()
+    s = {**s, "warnings": [str(w.message) for w in caught if not issubclass(w.category, DeprecationWarning)]}
     return _emit(args, s, _print_summary, "summary.json, results.nc, report.html and figures")
 
 
 def _cmd_paper(args) -> int:
     from .paper import compare_with_paper, markdown_table
 
+    out = _out_dir(args.out)
     cmp = compare_with_paper(multibody=not args.no_multibody, progress=sys.stderr.isatty())
     table = markdown_table(cmp)
-    if args.out:
-        out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
+    if out is not None:
         (out / "paper_comparison.json").write_text(json.dumps(cmp.rows(), indent=2) + "\n")
         (out / "paper_comparison.md").write_text(table + "\n")
     if args.json:
@@ -139,6 +160,8 @@ def _cmd_modes(args) -> int:
     from .modes import beam_modes
 
     case = _case(args.case)
+    if args.n is not None and not 1 <= args.n <= 50:
+        raise CaseError(f"-n {args.n}: the number of modes must be 1..50 (as analysis.modes)")
     m = beam_modes(case, args.n)
     if args.json:
         print(
@@ -222,14 +245,13 @@ def _cmd_validate(args) -> int:
     from .validate import validate
 
     case = _case(args.case)
+    out = _out_dir(args.out)
     opt = MultibodyOptions(elements=args.elements, step=args.step, rope=args.rope)
     v = validate(case, opt, progress=not args.json and sys.stderr.isatty() or args.progress)
     d = v.to_dict()
-    if args.out:
+    if out is not None:
         from .plots import overlay
 
-        out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
         (out / "validation.json").write_text(json.dumps(d, indent=2) + "\n")
         overlay(
             {"analytical": v.analytical.to_xarray(), "multibody (Exudyn)": v.multibody.to_xarray()},
@@ -246,10 +268,23 @@ def _cmd_sweep(args) -> int:
     case = _case(args.case)
     if not args.vary:
         raise CaseError("give at least one --vary path=start:stop:num")
-    vary = dict(parse_vary(v) for v in args.vary)
+    parsed = [parse_vary(v) for v in args.vary]
+    paths = [p for p, _ in parsed]
+    twice = sorted({p for p in paths if paths.count(p) > 1})
+    if twice:
+        raise CaseError(f"--vary {twice[0]} is given more than once; give each path once")
+    vary = dict(parsed)
     out = Path(args.out)
     if out.suffix not in (".parquet", ".csv"):
         raise CaseError(f"--out {out}: the file must end in .parquet or .csv")
+    if out.is_dir():
+        raise CaseError(f"--out {out}: is a directory; give a .parquet or .csv file")
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise CaseError(f"--out {out}: cannot create {out.parent} ({exc.strerror})") from None
+    if not os.access(out.parent, os.W_OK):
+        raise CaseError(f"--out {out}: {out.parent} is not writable")
     total = int(np.prod([len(v) for v in vary.values()]))
     scheduler, cluster = args.scheduler, None
     if args.workers:
@@ -374,6 +409,7 @@ def _cmd_design(args) -> int:
     from .design import design
 
     case = _case(args.case)
+    out = _out_dir(args.out)
     if args.samples is not None:
         if case.design is None or not case.design.uncertain:
             raise CaseError("--samples needs [design] uncertain = {...} in the case")
@@ -385,8 +421,6 @@ def _cmd_design(args) -> int:
     if args.out:
         from .design_note import design_html, design_images
 
-        out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
         images = design_images(result)
         for name, png in images.items():
             (out / name).write_bytes(png)
@@ -402,6 +436,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="hoistdyn", description="Uprising dynamics of double-carriage overhead cranes."
     )
+    from . import __version__
+
+    p.add_argument("--version", action="version", version=f"hoistdyn {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="simulate pre-tensing and lifting; print phi1, phi2 and the peaks")
     r.add_argument(
@@ -477,6 +514,13 @@ def main(argv: list[str] | None = None) -> int:
         warnings.simplefilter("always")
         try:
             code = args.func(args)
+        except BrokenPipeError:  # `hoistdyn run | head`: the reader has gone, end quietly
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+            return 1
+        except KeyboardInterrupt:
+            print("hoistdyn: interrupted", file=sys.stderr)
+            return 130
         except CaseError as exc:
             print(f"hoistdyn: error: {exc}", file=sys.stderr)
             code = 2

@@ -243,6 +243,11 @@ def design(case: Case, *, scheduler=None, progress=None) -> DesignResult:
             hoist, text = drive_profile(inputs, dc, comb)
             plan.append((dc, comb, hoist, text))
     cases = [profile_case(case, hoist) for _, _, hoist, _ in plan]
+    from .plausibility import preflight, warn
+
+    warn(preflight(cases[0]))  # the budget and the unit slips, before any work
+    for pc in cases[1:]:
+        preflight(pc)
     rows = summaries(cases)
     errors = [f"{dc} {comb}: {r['error']}" for (dc, comb, _, _), r in zip(plan, rows) if r["error"]]
     load_cases = []

@@ -98,6 +98,9 @@ def simulate(
         case = case.replace(analysis=overrides)
     a = case.analysis
     output = output or OutputGrid(a.time_step)
+    from .plausibility import after_run, preflight, warn
+
+    warn(preflight(case))
     try:
         run, bm = solve_group([case], solver_for(case))
     except UnstableStepError as exc:
@@ -109,9 +112,10 @@ def simulate(
     change = result.summary["rope_length_change"]
     if change > 0.05:
         warnings.warn(
-            f"rope length changes by {100 * change:.1f} % over the simulated {traj.end_time:.3g} s "
+            f"rope length changes by {100 * change:.4g} % over the simulated {traj.end_time:.4g} s "
             "(u / l_0, eq. 30); assumption 4 (constant rope stiffness) needs less than 5 %",
             AssumptionWarning,
             stacklevel=2,
         )
+    warn(after_run(result.summary))
     return result

@@ -102,6 +102,7 @@ def run_combinations(
     import warnings
 
     from .batch import summary_columns
+    from .plausibility import preflight
 
     valid, cases, errors = [], [], []
     for i, combo in enumerate(combos):
@@ -109,7 +110,9 @@ def run_combinations(
         for k, v in zip(keys, combo):
             _set(data, k, float(v))  # pydantic takes 3.0 for an int field and refuses 3.5
         try:
-            cases.append(case_from_dict(data))
+            case = case_from_dict(data)
+            preflight(case)  # the budget and the meaningless inputs: an error row, not a hang
+            cases.append(case)
             valid.append(i)
             errors.append("")
         except CaseError as exc:

@@ -1,0 +1,185 @@
+"""Before any work: what a case will cost, and whether its numbers look like a unit slip.
+
+:func:`work_estimate` bounds the effort from the case alone (closed forms, no modes solved): the
+highest frequency in the model, the time to lift-off, so the oscillation cycles that every peak
+search must cover, and the output samples a run with time histories stores. :func:`preflight`
+refuses what exceeds the budget or cannot mean anything (a CaseError naming the field and what to
+change), and returns the plausibility warnings: the unit slips a careless input makes, each
+naming the input it suspects.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+from .case import Case, CaseError
+from .crane import lift_off_bound
+
+#: oscillation cycles of the fastest mode over the simulated time that a run may cost (the paper
+#: case: ~200; a 20 s run with 12 modes: ~2e4)
+MAX_CYCLES = 1.0e6
+#: stored samples x coordinates of a run's time histories (--out)
+MAX_SAMPLES = 1.0e8
+
+
+class PlausibilityWarning(UserWarning):
+    """An input that looks like a unit slip (the message names it and says what it suspects)."""
+
+
+def _g(v: float) -> str:
+    return f"{v:.4g}"
+
+
+def highest_frequency_hz(case: Case) -> float:
+    """An upper bound of the model's highest frequency [Hz].
+
+    The girder's modes lie below the bare beam's (added masses only lower them):
+    f_n <= (n pi)^2 sqrt(EI / (rho A L^4)) / (2 pi). The payload on its ropes bounces at
+    sqrt(sum k / m) and rocks at sqrt(sum k a_i^2 / J), below their sum with the girder's.
+    """
+    b = case.beam
+    n = case.analysis.modes
+    f_beam = (
+        (n * math.pi) ** 2 * math.sqrt(b.bending_stiffness / (b.mass_per_length * b.span**4)) / (2 * math.pi)
+    )
+    ropes = [case.carriage[i].rope for i in case.roped_carriages]
+    k = sum(r.spring_rate for r in ropes)
+    l1, l2 = case.arms
+    rock = sum(r.spring_rate * a * a for r, a in zip(ropes, (l1, l2)))
+    f_pay = math.sqrt(k / case.payload.mass) + math.sqrt(rock / case.payload.rotary_inertia)
+    f_ground = 0.0
+    if case.ground.stiffness is not None:
+        f_ground = math.sqrt(2 * case.ground.stiffness / case.payload.mass) * (
+            1 + math.sqrt(case.payload.mass * max(l1, l2) ** 2 / case.payload.rotary_inertia)
+        )
+    return f_beam + (f_pay + f_ground) / (2 * math.pi)
+
+
+def work_estimate(case: Case) -> dict:
+    """The effort of one run: highest frequency, time to lift-off (bound), cycles, output samples."""
+    f = highest_frequency_hz(case)
+    t1 = lift_off_bound(case) / 10  # the bound is ten times the statics' winding time, plus periods
+    span = t1 + case.analysis.duration
+    coords = case.analysis.modes + 2
+    samples = span / case.analysis.time_step * coords
+    return {
+        "highest_frequency_hz": f,
+        "lift_off_time_estimate": t1,
+        "cycles": f * span,
+        "output_samples": samples,
+        "memory_bytes": 8 * samples * 3,  # displacement, velocity, read-outs
+    }
+
+
+def _mid_span_static_deflection(case: Case) -> float:
+    """Static mid-span deflection [m] under self-weight, carriages and the payload (closed forms)."""
+    b = case.beam
+    L, ei, g = b.span, b.bending_stiffness, case.analysis.gravity
+    w = 5 * b.mass_per_length * g * L**4 / (384 * ei)
+    loads = [(c.position, c.mass * g) for c in case.carriage]
+    share = case.payload.mass * g / 2
+    loads += [(case.carriage[i].position, share) for i in case.roped_carriages]
+    x = L / 2
+    for a, P in loads:
+        bb = L - a if a <= x else a
+        u = x
+        w += P * bb * u * (L**2 - bb**2 - u**2) / (6 * ei * L)
+    return w
+
+
+def preflight(case: Case, *, output: bool = False) -> list[str]:
+    """Refuse (CaseError) what would exceed the budget or mean nothing; return the warnings.
+
+    ``output``: the run stores time histories (``--out``), so their samples count as well.
+    """
+    est = work_estimate(case)
+    a = case.analysis
+    if not math.isfinite(est["cycles"]) or est["cycles"] > MAX_CYCLES:
+        raise CaseError(
+            f"invalid case:\n  analysis: this run would follow {est['cycles']:.3g} cycles of its fastest "
+            f"vibration ({_g(est['highest_frequency_hz'])} Hz over ~{_g(est['lift_off_time_estimate'])} s to "
+            f"lift-off + analysis.duration = {_g(a.duration)} s); the budget is {MAX_CYCLES:.0e}. "
+            "Shorten analysis.duration, lower analysis.modes, or check the units of beam.second_moment, "
+            "beam.elastic_modulus, payload.rotary_inertia and the rope stiffness"
+        )
+    if output and est["output_samples"] > MAX_SAMPLES:
+        raise CaseError(
+            f"invalid case:\n  analysis.time_step = {_g(a.time_step)} s: the time histories would hold "
+            f"{est['output_samples']:.3g} samples ({est['memory_bytes'] / 2**30:.3g} GiB; the budget is "
+            f"{MAX_SAMPLES:.0e}); take a larger analysis.time_step or a shorter analysis.duration"
+        )
+    out = []
+    b = case.beam
+    defl = _mid_span_static_deflection(case)
+    if defl > b.span / 10:
+        raise CaseError(
+            f"invalid case:\n  beam: the static deflection would be {_g(defl)} m on a {_g(b.span)} m span "
+            f"(EI = {_g(b.bending_stiffness)} N m²): linear beam theory means nothing there. "
+            f"beam.elastic_modulus = {_g(b.elastic_modulus)} Pa — did you enter MPa? "
+            "beam.second_moment in m⁴ — did you enter cm⁴?"
+        )
+    if defl > b.span / 100:
+        out.append(
+            f"beam: static mid-span deflection {_g(defl)} m exceeds span/100 = {_g(b.span / 100)} m; "
+            f"beam.elastic_modulus = {_g(b.elastic_modulus)} Pa (MPa entered?) or beam.second_moment "
+            "(cm⁴ entered?)"
+        )
+    moving = b.mass + sum(c.mass for c in case.carriage)
+    k = 48 * b.bending_stiffness / b.span**3
+    f1 = math.sqrt(k / (0.5 * b.mass + moving - b.mass)) / (2 * math.pi)
+    if f1 < 0.1:
+        out.append(
+            f"beam: first natural frequency ~{_g(f1)} Hz is below 0.1 Hz; beam.span = {_g(b.span)} m "
+            "(mm entered?) or beam.second_moment"
+        )
+    if f1 > 1000:
+        second = b.second_moment if b.second_moment is not None else b.section.second_moment
+        out.append(
+            f"beam: first natural frequency ~{_g(f1)} Hz is above 1 kHz; "
+            f"beam.second_moment = {_g(second)} m⁴ (mm⁴ entered?)"
+        )
+    ratio = case.payload.mass / b.mass
+    if ratio > 100 or ratio <= 1e-3:
+        out.append(
+            f"payload.mass = {_g(case.payload.mass)} kg is {_g(ratio)} times the girder's "
+            f"{_g(b.mass)} kg (tonnes entered as kg, or kg as g?)"
+        )
+    l1, l2 = case.arms
+    shares = (case.payload.mass * a.gravity * l2 / (l1 + l2), case.payload.mass * a.gravity * l1 / (l1 + l2))
+    for i, share in zip(case.roped_carriages, shares):
+        r = case.carriage[i].rope
+        if r.diameter is not None and r.diameter > 0.2:
+            out.append(
+                f"carriage[{i}].rope.diameter = {_g(r.diameter)} m: a wire rope of over 20 cm (mm entered?)"
+            )
+        stretch = share / r.spring_rate
+        if stretch > 0.05 * r.length:
+            hint = (
+                "rope.diameter (mm entered as m?)"
+                if r.stiffness is None
+                else "rope.stiffness (N/mm entered?)"
+            )
+            out.append(
+                f"carriage[{i}].rope: the hanging load stretches it by {_g(stretch)} m, over 5 % of its "
+                f"{_g(r.length)} m length; check {hint}"
+            )
+    return out
+
+
+def after_run(summary: dict) -> list[str]:
+    """Warnings on a run's results: factors so large that an input is suspect."""
+    out = []
+    for key, name in (("phi1", "phi1 (eq. 32)"), ("phi2", "phi2 (eq. 33)")):
+        v = summary.get(key)
+        if v is not None and math.isfinite(v) and v > 5:
+            out.append(
+                f"{name} = {_g(v)} is above 5: check hoist.speed and the rope stiffness (a dynamic factor "
+                "of a crane lies near 1-2)"
+            )
+    return out
+
+
+def warn(messages: list[str]) -> None:
+    for m in messages:
+        warnings.warn(m, PlausibilityWarning, stacklevel=3)
