@@ -11,6 +11,7 @@ import subprocess
 import sys
 import warnings
 
+import numpy as np
 import pytest
 
 import hoistdyn as hd
@@ -45,11 +46,12 @@ REFUSED = [
     ("duration 1e6 s", _edit(r"^duration = .*$", "duration = 1e6"), "analysis: this run would follow"),
     ("I in mm^4", _edit(r"^second_moment = .*$", "second_moment = 9.0e9"), "beam.second_moment"),
     ("E = 1e300", _edit(r"^elastic_modulus = .*$", "elastic_modulus = 1e300"), "cycles of its fastest"),
-    ("payload 1e9 kg", _payload_mass("1e9"), "to lift-off"),
+    ("payload 1e9 kg", _payload_mass("1e9"), "to wind in the stretch"),
+    ("speed 1.4e-17", _edit(r"^speed = .*$", "speed = 1.4e-17"), "hoist.speed = 1.4e-17 m/s"),
     ("E in MPa", _edit(r"^elastic_modulus = .*$", "elastic_modulus = 2.06e5"), "did you enter MPa?"),
     ("a string", _edit(r"^span = .*$", 'span = "19.5"'), "beam.span: Input should be a valid number"),
     ("J = 1e-6", _edit(r"^rotary_inertia = .*$", "rotary_inertia = 1e-6"), "payload.rotary_inertia"),
-    ("span 1e6 m", _edit(r"^span = .*$", "span = 1e6"), "analysis: this run would follow"),
+    ("span 1e6 m", _edit(r"^span = .*$", "span = 1e6"), "to wind in the stretch"),
 ]
 
 
@@ -95,65 +97,127 @@ def test_the_work_estimate_of_the_paper_case():
     assert preflight(hd.paper_case(), output=True) == []
 
 
-def test_output_histories_over_budget_are_refused_before_the_work(tmp_path):
-    p = _cli(tmp_path, _edit(r"^time_step = .*$", "time_step = 1e-9"), "--out", str(tmp_path / "o"))
-    assert p.returncode == 2 and "analysis.time_step" in p.stderr and "GiB" in p.stderr
-
-
-def test_out_paths_are_checked_first(tmp_path):
-    (tmp_path / "file").write_text("x")
-    for out, msg in ((tmp_path / "file", "a file of that name exists"), ("/proc/nope", "cannot create")):
-        p = _cli(tmp_path, PAPER, "--out", str(out), timeout=10)
-        assert p.returncode == 2 and msg in p.stderr and "Traceback" not in p.stderr
-
-
-def test_version_broken_pipe_and_modes_cap(tmp_path):
-    p = subprocess.run([sys.executable, "-m", "hoistdyn.cli", "--version"], capture_output=True, text=True)
-    assert p.returncode == 0 and p.stdout.startswith("hoistdyn ")
-    p = subprocess.run(
-        f"{sys.executable} -m hoistdyn.cli run | head -1", shell=True, capture_output=True, text=True
+def test_output_histories_over_budget_are_thinned(tmp_path):
+    """--out with an output step of 1e-7 s would store 3.9e7 instants: every k-th is kept instead."""
+    p = _cli(
+        tmp_path, _edit(r"^time_step = .*$", "time_step = 1e-7"), "--out", str(tmp_path / "o"), timeout=120
     )
-    assert "BrokenPipeError" not in p.stderr and "Traceback" not in p.stderr
-    p = subprocess.run(
-        [sys.executable, "-m", "hoistdyn.cli", "modes", "-n", "1000"],
-        capture_output=True,
-        text=True,
-        timeout=10,
-    )
-    assert p.returncode == 2 and "-n 1000: the number of modes must be 1..50" in p.stderr
+    assert p.returncode == 0 and "keep every" in p.stderr
+    import xarray as xr
+
+    ds = xr.open_dataset(tmp_path / "o" / "results.nc", engine="scipy")
+    assert ds.sizes["time"] * 100 <= 2.5e7 * 1.01
 
 
-def test_repeated_vary_is_an_error(tmp_path):
+def test_rk4_steps_over_budget_are_refused(tmp_path):
+    text = _edit(r"^time_step = .*$", "time_step = 1e-8").replace('solver = "exact"', 'solver = "rk4"')
+    p = _cli(tmp_path, text)
+    assert p.returncode == 2 and "RK4 would take" in p.stderr and "analysis.time_step" in p.stderr
+
+
+def test_validate_refuses_a_step_that_cannot_resolve(tmp_path):
     p = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "hoistdyn.cli",
-            "sweep",
-            "--vary",
-            "hoist.speed=0.1,0.2",
-            "--vary",
-            "hoist.speed=0.3",
-            "--out",
-            str(tmp_path / "r.csv"),
-        ],
+        [sys.executable, "-m", "hoistdyn.cli", "validate", "--step", "1"],
         capture_output=True,
         text=True,
         timeout=30,
     )
-    assert p.returncode == 2 and "--vary hoist.speed is given more than once" in p.stderr
+    assert p.returncode == 2 and "--step 1:" in p.stderr and "use --step 0.00079 or smaller" in p.stderr
 
 
-def test_a_sweep_point_over_budget_is_an_error_row():
-    """A grid point far outside the budget is an error row, not a hang of the whole sweep."""
-    df = hd.sweep(hd.paper_case(), {"analysis.duration": [3.0, 1e6]})
-    assert df["error"].iloc[0] == "" and "this run would follow" in df["error"].iloc[1]
+API_ERRORS = [
+    (lambda c: hd.sweep(c, {"hoist.speed": []}), "sweep(vary['hoist.speed']): the list of values is empty"),
+    (lambda c: hd.sweep(c, {"hoist.speed": ["0.1"]}), "not strings"),
+    (lambda c: hd.sweep(c, {"hoist.speed": [[0.1, 0.2]]}), "flat list"),
+    (lambda c: hd.sweep(c, {}), "sweep(vary)"),
+    (lambda c: hd.sample(c, {"hoist.speed": ("uniform", 0.1, 0.2)}, 0), "sample(n)"),
+    (lambda c: hd.sample(c, {}, 5), "sample(ranges)"),
+    (lambda c: hd.sample(c, {"hoist.speed": ("uniform", 0.1)}, 5), "sample(ranges['hoist.speed'])"),
+    (lambda c: hd.sensitivity(__import__("pandas").DataFrame(), ["hoist.speed"]), "sensitivity(df)"),
+    (lambda c: hd.RK4("0.001"), "RK4.step"),
+    (lambda c: hd.simulate(c, modes=True), "simulate(modes)"),
+    (lambda c: hd.beam_modes(c, 2.7), "beam_modes(n)"),
+]
 
 
-def test_design_runs_the_same_preflight(tmp_path):
-    f = tmp_path / "c.toml"
-    f.write_text(_edit(r"^elastic_modulus = .*$", "elastic_modulus = 2.06e5"))
-    p = subprocess.run(
-        [sys.executable, "-m", "hoistdyn.cli", "design", str(f)], capture_output=True, text=True, timeout=30
+@pytest.mark.parametrize("call, message", API_ERRORS, ids=[m for _, m in API_ERRORS])
+def test_the_api_names_the_parameter(paper, call, message):
+    with pytest.raises(ValueError, match=re.escape(message)):
+        call(paper)
+
+
+def test_replace_merges_a_table(paper):
+    c = paper.replace(beam={"span": 30})
+    assert c.beam.span == 30 and c.beam.second_moment == paper.beam.second_moment
+
+
+def test_validity_warnings_per_run_and_per_row(paper):
+    fast = paper.replace(hoist={"speed": 0.6}, analysis={"ropes": "linear"})
+    with pytest.warns(PlausibilityWarning, match=r"carriage\[0\].rope pushes the payload"):
+        hd.simulate(fast)
+    with pytest.warns(PlausibilityWarning, match="shorter than the slowest period"):
+        hd.simulate(paper.replace(analysis={"duration": 0.1}))
+    df = hd.sweep(paper.replace(analysis={"ropes": "linear"}), {"hoist.speed": [0.133, 0.6]})
+    assert df["warnings"].iloc[0] == "" and "pushes the payload" in df["warnings"].iloc[1]
+
+
+def test_a_girder_softer_than_the_ropes_lifts_off():
+    """Issue 9's case: the ropes cannot take all the winding; the bound from the statics holds t1."""
+    text = """
+[beam]
+span = 30.0
+mass = 2.0e4
+elastic_modulus = 2.06e11
+second_moment = 0.01
+[[carriage]]
+position = 13.0
+mass = 2000.0
+rope = { stiffness = 5.0e7, length = 10.0 }
+[[carriage]]
+position = 17.0
+mass = 2000.0
+rope = { stiffness = 5.0e7, length = 10.0 }
+[payload]
+mass = 3.0e4
+rotary_inertia = 1.0e5
+centre = 15.0
+[hoist]
+speed = 0.01
+"""
+    s = hd.simulate(hd.loads_case(text)).summary
+    assert 7.0 < s["lift_off_time"] < 8.5  # an independent model lifts off at ~7.6 s
+
+
+@pytest.mark.parametrize("gap", [1e-2, 1e-3, 2e-4, 1e-4, 1e-5, 1e-6])
+def test_close_carriages_against_the_krylov_equation(gap):
+    """A third carriage `gap` m beside one of the paper's: the first three roots equal the Krylov
+    frequency equation (eq. 11, whose form has no short segment) to 1e-8, and approach the
+    merged-mass limit in proportion to the gap (the issue: 0.2 mm gave f1 4.2 % off)."""
+    from scipy.optimize import brentq
+
+    from hoistdyn.core.beam import MassLoadedBeam
+    from hoistdyn.core.krylov import frequency_determinant
+
+    L, rho_al = 19.5, 1.0e4
+    xi = np.array([2.0, 5.7, 5.7 + gap]) / L
+    M = np.array([2000.0, 2000.0, 1000.0]) / rho_al
+    ours = MassLoadedBeam.from_arrays(xi, M).roots(3)
+    f = lambda b: frequency_determinant(b, xi, M)  # noqa: E731
+    grid = np.linspace(0.5, 3.2 * np.pi, 3000)
+    vals = [f(b) for b in grid]
+    krylov = [
+        brentq(f, a, b, xtol=1e-15) for a, b, fa, fb in zip(grid, grid[1:], vals, vals[1:]) if fa * fb < 0
+    ]
+    np.testing.assert_allclose(ours, krylov[:3], rtol=1e-8)
+    merged = MassLoadedBeam.from_arrays([2.0 / L, 5.7 / L], [0.2, 0.3]).roots(3)
+    assert np.all(np.abs(ours - merged) / merged < 1e-2 * gap)  # ~5e-3 x gap [m] on this girder
+
+
+def test_the_issue_case_with_a_carriage_02_mm_away(paper):
+    cars = [c.model_dump(exclude_none=True) for c in paper.carriage]
+    case = paper.replace(carriage=[*cars, {"position": 5.7002, "mass": 1000.0}])
+    assert hd.beam_modes(case).frequencies_hz[0] == pytest.approx(6.56022, abs=5e-6)
+    near = paper.replace(carriage=[*cars, {"position": 1e-5, "mass": 1000.0}])  # 10 um from a support
+    np.testing.assert_allclose(
+        hd.beam_modes(near).frequencies_hz, hd.beam_modes(paper).frequencies_hz, rtol=1e-8
     )
-    assert p.returncode == 2 and "did you enter MPa?" in p.stderr

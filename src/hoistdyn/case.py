@@ -324,8 +324,8 @@ class Case(_Strict):
                 )
         xs = sorted(c.position for c in self.carriage)
         for a, b in zip(xs, xs[1:]):
-            if b - a <= 1e-9 * span:
-                raise ValueError(f"two carriages at the same position {a:g} m")
+            if b - a <= 1e-7 + 1e-12 * span:  # below 0.1 um (or 1e-12 of the span) they are one
+                raise ValueError(f"two carriages at the same position {a:.6g} m (closer than 0.1 um)")
         roped = self.roped_carriages
         if len(roped) != 2:
             raise ValueError(

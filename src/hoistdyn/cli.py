@@ -101,15 +101,24 @@ def _emit(args, data, show, wrote: str | None = None) -> int:
 
 
 def _cmd_run(args) -> int:
-    from .plausibility import preflight
+    from .options import OutputGrid
+    from .plausibility import output_stride, preflight
     from .simulate import simulate
 
     case = _case(args.case)
     out = _out_dir(args.out)
-    preflight(case, output=out is not None)
+    preflight(case)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        result = simulate(case)
+        grid = None
+        if out is not None and (k := output_stride(case)) > 1:
+            grid = OutputGrid(k * case.analysis.time_step)
+            warnings.warn(
+                f"the time histories keep every {k}th instant (a step of {grid.step:.4g} s) to stay within "
+                "the output budget; the summary's peaks do not depend on it",
+                stacklevel=1,
+            )
+        result = simulate(case, output=grid)
         s = result.summary
     for w in caught:  # re-issued for main() to print; --json carries them too
         warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
@@ -246,6 +255,18 @@ def _cmd_validate(args) -> int:
 
     case = _case(args.case)
     out = _out_dir(args.out)
+    from .modes import beam_modes
+    from .plausibility import highest_frequency_hz
+
+    f = max(
+        float(beam_modes(case).frequencies_hz.max()),
+        highest_frequency_hz(case.replace(analysis={"modes": 1})),
+    )
+    if not 0 < args.step <= 1 / (20 * f):
+        raise CaseError(
+            f"--step {args.step:g}: generalized-alpha needs 20 steps per period of the fastest vibration "
+            f"compared ({f:.4g} Hz); use --step {1 / (20 * f):.2g} or smaller"
+        )
     opt = MultibodyOptions(elements=args.elements, step=args.step, rope=args.rope)
     v = validate(case, opt, progress=not args.json and sys.stderr.isatty() or args.progress)
     d = v.to_dict()

@@ -165,6 +165,7 @@ def summary_columns(
         "d3": _Peak(B, 1.0),
         "total": _Peak(B, 1.0),
         "fsum_min": _Peak(B, -1.0),  # after a release
+        "ymin": _Peak(B, -1.0),  # payload rise after lift-off
     }
     angle_integral = np.zeros(B)
     paper = md.formulation == "paper"
@@ -180,10 +181,13 @@ def summary_columns(
         F = sys.rope_force()
         fsum = _rope_force_sum(sys)
         vel = sys.coordinate(n, 1, md.length[seg.cases])
+        rise = sys.coordinate(n, 0, md.length[seg.cases])
         ang = sys.coordinate(n + 1, 0, 1.0)
         fams.append(
             sol.family(
-                Functional.stack([cd, -cd, F, -F, fsum, sys.support_reaction(), -vel, vel, -ang, ang, -fsum])
+                Functional.stack(
+                    [cd, -cd, F, -F, fsum, sys.support_reaction(), -vel, vel, -ang, ang, -fsum, -rise]
+                )
             )
         )
         qfams.append(sol.family(sys.coordinate_block(n)))
@@ -215,6 +219,7 @@ def summary_columns(
             peaks[name].merge(rows, np.where(lift, val[:, c + 7 + i], -np.inf), t[:, c + 7 + i])
         after_release = seg.t0 >= released[rows]  # NaN (no release): False
         peaks["fsum_min"].merge(rows, np.where(after_release, val[:, c + 11], -np.inf), t[:, c + 11])
+        peaks["ymin"].merge(rows, np.where(lift, val[:, c + 12], -np.inf), t[:, c + 12])
         # the girder: largest |y(x, t)|, dynamic and with the self-weight
         fv, fx, ft = fv_all[part], fx_all[part], ft_all[part]
         peaks["d3"].merge(rows, fv[:, 0], seg.t0 + ft[:, 0], fx[:, 0])
@@ -257,6 +262,8 @@ def summary_columns(
         "min_rope_force": rope_min,
         "phi1": d3 / ys,
         "phi2": fmax / weight,
+        # (the payload's centre, from its rest on the ground; below 0: through the ground)
+        "min_payload_rise": peaks["ymin"].result,
         "payload_velocity_range": np.stack([peaks["vmin"].result, peaks["vmax"].result], axis=1),
         "payload_angle_range_deg": np.degrees(np.stack([peaks["amin"].result, peaks["amax"].result], axis=1)),
         "payload_angle_mean_deg": np.degrees(angle_integral / (tend - t1)),

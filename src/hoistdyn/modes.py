@@ -60,9 +60,9 @@ def mass_loaded_beam(case: Case) -> MassLoadedBeam:
 
 def beam_modes(case: Case, n: int | None = None) -> BeamModes:
     """First ``n`` (default ``case.analysis.modes``) modes of the mass-loaded beam, eq. 5 and 11."""
-    n = case.analysis.modes if n is None else int(n)
-    if n < 1:
-        raise ValueError("n must be at least 1")
+    from .options import count
+
+    n = case.analysis.modes if n is None else count("beam_modes(n)", n)
     beam = mass_loaded_beam(case)
     beta = beam.roots(n)
     coeffs = tuple(beam.shape_coefficients(b) for b in beta)

@@ -2,7 +2,26 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+from numbers import Integral, Real
+
+
+def positive_number(name: str, value) -> float:
+    """``value`` as a finite float > 0, or a ValueError naming ``name``."""
+    if isinstance(value, bool) or not isinstance(value, Real) or not math.isfinite(value) or not value > 0:
+        raise ValueError(f"{name} must be a finite number > 0 (got {value!r})")
+    return float(value)
+
+
+def count(name: str, value, low: int = 1, high: int = 50) -> int:
+    """``value`` as an int in [low, high], or a ValueError naming ``name`` (3.0 passes, 2.7 does not)."""
+    ok = not isinstance(value, bool) and (
+        isinstance(value, Integral) or (isinstance(value, Real) and float(value).is_integer())
+    )
+    if not ok or not low <= int(value) <= high:
+        raise ValueError(f"{name} must be a whole number in {low}..{high} (got {value!r})")
+    return int(value)
 
 
 @dataclass(frozen=True)
@@ -17,8 +36,7 @@ class RK4:
     step: float = 5.0e-4
 
     def __post_init__(self):
-        if not self.step > 0:
-            raise ValueError(f"RK4.step must be > 0 (got {self.step!r})")
+        positive_number("RK4.step", self.step)
 
 
 @dataclass(frozen=True)
@@ -28,8 +46,7 @@ class OutputGrid:
     step: float = 5.0e-4
 
     def __post_init__(self):
-        if not self.step > 0:
-            raise ValueError(f"OutputGrid.step must be > 0 (got {self.step!r})")
+        positive_number("OutputGrid.step", self.step)
 
 
 Solver = Exact | RK4

@@ -19,8 +19,12 @@ from .crane import lift_off_bound
 #: oscillation cycles of the fastest mode over the simulated time that a run may cost (the paper
 #: case: ~200; a 20 s run with 12 modes: ~2e4)
 MAX_CYCLES = 1.0e6
-#: stored samples x coordinates of a run's time histories (--out)
-MAX_SAMPLES = 1.0e8
+#: values stored in a run's time histories (--out): 2.5e7 doubles are 200 MB
+MAX_SAMPLES = 2.5e7
+#: values per stored instant: the girder on 81 points and about 20 other series
+VALUES_PER_INSTANT = 100
+#: RK4 steps a run may take (the paper's 5e-4 s: ~7,000 steps, ~1 s)
+MAX_RK4_STEPS = 1.0e6
 
 
 class PlausibilityWarning(UserWarning):
@@ -61,15 +65,21 @@ def work_estimate(case: Case) -> dict:
     f = highest_frequency_hz(case)
     t1 = lift_off_bound(case) / 10  # the bound is ten times the statics' winding time, plus periods
     span = t1 + case.analysis.duration
-    coords = case.analysis.modes + 2
-    samples = span / case.analysis.time_step * coords
+    steps = span / case.analysis.time_step
+    samples = steps * VALUES_PER_INSTANT
     return {
         "highest_frequency_hz": f,
         "lift_off_time_estimate": t1,
         "cycles": f * span,
+        "steps": steps,
         "output_samples": samples,
-        "memory_bytes": 8 * samples * 3,  # displacement, velocity, read-outs
+        "memory_bytes": 8 * samples,
     }
+
+
+def output_stride(case: Case) -> int:
+    """Keep every k-th instant of the stored histories so that they fit :data:`MAX_SAMPLES`."""
+    return max(1, math.ceil(work_estimate(case)["output_samples"] / MAX_SAMPLES))
 
 
 def _mid_span_static_deflection(case: Case) -> float:
@@ -88,6 +98,26 @@ def _mid_span_static_deflection(case: Case) -> float:
     return w
 
 
+def _slowest_period(case: Case) -> float:
+    """The longest period of the hanging payload [s]: bounce on the ropes in series with the girder,
+    rocking on the ropes, and the girder's first mode (Rayleigh), whichever is slowest."""
+    b = case.beam
+    ropes = [case.carriage[i].rope for i in case.roped_carriages]
+    flex = 1 / sum(r.spring_rate for r in ropes) + b.span**3 / (48 * b.bending_stiffness)
+    l1, l2 = case.arms
+    rock = sum(r.spring_rate * a * a for r, a in zip(ropes, (l1, l2)))
+    moving = 0.5 * b.mass + sum(c.mass for c in case.carriage)
+    return (
+        2
+        * math.pi
+        * max(
+            math.sqrt(case.payload.mass * flex),
+            math.sqrt(case.payload.rotary_inertia / rock),
+            math.sqrt(moving * b.span**3 / (48 * b.bending_stiffness)),
+        )
+    )
+
+
 def preflight(case: Case, *, output: bool = False) -> list[str]:
     """Refuse (CaseError) what would exceed the budget or mean nothing; return the warnings.
 
@@ -96,12 +126,27 @@ def preflight(case: Case, *, output: bool = False) -> list[str]:
     est = work_estimate(case)
     a = case.analysis
     if not math.isfinite(est["cycles"]) or est["cycles"] > MAX_CYCLES:
+        if est["lift_off_time_estimate"] > 10 * a.duration:
+            raise CaseError(
+                f"invalid case:\n  hoist.speed = {_g(case.hoist.speed)} m/s: the hoist would need "
+                f"~{_g(est['lift_off_time_estimate'])} s to wind in the stretch that lifts the load "
+                f"({est['cycles']:.3g} cycles of the fastest vibration; the budget is {MAX_CYCLES:.0e}); "
+                "check hoist.speed (m/s), payload.mass, the rope stiffness and the girder (beam.span, "
+                "beam.second_moment)"
+            )
         raise CaseError(
             f"invalid case:\n  analysis: this run would follow {est['cycles']:.3g} cycles of its fastest "
             f"vibration ({_g(est['highest_frequency_hz'])} Hz over ~{_g(est['lift_off_time_estimate'])} s to "
             f"lift-off + analysis.duration = {_g(a.duration)} s); the budget is {MAX_CYCLES:.0e}. "
             "Shorten analysis.duration, lower analysis.modes, or check the units of beam.second_moment, "
             "beam.elastic_modulus, payload.rotary_inertia and the rope stiffness"
+        )
+    if a.solver == "rk4" and est["steps"] > MAX_RK4_STEPS:
+        raise CaseError(
+            f"invalid case:\n  analysis.time_step = {_g(a.time_step)} s: RK4 would take "
+            f"{est['steps']:.3g} steps "
+            f"(~{_g(est['lift_off_time_estimate'])} s to lift-off + {_g(a.duration)} s; the budget is "
+            f'{MAX_RK4_STEPS:.0e}); take a larger step, or solver = "exact", which needs none'
         )
     if output and est["output_samples"] > MAX_SAMPLES:
         raise CaseError(
@@ -124,6 +169,12 @@ def preflight(case: Case, *, output: bool = False) -> list[str]:
             f"beam: static mid-span deflection {_g(defl)} m exceeds span/100 = {_g(b.span / 100)} m; "
             f"beam.elastic_modulus = {_g(b.elastic_modulus)} Pa (MPa entered?) or beam.second_moment "
             "(cm⁴ entered?)"
+        )
+    slow = _slowest_period(case)
+    if a.duration < slow:
+        out.append(
+            f"analysis.duration = {_g(a.duration)} s is shorter than the slowest period of the lifting phase "
+            f"(~{_g(slow)} s): the peaks of a longer lift may be missed"
         )
     moving = b.mass + sum(c.mass for c in case.carriage)
     k = 48 * b.bending_stiffness / b.span**3
@@ -167,8 +218,11 @@ def preflight(case: Case, *, output: bool = False) -> list[str]:
     return out
 
 
-def after_run(summary: dict) -> list[str]:
-    """Warnings on a run's results: factors so large that an input is suspect."""
+def after_run(summary, case: Case) -> list[str]:
+    """Warnings on a run's results: factors so large that an input is suspect, and physics that
+    leaves the model's validity (a rope that pushes, a payload through the ground)."""
+    import numpy as np
+
     out = []
     for key, name in (("phi1", "phi1 (eq. 32)"), ("phi2", "phi2 (eq. 33)")):
         v = summary.get(key)
@@ -177,6 +231,19 @@ def after_run(summary: dict) -> list[str]:
                 f"{name} = {_g(v)} is above 5: check hoist.speed and the rope stiffness (a dynamic factor "
                 "of a crane lies near 1-2)"
             )
+    fmin = np.asarray(summary.get("min_rope_force", []), float)
+    for i, f in zip(case.roped_carriages, fmin):
+        if np.isfinite(f) and f < 0:
+            out.append(
+                f"carriage[{i}].rope pushes the payload (least force {_g(f / 1e3)} kN after lift-off): "
+                'a wire rope cannot; analysis.ropes = "tension-only" lets it go slack'
+            )
+    rise = summary.get("min_payload_rise")
+    if rise is not None and np.isfinite(rise) and rise < -1e-3:
+        out.append(
+            f"the payload sinks {_g(-rise)} m below its place on the ground after lift-off; the release "
+            'model has no ground under it: ground.model = "supports" keeps it up'
+        )
     return out
 
 

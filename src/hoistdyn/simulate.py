@@ -87,8 +87,11 @@ def simulate(
     Options left as ``None`` come from the case's ``[analysis]`` table.
     """
     from .batch import solve_group
+    from .options import count
     from .solvers.rk4 import UnstableStepError
 
+    if modes is not None:
+        modes = count("simulate(modes)", modes)
     overrides = {k: v for k, v in (("formulation", formulation), ("modes", modes)) if v is not None}
     opt = _solver_option(case, solver)
     overrides["solver"] = "rk4" if isinstance(opt, RK4) else "exact"
@@ -117,5 +120,5 @@ def simulate(
             AssumptionWarning,
             stacklevel=2,
         )
-    warn(after_run(result.summary))
+    warn(after_run(result.summary, case))
     return result

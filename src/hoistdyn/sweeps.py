@@ -13,6 +13,7 @@ import re
 import types
 import typing
 from collections.abc import Callable, Iterable, Mapping, Sequence
+from numbers import Real
 
 import numpy as np
 import pandas as pd
@@ -102,16 +103,17 @@ def run_combinations(
     import warnings
 
     from .batch import summary_columns
-    from .plausibility import preflight
+    from .plausibility import after_run, preflight
 
-    valid, cases, errors = [], [], []
+    valid, cases, errors, notes = [], [], [], []
     for i, combo in enumerate(combos):
         data = dict(base)
         for k, v in zip(keys, combo):
             _set(data, k, float(v))  # pydantic takes 3.0 for an int field and refuses 3.5
         try:
             case = case_from_dict(data)
-            preflight(case)  # the budget and the meaningless inputs: an error row, not a hang
+            # the budget and the meaningless inputs: an error row, not a hang
+            notes.append(preflight(case))
             cases.append(case)
             valid.append(i)
             errors.append("")
@@ -124,6 +126,11 @@ def run_combinations(
     for i, msg in zip(valid, failed):
         if msg is not None:
             errors[i] = msg
+    warned = [""] * len(combos)
+    if quantities == "all":  # the validity warnings read the full summary
+        for j, (i, case) in enumerate(zip(valid, cases)):
+            row = {name: v[j] for name, v in cols.items()}
+            warned[i] = "; ".join(notes[j] + after_run(row, case))
     for name, v in cols.items():  # lists become _1, _2, ... columns
         full = np.full((len(combos), *v.shape[1:]), np.nan)
         full[valid] = v
@@ -134,6 +141,7 @@ def run_combinations(
                 table[f"{name}_{j + 1}"] = full[:, j]
     if "modes" in table:
         table["modes"] = pd.array(np.where(np.isnan(table["modes"]), pd.NA, table["modes"]), dtype="Int64")
+    table["warnings"] = warned
     table["error"] = errors
     return pd.DataFrame(table)
 
@@ -184,13 +192,18 @@ def _run_chunks(client, base, paths, keys, chunks, progress, quantities="all") -
         from concurrent.futures import ThreadPoolExecutor
 
         # NumPy releases the GIL in its array kernels: the chunks run side by side on the cores
-        with ThreadPoolExecutor(max_workers=min(THREADS, max(len(chunks), 1))) as pool:
+        pool = ThreadPoolExecutor(max_workers=min(THREADS, max(len(chunks), 1)))
+        try:
             futures = [pool.submit(run_combinations, base, paths, keys, ch, quantities) for ch in chunks]
             frames = []
             for fut, ch in zip(futures, chunks):
                 frames.append(fut.result())
                 if progress:
                     progress(len(ch))
+        except BaseException:  # Ctrl-C: drop the chunks not started; the running ones end with their chunk
+            pool.shutdown(wait=False, cancel_futures=True)
+            raise
+        pool.shutdown()
         return frames
     from dask.distributed import as_completed
 
@@ -199,10 +212,14 @@ def _run_chunks(client, base, paths, keys, chunks, progress, quantities="all") -
         for i, ch in enumerate(chunks)
     }
     done = {}
-    for fut in as_completed(futures):
-        done[futures[fut]] = fut.result()
-        if progress:
-            progress(len(chunks[futures[fut]]))
+    try:
+        for fut in as_completed(futures):
+            done[futures[fut]] = fut.result()
+            if progress:
+                progress(len(chunks[futures[fut]]))
+    except BaseException:  # Ctrl-C: cancel every task on the cluster
+        client.cancel(list(futures))
+        raise
     return [done[i] for i in range(len(chunks))]
 
 
@@ -219,9 +236,31 @@ def sweep(
     ``hoistdyn run --json`` (lists as ``_1``, ``_2``, ...), and ``error`` (empty, or why the
     combination is not a valid case). ``scheduler``: a ``dask.distributed.Client`` or its address.
     """
+    if not vary:
+        raise ValueError("sweep(vary): give at least one path -> values")
     paths = list(vary)
-    combos = list(itertools.product(*[list(np.atleast_1d(np.asarray(vary[p], float))) for p in paths]))
+    combos = list(itertools.product(*[_values(p, vary[p]) for p in paths]))
     return _run(case, paths, combos, scheduler, progress)
+
+
+def _values(path: str, values) -> list[float]:
+    """The grid values of ``path``: a non-empty flat list of finite numbers (else a ValueError naming it)."""
+    if isinstance(values, str) or any(
+        isinstance(v, str | bool) for v in np.ravel(np.asarray(values, dtype=object))
+    ):
+        raise ValueError(f"sweep(vary['{path}']): give numbers, not strings or booleans (got {values!r})")
+    try:
+        arr = np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"sweep(vary['{path}']): the values must be numbers (got {values!r})") from None
+    arr = np.atleast_1d(arr)
+    if arr.ndim != 1:
+        raise ValueError(f"sweep(vary['{path}']): give a flat list of numbers (got shape {arr.shape})")
+    if arr.size == 0:
+        raise ValueError(f"sweep(vary['{path}']): the list of values is empty")
+    if not np.isfinite(arr).all():
+        raise ValueError(f"sweep(vary['{path}']): every value must be finite")
+    return list(arr)
 
 
 def sample(
@@ -238,11 +277,25 @@ def sample(
 
     ``quantities = "phi2"`` reports only the hoist load (lift_off_time, max_rope_force_sum, phi2).
     """
+    from .options import count
+
+    n = count("sample(n)", n, 1, 10**7)
+    if not ranges:
+        raise ValueError("sample(ranges): give at least one path -> (distribution, a, b)")
     rng = np.random.default_rng(seed)
     paths = list(ranges)
     cols = []
     for p in paths:
-        dist, a, b = ranges[p]
+        spec = ranges[p]
+        if isinstance(spec, str) or len(spec) != 3:
+            raise ValueError(
+                f"sample(ranges['{p}']): give ('uniform', low, high) or ('normal', mean, std) (got {spec!r})"
+            )
+        dist, a, b = spec
+        if not all(isinstance(v, Real) and not isinstance(v, bool) and np.isfinite(v) for v in (a, b)):
+            raise ValueError(
+                f"sample(ranges['{p}']): the two numbers must be finite numbers (got {a!r}, {b!r})"
+            )
         if dist == "uniform":
             if not a < b:
                 raise ValueError(f"{p}: uniform range needs low < high (got {a}, {b})")
@@ -262,7 +315,14 @@ def sensitivity(
     """Spearman rank correlation of each input with each output (valid rows), strongest first."""
     from scipy.stats import spearmanr
 
+    missing = [c for c in [*inputs, *outputs] if c not in df.columns]
+    if missing:
+        raise ValueError(
+            f"sensitivity(df): no column {missing[0]!r} (the frame has {len(df.columns)} columns)"
+        )
     ok = df[df["error"] == ""] if "error" in df else df
+    if len(ok) < 3:
+        raise ValueError(f"sensitivity(df): needs at least 3 valid rows (got {len(ok)})")
     rows = []
     for i in inputs:
         row = {"input": i}

@@ -21,14 +21,35 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import brentq
 
+#: segments shorter than this (of the span) take the Krylov basis: the exponential one degenerates
+SHORT_SEGMENT = 0.05
+#: masses closer than this (of the span) to each other or to a support: the eigenvalue count runs on
+#: the beam with them merged (the dynamic stiffness of so short a member, ~1/(beta h)^3, swamps the
+#: signs the count reads), and each root is then found on this beam's own determinant near it
+COUNT_MERGE = 1e-3
+
+
+def _krylov_derivatives(bs: NDArray) -> NDArray:
+    """Scaled derivatives (k = 0..3) of S, T, U, V (eq. 8) at ``bs``: the identity at 0, so a short
+    segment's conditions stay well conditioned however short it is. Shape (4, 4, *bs.shape)."""
+    ch, sh, c, sn = np.cosh(bs), np.sinh(bs), np.cos(bs), np.sin(bs)
+    S, T, U, V = (ch + c) / 2, (sh + sn) / 2, (ch - c) / 2, (sh - sn) / 2
+    f = [S, T, U, V]
+    # d/dx: S -> V, T -> S, U -> T, V -> U
+    return np.stack([np.stack([f[(j - k) % 4] for j in range(4)]) for k in range(4)])
+
 
 def _basis_derivatives(beta: float, s: NDArray, length: float) -> NDArray:
     """Scaled derivatives ``beta^-k d^k/ds^k`` (k = 0..3) of the four basis functions.
 
-    Shape ``(4 derivatives, 4 functions, *s.shape)``; all entries lie in [-1, 1].
+    Shape ``(4 derivatives, 4 functions, *s.shape)``. On a segment of at least
+    :data:`SHORT_SEGMENT` the bounded basis (entries in [-1, 1]); on a shorter one the Krylov
+    functions of ``beta s`` (entries below cosh(beta length), a few units for any mode kept).
     """
     s = np.asarray(s, dtype=float)
     bs = beta * s
+    if length < SHORT_SEGMENT:
+        return _krylov_derivatives(bs)
     k = np.arange(4).reshape(4, *([1] * s.ndim))
     sin_k = np.sin(bs + k * np.pi / 2)
     cos_k = np.cos(bs + k * np.pi / 2)
@@ -136,8 +157,33 @@ class MassLoadedBeam:
         j0 = int(np.sum(clamped_count(beta * self._lengths)))
         return j0 + int(np.sum(np.linalg.eigvalsh(K) < 0))
 
+    @cached_property
+    def _merged(self) -> MassLoadedBeam | None:
+        """This beam with masses closer than :data:`COUNT_MERGE` merged (at their centre of mass) and
+        masses that close to a support dropped; None when no two are that close."""
+        xs, Ms = [], []
+        for x, m in zip(self.xi, self.M):
+            if xs and x - xs[-1] < COUNT_MERGE:
+                total = Ms[-1] + m
+                xs[-1] = (xs[-1] * Ms[-1] + x * m) / total if total > 0 else xs[-1]
+                Ms[-1] = total
+            else:
+                xs.append(x)
+                Ms.append(m)
+        keep = [(x, m) for x, m in zip(xs, Ms) if COUNT_MERGE <= x <= 1 - COUNT_MERGE]
+        if len(keep) == len(self.xi):
+            return None
+        return MassLoadedBeam(tuple(x for x, _ in keep), tuple(m for _, m in keep))
+
     def roots(self, n: int) -> NDArray:
-        """The first ``n`` eigenvalues beta_1 < ... < beta_n of eq. 4 (none missed, none spurious)."""
+        """The first ``n`` eigenvalues beta_1 < ... < beta_n of eq. 4 (none missed, none spurious).
+
+        With masses closer than :data:`COUNT_MERGE`, the count brackets the roots of the merged beam
+        (:attr:`_merged`), which lie within O(gap) of these; each root of this beam is then the sign
+        change of its own determinant found searching outwards from the merged root.
+        """
+        if self._merged is not None:
+            return self._roots_near(self._merged.roots(n))
         N = len(self.M)
         betas = np.empty(n)
         prev = 0.0
@@ -172,6 +218,30 @@ class MassLoadedBeam:
             betas[j - 1] = b
             prev = b
         return betas
+
+    def _roots_near(self, approx: NDArray) -> NDArray:
+        f = self.frequency_function
+        out = np.empty(len(approx))
+        for j, b in enumerate(approx):
+            # the neighbours bound the search: half-way to the merged roots on either side
+            lo_lim = 0.5 * (approx[j - 1] + b) if j > 0 else 0.5 * b
+            hi_lim = 0.5 * (b + approx[j + 1]) if j + 1 < len(approx) else b + 0.5 * np.pi
+            fb = f(b)
+            d = 1e-12 * b
+            while True:
+                lo, hi = max(b - d, lo_lim), min(b + d, hi_lim)
+                flo, fhi = f(lo), f(hi)
+                if fb == 0.0:
+                    out[j] = b
+                    break
+                if flo * fb <= 0 or fhi * fb <= 0:
+                    a, c = (lo, b) if flo * fb <= 0 else (b, hi)
+                    out[j] = brentq(f, a, c, xtol=1e-15 * c, rtol=1e-15)
+                    break
+                if lo <= lo_lim and hi >= hi_lim:  # pragma: no cover - a merged gap too wide to merge
+                    raise RuntimeError("no eigenvalue near the merged beam's: masses too far apart to merge")
+                d *= 4.0
+        return out
 
     # -- mode shapes ------------------------------------------------------------
     def shape_coefficients(self, beta: float) -> NDArray:
@@ -210,9 +280,14 @@ class MassLoadedBeam:
             if not len(sel):
                 continue
             bs = (flat[sel] - self._nodes[k])[:, None] * betas[None, :]  # (p, n)
+            c = coeffs[:, k, :]  # (n, 4)
+            if Lk < SHORT_SEGMENT:  # the Krylov basis of the short segment
+                d = _krylov_derivatives(bs)  # (4, 4, p, n)
+                for i, o in enumerate(orders):
+                    out[i, sel] = np.einsum("fpn,nf->pn", d[o], c) * betas**o
+                continue
             grow = np.exp(-betas * Lk)[None, :] * np.exp(bs)  # exp(-beta (L - s)), never overflows
             dec = np.exp(-bs)
-            c = coeffs[:, k, :]  # (n, 4)
             for i, o in enumerate(orders):
                 ph = o * np.pi / 2
                 val = c[:, 0] * np.sin(bs + ph) + c[:, 1] * np.cos(bs + ph) + c[:, 2] * (-1.0) ** o * dec
