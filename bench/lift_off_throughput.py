@@ -44,7 +44,7 @@ def main():
         for threads in (1, 2):
             sw.THREADS = threads
             df, t = best_of(lambda case=case: sw.sweep(case, VARY))
-            assert (df["error"] == "").all()
+            assert df["error"].isna().all()
             rows.append((f"engine, closed form, {modes} modes, {threads} thread(s)", t, len(df)))
             frames[modes] = df
     print(f"{'method':<48} {'time (s)':>9} {'cases/s':>9} {'per case (ms)':>14}")

@@ -162,7 +162,7 @@ def test_cli_design_json_and_note(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "HD2  A1/B1" in out and "checks" in out
     page = (tmp_path / "o" / "design.html").read_text()
-    assert page.count("data:image/png;base64,") == 2 and "Provenance" in page and "SHA-256" in page
+    assert page.count("data:image/png;base64,") == 2 and "Provenance" in page and "input_sha256" in page
     assert "http" not in page  # self-contained
 
 

@@ -447,7 +447,7 @@ def test_tension_only_ropes_never_push_in_a_sweep():
         "carriage[1].rope.stiffness": ("uniform", 5e5, 1e7),
     }
     df = hd.sample(base, ranges, 1000, seed=11)
-    assert (df["error"] == "").all()
+    assert df["error"].isna().all()
     assert (df[["min_rope_force_1", "min_rope_force_2"]] >= 0).all().all()
     assert (df["slack_events"] > 0).mean() > 0.3
     lin = hd.sample(

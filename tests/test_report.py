@@ -5,7 +5,7 @@ from html.parser import HTMLParser
 import pytest
 
 from hoistdyn.cli import main
-from hoistdyn.paper import PUBLISHED, PaperComparison, markdown_table
+from hoistdyn.paper import PUBLISHED, PaperComparison, markdown_table, printed
 from hoistdyn.plots import run_figures
 from hoistdyn.report import html_report
 
@@ -107,9 +107,11 @@ def test_html_report_is_self_contained_with_every_table(paper_result):
         "Table 5 analogue",
         "Table 6 analogue",
         "Assumption checks",
+        "Derived inputs",
+        "Provenance",
     ):
         assert any(title in h for h in p.h2), title
-    assert p.tables == 5
+    assert p.tables == 7
     assert len(p.imgs) == 11 and all(src.startswith("data:image/png;base64,") for src in p.imgs)
     assert "http" not in text.replace("data:image", "")
     assert "φ1" in text and "φ2" in text and "eq. 30" in text and "consistent" in text
@@ -131,26 +133,18 @@ def test_run_out_writes_report_and_pngs(tmp_path, capsys):
 
 
 def test_paper_table_contains_every_published_value(paper_result):
+    """Each published value appears with the digits the paper prints (10.6271, not 10.63)."""
     fake = PaperComparison({"consistent": paper_result.summary})
     table = markdown_table(fake)
+    cells = {c.strip() for line in table.splitlines() for c in line.split("|")}
     for label, _, _, matlab, adams, _ in PUBLISHED:
         assert label in table
-        assert f"{matlab:.4g}" in table
+        assert printed(matlab) in cells
         if adams is not None:
-            assert f"{adams:.4g}" in table
-    for v in (
-        "10.63",
-        "40.73",
-        "85.66",
-        "10.51",
-        "39.59",
-        "82.15",
-        "0.304",
-        "1.265e+05",
-        "1.198e+05",
-        "9.316",
-    ):
-        assert v in table
+            assert printed(adams) in cells
+    for v in ("10.6271", "40.7298", "85.6621", "10.5138", "39.5935", "82.1520", "0.304", "126.46", "119.77"):
+        assert v in cells
+    assert "| F (Table 6) (kN) |" in table
 
 
 def test_paper_command(capsys):

@@ -221,3 +221,62 @@ def test_the_issue_case_with_a_carriage_02_mm_away(paper):
     np.testing.assert_allclose(
         hd.beam_modes(near).frequencies_hz, hd.beam_modes(paper).frequencies_hz, rtol=1e-8
     )
+
+
+def test_out_paths_are_checked_first(tmp_path):
+    (tmp_path / "file").write_text("x")
+    for out, msg in ((tmp_path / "file", "a file of that name exists"), ("/proc/nope", "cannot create")):
+        p = _cli(tmp_path, PAPER, "--out", str(out), timeout=10)
+        assert p.returncode == 2 and msg in p.stderr and "Traceback" not in p.stderr
+
+
+def test_version_broken_pipe_and_modes_cap(tmp_path):
+    p = subprocess.run([sys.executable, "-m", "hoistdyn.cli", "--version"], capture_output=True, text=True)
+    assert p.returncode == 0 and p.stdout.startswith("hoistdyn ")
+    p = subprocess.run(
+        f"{sys.executable} -m hoistdyn.cli run | head -1", shell=True, capture_output=True, text=True
+    )
+    assert "BrokenPipeError" not in p.stderr and "Traceback" not in p.stderr
+    p = subprocess.run(
+        [sys.executable, "-m", "hoistdyn.cli", "modes", "-n", "1000"],
+        capture_output=True,
+        text=True,
+        timeout=10,
+    )
+    assert p.returncode == 2 and "-n 1000: the number of modes must be 1..50" in p.stderr
+
+
+def test_repeated_vary_is_an_error(tmp_path):
+    p = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "hoistdyn.cli",
+            "sweep",
+            "--vary",
+            "hoist.speed=0.1,0.2",
+            "--vary",
+            "hoist.speed=0.3",
+            "--out",
+            str(tmp_path / "r.csv"),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=30,
+    )
+    assert p.returncode == 2 and "--vary hoist.speed is given more than once" in p.stderr
+
+
+def test_a_sweep_point_over_budget_is_an_error_row():
+    """A grid point far outside the budget is an error row, not a hang of the whole sweep."""
+    df = hd.sweep(hd.paper_case(), {"analysis.duration": [3.0, 1e6]})
+    assert df["error"].isna().iloc[0] and "this run would follow" in df["error"].iloc[1]
+
+
+def test_design_runs_the_same_preflight(tmp_path):
+    f = tmp_path / "c.toml"
+    f.write_text(_edit(r"^elastic_modulus = .*$", "elastic_modulus = 2.06e5"))
+    p = subprocess.run(
+        [sys.executable, "-m", "hoistdyn.cli", "design", str(f)], capture_output=True, text=True, timeout=30
+    )
+    assert p.returncode == 2 and "did you enter MPa?" in p.stderr

@@ -47,7 +47,7 @@ def test_sweep_rows_equal_single_runs(paper):
     df = sweep(
         paper, {"hoist.speed": [0.08, 0.3], "payload.centre": [3.1, 4.9], "carriage[1].position": [5.7, 6.4]}
     )
-    assert len(df) == 8 and (df["error"] == "").all()
+    assert len(df) == 8 and df["error"].isna().all()
     assert list(df.columns[:3]) == ["hoist.speed", "payload.centre", "carriage[1].position"]
     assert {"phi2", "max_carriage_displacement_1", "payload_angle_range_deg_2", "frequencies_hz_3"} <= set(
         df.columns
@@ -224,7 +224,7 @@ def test_peak_at_the_end_of_the_simulated_time(paper):
 
 def test_invalid_combinations_become_error_rows(paper):
     df = sweep(paper, {"carriage[1].position": [5.7, 25.0, 4.0]})
-    assert list(df["error"] == "") == [True, False, False]
+    assert list(df["error"].isna()) == [True, False, False]
     assert "must lie strictly inside the span" in df["error"][1]
     assert "payload.centre = 4.3 m must lie strictly between" in df["error"][2]
     assert np.isnan(df["phi2"][1]) and df["phi2"][0] > 1

@@ -13,7 +13,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, model_validator
 
 Positive = Annotated[float, Field(gt=0, allow_inf_nan=False, strict=True)]
 NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False, strict=True)]
@@ -312,6 +312,19 @@ class Case(_Strict):
     ground: Ground = Ground()
     analysis: Analysis = Analysis()
     design: Design | None = None
+    #: (where the case was read from, SHA-256 of that text); None when built in code
+    _origin: tuple[str, str] | None = PrivateAttr(default=None)
+
+    def __eq__(self, other: object) -> bool:  # equal content, wherever it was read from
+        return isinstance(other, Case) and self.model_dump() == other.model_dump()
+
+    def __hash__(self) -> int:
+        return hash(self.model_dump_json())
+
+    @property
+    def origin(self) -> tuple[str, str] | None:
+        """(source, SHA-256 of its text) of a case read from TOML; None otherwise (e.g. after replace)."""
+        return self._origin
 
     @model_validator(mode="after")
     def _geometry(self) -> Case:
@@ -512,7 +525,11 @@ def loads_case(text: str, source: str = "<string>") -> Case:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise CaseError(f"{source}: not valid TOML: {exc}") from None
-    return case_from_dict(data)
+    case = case_from_dict(data)
+    import hashlib
+
+    case._origin = (source, hashlib.sha256(text.encode()).hexdigest())
+    return case
 
 
 #: the case files that ship with hoistdyn (``hoistdyn case NAME``)
@@ -528,7 +545,7 @@ def builtin_case_text(name: str) -> str:
 
 def builtin_case(name: str) -> Case:
     """A built-in case: "paper" (Section 6) or "paper-on-ground" (the same crane, load on two supports)."""
-    return loads_case(builtin_case_text(name), source=f"{name}.toml")
+    return loads_case(builtin_case_text(name), source=f"built-in case {name}")
 
 
 def paper_case_text() -> str:

@@ -61,7 +61,11 @@ def _print_summary(s: dict) -> None:
         ("phi1 = D3 / y_s (eq. 32)", f"{s['phi1']:.4f}"),
         ("phi2 = F / (m g) (eq. 33)", f"{s['phi2']:.4f}"),
         ("max rope force F1, F2 (kN)", _fmt_pair(np.asarray(s["max_rope_force"]) / 1e3)),
-        ("min rope force after lift-off (kN)", _fmt_pair(np.asarray(s["min_rope_force"]) / 1e3)),
+        ("phi2 per rope: max F_i / hanging share", _fmt_pair(s["phi2_per_rope"])),
+        (
+            "min rope force after lift-off (kN), at (s)",
+            f"{_fmt_pair(np.asarray(s['min_rope_force']) / 1e3)}; {_fmt_pair(s['min_rope_force_time'])}",
+        ),
         ("supports leave the ground at (s)", _fmt_pair(s["support_lift_off_times"])),
         ("max support reaction (kN)", f"{s['max_support_reaction'] / 1e3:.5g}"),
         (
@@ -329,7 +333,7 @@ def _cmd_sweep(args) -> int:
         df.to_csv(out, index=False)
     else:
         df.to_parquet(out, index=False)
-    bad = int((df["error"] != "").sum())
+    bad = int(df["error"].notna().sum())
     print(f"hoistdyn sweep: {len(df)} cases ({bad} invalid) written to {out}")
     if "hoist.speed" in vary:
         from .plots import phi2_speed_figure, save
@@ -337,7 +341,7 @@ def _cmd_sweep(args) -> int:
         others = [p for p in vary if p != "hoist.speed"]
         fig_path = save(phi2_speed_figure(df, "hoist.speed", others), out.with_name(out.stem + "_phi2.png"))
         print(f"  phi2 against hoisting speed with the EN 13001-2 classes: {fig_path}")
-        ok = df[df["error"] == ""]
+        ok = df[df["error"].isna()]
         for v, g in ok.groupby("hoist.speed"):
             lo, hi = g["phi2"].min(), g["phi2"].max()
             cls = hoisting_class_of(hi, v)
@@ -445,10 +449,7 @@ def _cmd_design(args) -> int:
         images = design_images(result)
         for name, png in images.items():
             (out / name).write_bytes(png)
-        text = (
-            Path(args.case).read_text() if args.case and Path(args.case).exists() else case.model_dump_json()
-        )
-        (out / "design.html").write_text(design_html(result, images, args.case, text), encoding="utf-8")
+        (out / "design.html").write_text(design_html(result, images), encoding="utf-8")
         (out / "design.json").write_text(json.dumps(d, indent=2) + "\n")
     return _emit(args, d, _print_design, "design.html, design.json and figures")
 

@@ -108,4 +108,9 @@ def to_dataset(result: SimulationResult, positions: int = 81) -> xr.Dataset:
             "source": "hoistdyn",
         },
     )
+    from .provenance import derived_inputs, provenance
+
+    ds.attrs.update(provenance(case))
+    ds.attrs.update(derived_inputs(case))
+    ds.attrs["case_json"] = case.model_dump_json(exclude_none=True)  # the whole case, to rebuild it
     return ds

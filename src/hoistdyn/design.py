@@ -267,7 +267,7 @@ def design(case: Case, *, scheduler=None, progress=None) -> DesignResult:
                 quantities="phi2",
             )
             lc.monte_carlo = _stats(df["phi2"].to_numpy(float), spec.percentile)
-            lc.monte_carlo["failed"] = int((df["error"] != "").sum())
+            lc.monte_carlo["failed"] = int(df["error"].notna().sum())
         if not row["error"]:
             lc.reached_class = codes.hoisting_class_of(lc.phi2, vh, dc, comb)
         load_cases.append(lc)

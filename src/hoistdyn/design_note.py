@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import base64
-import datetime
-import hashlib
 import html
 
 import matplotlib
@@ -115,12 +113,10 @@ def _table(header: list[str], rows: list[list]) -> str:
     return f"<table><tr>{head}</tr>{body}</table>"
 
 
-def design_html(result: DesignResult, images: dict[str, bytes], source: str | None, case_text: str) -> str:
+def design_html(result: DesignResult, images: dict[str, bytes]) -> str:
     """The self-contained design note (figures embedded)."""
-    from . import __version__
 
     inp = result.inputs
-    digest = hashlib.sha256(case_text.encode()).hexdigest()[:16]
     parts = [
         f"<h1>Design note: dynamic factors of '{html.escape(result.case.name)}'</h1>",
         "<p>φ2 (and φ3) by calculation as EN 13001-2:2014 4.2.2 and ISO 8686-1 allow, from the "
@@ -276,18 +272,12 @@ def design_html(result: DesignResult, images: dict[str, bytes], source: str | No
             + "".join(f"<li>{html.escape(e)}</li>" for e in result.errors)
             + "</ul>"
         )
-    when = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
+    from .provenance import provenance
+
     parts.append(
         "<h2>Provenance</h2>"
         + _table(
-            ["", ""],
-            [
-                ["hoistdyn", __version__],
-                ["date", when],
-                ["input", source or "built-in case"],
-                ["case SHA-256 (first 16)", digest],
-                ["solver", "exact (closed form per regime, event-driven)"],
-            ],
+            ["", ""], [[k, v] for k, v in provenance(result.case, "exact (closed form per regime)").items()]
         )
     )
     return (

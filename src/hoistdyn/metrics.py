@@ -173,6 +173,7 @@ def summary_columns(
     static = self_weight_deflection(cases[0])
     x_lines = _field_x(modes)
     released = run.release_time if run.release_time is not None else np.full(B, np.nan)
+    first_slack = np.full((B, 2), np.nan)
     # every segment's read-outs in one family, so each search runs once over all of them
     fams, qfams, offsets = [], [], [0]
     for seg in run.segments:
@@ -217,6 +218,11 @@ def summary_columns(
         peaks["react"].merge(rows, val[:, c + 5 : c + 7], t[:, c + 5 : c + 7])
         for i, name in enumerate(("vmin", "vmax", "amin", "amax")):
             peaks[name].merge(rows, np.where(lift, val[:, c + 7 + i], -np.inf), t[:, c + 7 + i])
+        for i, taut in enumerate(seg.regime.taut):
+            if not taut:  # the first instant each rope is slack after lift-off
+                first_slack[rows, i] = np.where(
+                    lift, np.fmin(first_slack[rows, i], seg.t0), first_slack[rows, i]
+                )
         after_release = seg.t0 >= released[rows]  # NaN (no release): False
         peaks["fsum_min"].merge(rows, np.where(after_release, val[:, c + 11], -np.inf), t[:, c + 11])
         peaks["ymin"].merge(rows, np.where(lift, val[:, c + 12], -np.inf), t[:, c + 12])
@@ -258,8 +264,16 @@ def summary_columns(
         "total_max_beam_deflection": peaks["total"].result,
         "static_deflection": ys,
         "max_rope_force_sum": fmax,
+        "max_rope_force_sum_time": peaks["fsum"].time,
         "max_rope_force": rope_max,
+        "max_rope_force_time": peaks["rope_max"].time,
+        # each hoist sized on its own rope: its largest force over its share of the hanging load
+        "phi2_per_rope": rope_max / np.array([hanging_rope_forces(cs) for cs in cases]),
         "min_rope_force": rope_min,
+        # a slack rope's least force, 0, lasts an interval: its time is the first slack instant
+        "min_rope_force_time": np.where(
+            md.tension_only & (rope_min <= 0) & np.isfinite(first_slack), first_slack, peaks["rope_min"].time
+        ),
         "phi1": d3 / ys,
         "phi2": fmax / weight,
         # (the payload's centre, from its rest on the ground; below 0: through the ground)

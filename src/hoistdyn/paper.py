@@ -7,29 +7,39 @@ from dataclasses import dataclass
 from .case import paper_case
 from .simulate import simulate
 
-#: (label, summary key, index or None, MATLAB value, ADAMS value or None, unit); Tables 4-6, Figs. 6-7
+#: (label, summary key, index or None, MATLAB value, ADAMS value or None, unit); Tables 4-6, Figs. 6-7.
+#: The published values are kept as the text printed in the paper (85.6621, 82.1520, 126.46 kN).
 PUBLISHED = [
-    ("f1 (Table 4)", "frequencies_hz", 0, 10.6271, 10.5138, "Hz"),
-    ("f2 (Table 4)", "frequencies_hz", 1, 40.7298, 39.5935, "Hz"),
-    ("f3 (Table 4)", "frequencies_hz", 2, 85.6621, 82.1520, "Hz"),
-    ("t1 (Table 5)", "lift_off_time", None, 0.304, None, "s"),
-    ("y10 (Table 5)", "carriage_displacement_at_lift_off", 0, -1.391e-3, None, "m"),
-    ("y20 (Table 5)", "carriage_displacement_at_lift_off", 1, -3.272e-3, None, "m"),
-    ("v10 (Table 5)", "carriage_velocity_at_lift_off", 0, -4.427e-3, None, "m/s"),
-    ("v20 (Table 5)", "carriage_velocity_at_lift_off", 1, -1.050e-2, None, "m/s"),
-    ("D1 (Table 6)", "max_carriage_displacement", 0, 3.21e-3, 3.35e-3, "m"),
-    ("D2 (Table 6)", "max_carriage_displacement", 1, 8.19e-3, 8.37e-3, "m"),
-    ("D3 (Table 6)", "max_beam_deflection", None, 9.54e-3, 9.86e-3, "m"),
-    ("x of D3 (Section 6.2)", "max_beam_deflection_position", None, 9.316, None, "m"),
-    ("F (Table 6)", "max_rope_force_sum", None, 126.46e3, 119.77e3, "N"),
-    ("φ1 (Table 6)", "phi1", None, 1.51, 1.56, ""),
-    ("φ2 (Table 6)", "phi2", None, 1.29, 1.22, ""),
-    ("payload velocity min (Fig. 6)", "payload_velocity_range", 0, 0.0, None, "m/s"),
-    ("payload velocity max (Fig. 6)", "payload_velocity_range", 1, 0.26, None, "m/s"),
-    ("payload angle min (Fig. 7)", "payload_angle_range_deg", 0, -0.15, None, "deg"),
-    ("payload angle max (Fig. 7)", "payload_angle_range_deg", 1, 0.35, None, "deg"),
-    ("payload angle mean (Fig. 7)", "payload_angle_mean_deg", None, 0.12, None, "deg"),
+    ("f1 (Table 4)", "frequencies_hz", 0, "10.6271", "10.5138", "Hz"),
+    ("f2 (Table 4)", "frequencies_hz", 1, "40.7298", "39.5935", "Hz"),
+    ("f3 (Table 4)", "frequencies_hz", 2, "85.6621", "82.1520", "Hz"),
+    ("t1 (Table 5)", "lift_off_time", None, "0.304", None, "s"),
+    ("y10 (Table 5)", "carriage_displacement_at_lift_off", 0, "-1.391e-3", None, "m"),
+    ("y20 (Table 5)", "carriage_displacement_at_lift_off", 1, "-3.272e-3", None, "m"),
+    ("v10 (Table 5)", "carriage_velocity_at_lift_off", 0, "-4.427e-3", None, "m/s"),
+    ("v20 (Table 5)", "carriage_velocity_at_lift_off", 1, "-1.050e-2", None, "m/s"),
+    ("D1 (Table 6)", "max_carriage_displacement", 0, "3.21e-3", "3.35e-3", "m"),
+    ("D2 (Table 6)", "max_carriage_displacement", 1, "8.19e-3", "8.37e-3", "m"),
+    ("D3 (Table 6)", "max_beam_deflection", None, "9.54e-3", "9.86e-3", "m"),
+    ("x of D3 (Section 6.2)", "max_beam_deflection_position", None, "9.316", None, "m"),
+    ("F (Table 6)", "max_rope_force_sum", None, "126.46", "119.77", "kN"),
+    ("φ1 (Table 6)", "phi1", None, "1.51", "1.56", ""),
+    ("φ2 (Table 6)", "phi2", None, "1.29", "1.22", ""),
+    ("payload velocity min (Fig. 6)", "payload_velocity_range", 0, "0.0", None, "m/s"),
+    ("payload velocity max (Fig. 6)", "payload_velocity_range", 1, "0.26", None, "m/s"),
+    ("payload angle min (Fig. 7)", "payload_angle_range_deg", 0, "-0.15", None, "deg"),
+    ("payload angle max (Fig. 7)", "payload_angle_range_deg", 1, "0.35", None, "deg"),
+    ("payload angle mean (Fig. 7)", "payload_angle_mean_deg", None, "0.12", None, "deg"),
 ]
+
+
+#: hoistdyn's SI value times this is in the unit the paper prints
+SCALE = {"kN": 1e-3}
+
+
+def printed(v: str | None) -> str:
+    """A published value as the paper prints it."""
+    return "–" if v is None else v
 
 
 @dataclass
@@ -39,11 +49,21 @@ class PaperComparison:
     def rows(self) -> list[dict]:
         out = []
         for label, key, i, matlab, adams, unit in PUBLISHED:
-            row = {"quantity": label, "unit": unit, "published_matlab": matlab, "published_adams": adams}
+            matlab_v = float(matlab)
+            row = {
+                "quantity": label,
+                "unit": unit,
+                "published_matlab": matlab_v,
+                "published_adams": None if adams is None else float(adams),
+                "published_matlab_as_printed": matlab,
+                "published_adams_as_printed": adams,
+            }
             for name, s in self.models.items():
-                v = s[key] if i is None else s[key][i]
+                v = (s[key] if i is None else s[key][i]) * SCALE.get(unit, 1.0)
                 row[name] = v
-                row[f"{name}_difference_percent"] = None if matlab == 0 else 100 * (v - matlab) / abs(matlab)
+                row[f"{name}_difference_percent"] = (
+                    None if matlab_v == 0 else 100 * (v - matlab_v) / abs(matlab_v)
+                )
             out.append(row)
         return out
 
@@ -82,8 +102,7 @@ def markdown_table(cmp: PaperComparison) -> str:
             cells.append(f"{_g(r[n])} ({'–' if d is None else f'{d:+.0f}'})")
         unit = f" ({r['unit']})" if r["unit"] else ""
         lines.append(
-            f"| {r['quantity']}{unit} | {_g(r['published_matlab'])} | {_g(r['published_adams'])} | "
-            + " | ".join(cells)
-            + " |"
+            f"| {r['quantity']}{unit} | {printed(r['published_matlab_as_printed'])} | "
+            f"{printed(r['published_adams_as_printed'])} | " + " | ".join(cells) + " |"
         )
     return "\n".join(lines)

@@ -238,6 +238,20 @@ def after_run(summary, case: Case) -> list[str]:
                 f"carriage[{i}].rope pushes the payload (least force {_g(f / 1e3)} kN after lift-off): "
                 'a wire rope cannot; analysis.ropes = "tension-only" lets it go slack'
             )
+    # an undamped model's peaks grow with the time simulated: one at the end may not be the largest
+    t1, end = summary.get("lift_off_time"), None
+    if t1 is not None and np.isfinite(t1):
+        end = t1 + case.analysis.duration
+        for key, name in (
+            ("max_beam_deflection_time", "D3 (girder)"),
+            ("max_rope_force_sum_time", "F (hoist load)"),
+        ):
+            t = summary.get(key)
+            if t is not None and np.isfinite(t) and t > end - 0.1 * case.analysis.duration:
+                out.append(
+                    f"the peak of {name} lies at {_g(t)} s, in the last 10 % of the simulated time (to "
+                    f"{_g(end)} s): a longer analysis.duration may find a larger one"
+                )
     rise = summary.get("min_payload_rise")
     if rise is not None and np.isfinite(rise) and rise < -1e-3:
         out.append(

@@ -306,7 +306,7 @@ def phi2_speed_figure(df, speed: str = "hoist.speed", group_by: list[str] | None
     """phi2 against hoisting speed with the EN 13001-2 lines phi2 = phi2_min + beta2 v_h (HC1-HC4)."""
     from .codes import HOISTING_CLASSES, en13001_phi2
 
-    ok = df[df["error"] == ""]
+    ok = df[df["error"].isna()]
     fig, ax = plt.subplots(figsize=(7, 4.2))
     v = np.linspace(0.0, max(float(ok[speed].max()), 0.1) * 1.05, 50)
     for (name, _), ls in zip(HOISTING_CLASSES.items(), ["-", "--", "-.", ":"]):

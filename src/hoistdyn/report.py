@@ -214,5 +214,17 @@ def html_report(
             f"<h3>{html.escape(name.removesuffix('.png').replace('_', ' '))}</h3>"
             f"<img alt='{html.escape(name)}' src='data:image/png;base64,{b64}'>"
         )
+    from .provenance import derived_inputs, provenance
+
+    derived = [
+        [k, ", ".join(f"{x:.6g}" for x in v) if isinstance(v, list) else float(v), ""]
+        for k, v in derived_inputs(case).items()
+    ]
+    parts.append(
+        _table(
+            "Derived inputs (EI eq. 29, rho A eq. 2, k eq. 31, l1, l2)", ["quantity", "value", ""], derived
+        )
+    )
+    parts.append(_table("Provenance", ["", "value"], [[k, v] for k, v in provenance(case).items()]))
     parts.append("</body></html>")
     return "\n".join(parts)

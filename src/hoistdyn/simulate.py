@@ -98,7 +98,10 @@ def simulate(
     if isinstance(opt, RK4):
         overrides["time_step"] = opt.step
     if overrides:
-        case = case.replace(analysis=overrides)
+        changed = case.replace(analysis=overrides)
+        if changed.model_dump() == case.model_dump():  # the options restate the case: same provenance
+            changed._origin = case.origin
+        case = changed
     a = case.analysis
     output = output or OutputGrid(a.time_step)
     from .plausibility import after_run, preflight, warn

@@ -116,7 +116,7 @@ def run_combinations(
             notes.append(preflight(case))
             cases.append(case)
             valid.append(i)
-            errors.append("")
+            errors.append(None)  # None (NaN in a CSV read back): a good row in every output
         except CaseError as exc:
             errors.append(str(exc).replace("invalid case:\n  ", "").replace("\n  ", "; "))
     table = {p: [c[j] for c in combos] for j, p in enumerate(paths)}
@@ -320,7 +320,7 @@ def sensitivity(
         raise ValueError(
             f"sensitivity(df): no column {missing[0]!r} (the frame has {len(df.columns)} columns)"
         )
-    ok = df[df["error"] == ""] if "error" in df else df
+    ok = df[df["error"].isna()] if "error" in df else df
     if len(ok) < 3:
         raise ValueError(f"sensitivity(df): needs at least 3 valid rows (got {len(ok)})")
     rows = []

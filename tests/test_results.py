@@ -1,0 +1,65 @@
+"""Issue 10, first step: per-rope loads, peak timing, provenance, and the sweep's error column."""
+
+import hashlib
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pandas as pd
+import pytest
+import xarray as xr
+
+import hoistdyn as hd
+from hoistdyn.metrics import hanging_rope_forces
+from hoistdyn.plausibility import PlausibilityWarning
+
+
+def test_phi2_per_rope_is_each_rope_over_its_hanging_share(paper_result, paper):
+    s = paper_result.summary
+    share = hanging_rope_forces(paper)  # F1 = m g l2 / (l1 + l2), F2 = m g l1 / (l1 + l2)
+    assert share.sum() == pytest.approx(paper.payload.mass * paper.analysis.gravity)
+    np.testing.assert_allclose(s["phi2_per_rope"], np.asarray(s["max_rope_force"]) / share, rtol=1e-14)
+    # the paper case: the left hoist sees more than the sum's phi2 says
+    assert s["phi2_per_rope"][0] > s["phi2"] * 1.1
+    t1, end = s["lift_off_time"], s["lift_off_time"] + paper.analysis.duration
+    assert all(t1 <= t <= end for t in s["min_rope_force_time"])
+    assert 0 < s["max_rope_force_sum_time"] <= end
+    assert all(0 < t <= end for t in s["max_rope_force_time"])
+
+
+def test_a_peak_at_the_end_of_the_simulated_time_warns(paper):
+    """The issue: over 30 s of the undamped paper case D3 peaks at 29.6 s."""
+    with pytest.warns(PlausibilityWarning, match="in the last 10 % of the simulated time"):
+        s = hd.simulate(paper.replace(analysis={"duration": 30.0})).summary
+    assert s["max_beam_deflection_time"] > s["lift_off_time"] + 27.0
+
+
+def test_results_carry_provenance_and_derived_inputs(tmp_path):
+    f = tmp_path / "c.toml"
+    f.write_text(hd.paper_case_text())
+    subprocess.run(
+        [sys.executable, "-m", "hoistdyn.cli", "run", str(f), "--out", str(tmp_path / "o")],
+        check=True,
+        capture_output=True,
+    )
+    ds = xr.open_dataset(tmp_path / "o" / "results.nc", engine="scipy")
+    assert ds.attrs["input"] == str(f)
+    assert ds.attrs["input_sha256"] == hashlib.sha256(f.read_bytes()).hexdigest()
+    assert ds.attrs["hoistdyn_version"] == hd.__version__
+    assert ds.attrs["bending_stiffness_EI"] == pytest.approx(2.06e11 * 9.0e-3)
+    np.testing.assert_allclose(ds.attrs["rope_stiffness"], [2.5e6, 2.5e6])
+    np.testing.assert_allclose([ds.attrs["arm_l1"], ds.attrs["arm_l2"]], [2.3, 1.4])
+    assert hd.case_from_dict(json.loads(ds.attrs["case_json"])) == hd.paper_case()
+    page = (tmp_path / "o" / "report.html").read_text()
+    assert "Provenance" in page and ds.attrs["input_sha256"] in page
+
+
+def test_error_is_missing_for_good_rows_in_every_output(paper, tmp_path):
+    df = hd.sweep(paper, {"payload.centre": [3.7, 9.0]})
+    assert df["error"].isna().tolist() == [True, False]
+    df.to_csv(tmp_path / "r.csv", index=False)
+    back = pd.read_csv(tmp_path / "r.csv")
+    assert back["error"].notna().tolist() == [False, True]  # df.error.notna() marks the failed row only
+    df.to_parquet(tmp_path / "r.parquet", index=False)
+    assert pd.read_parquet(tmp_path / "r.parquet")["error"].isna().tolist() == [True, False]
