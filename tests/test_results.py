@@ -63,3 +63,31 @@ def test_error_is_missing_for_good_rows_in_every_output(paper, tmp_path):
     assert back["error"].notna().tolist() == [False, True]  # df.error.notna() marks the failed row only
     df.to_parquet(tmp_path / "r.parquet", index=False)
     assert pd.read_parquet(tmp_path / "r.parquet")["error"].isna().tolist() == [True, False]
+
+
+def test_every_sweep_gives_a_summary_and_a_picture(tmp_path, capsys):
+    from hoistdyn.cli import main
+    from hoistdyn.sweeps import sweep_summary
+
+    out = tmp_path / "two.csv"
+    argv = [
+        "sweep",
+        "--vary",
+        "hoist.speed=0.1,0.3",
+        "--vary",
+        "payload.centre=3.5,3.9,9.0",
+        "--out",
+        str(out),
+    ]
+    assert main(argv) == 0
+    text = capsys.readouterr().out
+    assert "extremes over the valid cases" in text and (tmp_path / "two_map.png").stat().st_size > 10_000
+    table = pd.read_csv(tmp_path / "two_summary.csv")
+    df = pd.read_csv(out)
+    ok = df[df["error"].isna()]
+    top = table[(table.output == "phi2") & (table.extreme == "max")].iloc[0]
+    assert top["value"] == ok["phi2"].max()
+    assert ok.loc[ok["phi2"].idxmax(), "hoist.speed"] == top["hoist.speed"]
+    assert len(sweep_summary(df, ["hoist.speed", "payload.centre"])) == len(table)
+    assert main(["sweep", "--vary", "beam.damping_ratio=0,0.02", "--out", str(tmp_path / "one.csv")]) == 0
+    assert (tmp_path / "one_lines.png").stat().st_size > 10_000

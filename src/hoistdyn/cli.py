@@ -335,8 +335,30 @@ def _cmd_sweep(args) -> int:
         df.to_parquet(out, index=False)
     bad = int(df["error"].notna().sum())
     print(f"hoistdyn sweep: {len(df)} cases ({bad} invalid) written to {out}")
+    from .plots import save, sweep_line_figure, sweep_map_figure
+    from .sweeps import sweep_summary
+
+    summary = sweep_summary(df, list(vary))
+    if len(summary):
+        summary.to_csv(out.with_name(out.stem + "_summary.csv"), index=False)
+        _table(
+            "  extremes over the valid cases (also in " + out.stem + "_summary.csv)",
+            ("output", "", "value", *vary),
+            [
+                (r["output"], r["extreme"], f"{r['value']:.5g}", *(f"{r[p]:.5g}" for p in vary))
+                for _, r in summary.iterrows()
+            ],
+        )
+    if len(vary) == 2 and len(summary):
+        x, y = list(vary)
+        path = save(sweep_map_figure(df, x, y), out.with_name(out.stem + "_map.png"))
+        print(f"  maps of phi2 and D3 over {x} and {y}: {path}")
+    elif len(vary) == 1 and "hoist.speed" not in vary and len(summary):
+        (x,) = vary
+        path = save(sweep_line_figure(df, x), out.with_name(out.stem + "_lines.png"))
+        print(f"  phi2 and D3 against {x}: {path}")
     if "hoist.speed" in vary:
-        from .plots import phi2_speed_figure, save
+        from .plots import phi2_speed_figure
 
         others = [p for p in vary if p != "hoist.speed"]
         fig_path = save(phi2_speed_figure(df, "hoist.speed", others), out.with_name(out.stem + "_phi2.png"))

@@ -332,3 +332,34 @@ def phi2_speed_figure(df, speed: str = "hoist.speed", group_by: list[str] | None
     _style(ax, "hoisting speed v_h (m/s)", "dynamic factor φ2", "φ2 against hoisting speed")
     ax.legend(fontsize=7)
     return fig
+
+
+def sweep_map_figure(df, x: str, y: str):
+    """A 2-D sweep as maps of phi2 and of the girder's D3 over the two varied inputs."""
+    ok = df[df["error"].isna()]
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    outputs = (("phi2", "dynamic factor φ2"), ("max_beam_deflection", "D3, max |girder deflection| (m)"))
+    for ax, (key, label) in zip(axes, outputs):
+        grid = ok.pivot_table(index=y, columns=x, values=key)
+        mesh = ax.pcolormesh(grid.columns, grid.index, grid.to_numpy(), shading="nearest", cmap="viridis")
+        fig.colorbar(mesh, ax=ax, label=label)
+        bad = df[df["error"].notna()]
+        if len(bad):
+            ax.plot(bad[x], bad[y], "rx", ms=5, label="not a valid case")
+            ax.legend(loc="upper left", bbox_to_anchor=(0, -0.18), fontsize=8, frameon=False)
+        _style(ax, x, y, label)
+    fig.tight_layout()
+    return fig
+
+
+def sweep_line_figure(df, x: str):
+    """A 1-D sweep of any input: phi2 and the girder's D3 against it (a speed sweep has its own)."""
+    ok = df[df["error"].isna()].sort_values(x)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 3.8))
+    for ax, (key, label) in zip(
+        axes, (("phi2", "dynamic factor φ2"), ("max_beam_deflection", "D3, max |girder deflection| (m)"))
+    ):
+        ax.plot(ok[x], ok[key], "o-", ms=3, lw=1.2)
+        _style(ax, x, label, label)
+    fig.tight_layout()
+    return fig

@@ -351,3 +351,27 @@ def parse_vary(text: str) -> tuple[str, np.ndarray]:
         raise ValueError(
             f"--vary '{text}': values must be start:stop:num (num >= 1) or a comma list"
         ) from None
+
+
+#: the outputs a sweep's summary table and map report (when present)
+SWEEP_OUTPUTS = (
+    ("phi2", "φ2"),
+    ("phi1", "φ1 (eq. 32)"),
+    ("max_rope_force_sum", "F (N)"),
+    ("max_beam_deflection", "D3 (m)"),
+    ("lift_off_time", "t1 (s)"),
+)
+
+
+def sweep_summary(df, inputs: list[str]) -> pd.DataFrame:
+    """Min and max of each output over the good rows, with the inputs where each occurs."""
+    ok = df[df["error"].isna()]
+    rows = []
+    for key, _ in SWEEP_OUTPUTS:
+        if key not in ok or ok[key].isna().all():
+            continue
+        for which, idx in (("min", ok[key].idxmin()), ("max", ok[key].idxmax())):
+            row = {"output": key, "extreme": which, "value": float(ok.at[idx, key])}
+            row.update({p: float(ok.at[idx, p]) for p in inputs})
+            rows.append(row)
+    return pd.DataFrame(rows)
