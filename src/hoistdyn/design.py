@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import codes
-from .case import Case, CaseError, case_from_dict
+from .case import Case, CaseError, Design, case_from_dict
 from .metrics import hanging_rope_forces, point_load_deflection, self_weight_deflection
 
 COMBINATIONS = ("A1/B1", "C1")
@@ -43,7 +43,7 @@ class DesignInputs:
 
 def design_inputs(case: Case) -> DesignInputs:
     """``case.design`` (or its defaults) with every speed resolved."""
-    d = case.design or case_from_dict({**case.model_dump(exclude_none=True), "design": {}}).design
+    d = case.design or Design()  # every key has a default
     notes = []
     rated = d.rated_speed or case.hoist.speed
     if d.rated_speed is None:
@@ -227,7 +227,7 @@ def design(case: Case, *, scheduler=None, progress=None) -> DesignResult:
     from .batch import summaries
     from .sweeps import ParameterPathError, parse_path, sample
 
-    spec = case.design or case_from_dict({**case.model_dump(exclude_none=True), "design": {}}).design
+    spec = case.design or Design()
     inputs = design_inputs(case)
     for path in spec.uncertain:
         try:
