@@ -52,6 +52,9 @@ REFUSED = [
     ("a string", _edit(r"^span = .*$", 'span = "19.5"'), "beam.span: Input should be a valid number"),
     ("J = 1e-6", _edit(r"^rotary_inertia = .*$", "rotary_inertia = 1e-6"), "payload.rotary_inertia"),
     ("span 1e6 m", _edit(r"^span = .*$", "span = 1e6"), "to wind in the stretch"),
+    # 8e6 m of static sag on a 19.5 km span: meaningless, refused (it used to be only a warning,
+    # from a point-load formula with the wrong branch for loads left of mid-span)
+    ("span in mm", _edit(r"^span = .*$", "span = 19500"), "beam.span = 1.95e+04 m — did you enter mm?"),
 ]
 
 
@@ -65,7 +68,6 @@ def test_refused_at_once_with_the_field_named(tmp_path, name, text, message):
 
 WARNED = [
     ("payload 10 kg", _payload_mass("10"), "payload.mass = 10 kg"),
-    ("span in mm", _edit(r"^span = .*$", "span = 19500"), "beam.span = 1.95e+04 m (mm entered?)"),
     ("speed 1e300", _edit(r"^speed = .*$", "speed = 1e300"), "phi2 (eq. 33) = "),
 ]
 

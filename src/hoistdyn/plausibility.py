@@ -83,38 +83,38 @@ def output_stride(case: Case) -> int:
 
 
 def _mid_span_static_deflection(case: Case) -> float:
-    """Static mid-span deflection [m] under self-weight, carriages and the payload (closed forms)."""
-    b = case.beam
-    L, ei, g = b.span, b.bending_stiffness, case.analysis.gravity
-    w = 5 * b.mass_per_length * g * L**4 / (384 * ei)
-    loads = [(c.position, c.mass * g) for c in case.carriage]
-    share = case.payload.mass * g / 2
-    loads += [(case.carriage[i].position, share) for i in case.roped_carriages]
-    x = L / 2
-    for a, P in loads:
-        bb = L - a if a <= x else a
-        u = x
-        w += P * bb * u * (L**2 - bb**2 - u**2) / (6 * ei * L)
-    return w
+    """|static mid-span deflection| [m] under self-weight, carriages and the hanging payload."""
+    from .metrics import hanging_rope_forces, point_load_deflection, self_weight_deflection
+
+    b, x = case.beam, case.beam.span / 2
+    pos = [case.carriage[i].position for i in case.roped_carriages]
+    w_payload = point_load_deflection(b.span, b.bending_stiffness, pos, hanging_rope_forces(case), x)[0]
+    return abs(float(self_weight_deflection(case)[0](x) + w_payload))
+
+
+def _mid_span_flexibility(case: Case) -> float:
+    """L^3 / (48 EI): the girder's static deflection at mid-span per unit load there [m/N]."""
+    return case.beam.span**3 / (48 * case.beam.bending_stiffness)
+
+
+def _girder_period(case: Case) -> float:
+    """The girder's first period by Rayleigh [s]: the mid-span flexibility carrying half the girder's
+    mass and the carriages."""
+    moving = 0.5 * case.beam.mass + sum(c.mass for c in case.carriage)
+    return 2 * math.pi * math.sqrt(moving * _mid_span_flexibility(case))
 
 
 def _slowest_period(case: Case) -> float:
     """The longest period of the hanging payload [s]: bounce on the ropes in series with the girder,
     rocking on the ropes, and the girder's first mode (Rayleigh), whichever is slowest."""
-    b = case.beam
     ropes = [case.carriage[i].rope for i in case.roped_carriages]
-    flex = 1 / sum(r.spring_rate for r in ropes) + b.span**3 / (48 * b.bending_stiffness)
+    flex = 1 / sum(r.spring_rate for r in ropes) + _mid_span_flexibility(case)
     l1, l2 = case.arms
     rock = sum(r.spring_rate * a * a for r, a in zip(ropes, (l1, l2)))
-    moving = 0.5 * b.mass + sum(c.mass for c in case.carriage)
-    return (
-        2
-        * math.pi
-        * max(
-            math.sqrt(case.payload.mass * flex),
-            math.sqrt(case.payload.rotary_inertia / rock),
-            math.sqrt(moving * b.span**3 / (48 * b.bending_stiffness)),
-        )
+    return max(
+        2 * math.pi * math.sqrt(case.payload.mass * flex),
+        2 * math.pi * math.sqrt(case.payload.rotary_inertia / rock),
+        _girder_period(case),
     )
 
 
@@ -162,13 +162,13 @@ def preflight(case: Case, *, output: bool = False) -> list[str]:
             f"invalid case:\n  beam: the static deflection would be {_g(defl)} m on a {_g(b.span)} m span "
             f"(EI = {_g(b.bending_stiffness)} N m²): linear beam theory means nothing there. "
             f"beam.elastic_modulus = {_g(b.elastic_modulus)} Pa — did you enter MPa? "
-            "beam.second_moment in m⁴ — did you enter cm⁴?"
+            f"beam.second_moment in m⁴ — did you enter cm⁴? beam.span = {_g(b.span)} m — did you enter mm?"
         )
     if defl > b.span / 100:
         out.append(
             f"beam: static mid-span deflection {_g(defl)} m exceeds span/100 = {_g(b.span / 100)} m; "
-            f"beam.elastic_modulus = {_g(b.elastic_modulus)} Pa (MPa entered?) or beam.second_moment "
-            "(cm⁴ entered?)"
+            f"beam.elastic_modulus = {_g(b.elastic_modulus)} Pa (MPa entered?), beam.second_moment "
+            f"(cm⁴ entered?) or beam.span = {_g(b.span)} m (mm entered?)"
         )
     slow = _slowest_period(case)
     if a.duration < slow:
@@ -176,9 +176,7 @@ def preflight(case: Case, *, output: bool = False) -> list[str]:
             f"analysis.duration = {_g(a.duration)} s is shorter than the slowest period of the lifting phase "
             f"(~{_g(slow)} s): the peaks of a longer lift may be missed"
         )
-    moving = b.mass + sum(c.mass for c in case.carriage)
-    k = 48 * b.bending_stiffness / b.span**3
-    f1 = math.sqrt(k / (0.5 * b.mass + moving - b.mass)) / (2 * math.pi)
+    f1 = 1 / _girder_period(case)
     if f1 < 0.1:
         out.append(
             f"beam: first natural frequency ~{_g(f1)} Hz is below 0.1 Hz; beam.span = {_g(b.span)} m "
