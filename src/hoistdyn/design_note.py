@@ -15,6 +15,7 @@ from . import codes  # noqa: E402
 from .design import DesignResult  # noqa: E402
 from .plots import png_bytes  # noqa: E402
 from .report import CSS  # noqa: E402
+from .report import html_table as _table  # noqa: E402
 
 MARKERS = {"HD1": "o", "HD2": "s", "HD3": "^", "HD4": "D", "HD5": "v"}
 
@@ -99,20 +100,6 @@ def design_images(result: DesignResult) -> dict[str, bytes]:
     return out
 
 
-def _cell(v) -> str:
-    if isinstance(v, bool):
-        return '<td class="ok">✓</td>' if v else '<td class="bad">✗</td>'
-    if isinstance(v, float):
-        return f'<td class="n">{v:.5g}</td>'
-    return f"<td>{html.escape(str(v))}</td>"
-
-
-def _table(header: list[str], rows: list[list]) -> str:
-    head = "".join(f"<th>{html.escape(h)}</th>" for h in header)
-    body = "".join("<tr>" + "".join(_cell(c) for c in r) + "</tr>" for r in rows)
-    return f"<table><tr>{head}</tr>{body}</table>"
-
-
 def design_html(result: DesignResult, images: dict[str, bytes]) -> str:
     """The self-contained design note (figures embedded)."""
 
@@ -144,7 +131,16 @@ def design_html(result: DesignResult, images: dict[str, bytes]) -> str:
             "<h2>Checks</h2>",
             _table(
                 ["check", "simulated", "limit", "ok", "clause"],
-                [[c["check"], c["simulated"], c["limit"], c["ok"], c["clause"]] for c in result.checks],
+                [
+                    [
+                        c["check"],
+                        c["simulated"],
+                        c["limit"],
+                        ("✓", "ok") if c["ok"] else ("✗", "bad"),
+                        c["clause"],
+                    ]
+                    for c in result.checks
+                ],
             ),
         ]
     parts += [

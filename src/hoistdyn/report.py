@@ -55,7 +55,9 @@ def _flatten(d, prefix=""):
             yield path, v, UNITS.get(k, "")
 
 
-def _table(caption: str, header: list[str], rows: list[list]) -> str:
+def html_table(header: list[str], rows: list[list]) -> str:
+    """An HTML table: floats to 6 digits, right-aligned; a (text, css class) tuple is a styled cell."""
+
     def cell(v):
         if isinstance(v, float):
             return f'<td class="n">{v:.6g}</td>'
@@ -65,7 +67,11 @@ def _table(caption: str, header: list[str], rows: list[list]) -> str:
 
     head = "".join(f"<th>{html.escape(h)}</th>" for h in header)
     body = "".join("<tr>" + "".join(cell(v) for v in r) + "</tr>" for r in rows)
-    return f"<h2>{html.escape(caption)}</h2>\n<table><tr>{head}</tr>{body}</table>\n"
+    return f"<table><tr>{head}</tr>{body}</table>"
+
+
+def _table(caption: str, header: list[str], rows: list[list]) -> str:
+    return f"<h2>{html.escape(caption)}</h2>\n{html_table(header, rows)}\n"
 
 
 def modal_convergence(result: SimulationResult) -> dict:
