@@ -24,19 +24,24 @@ def _case(path: str | None) -> Case:
     return load_case(path)
 
 
+def _writable_dir(directory: Path, given: Path) -> None:
+    """Make ``directory`` (for ``--out given``) and check that it can be written, before any work."""
+    if directory.exists() and not directory.is_dir():
+        raise CaseError(f"--out {given}: a file of that name exists; give a directory")
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise CaseError(f"--out {given}: cannot create the directory {directory} ({exc.strerror})") from None
+    if not os.access(directory, os.W_OK):
+        raise CaseError(f"--out {given}: the directory {directory} is not writable")
+
+
 def _out_dir(path: str | None) -> Path | None:
     """``--out DIR`` checked (and made) before any computation."""
     if path is None:
         return None
     out = Path(path)
-    if out.exists() and not out.is_dir():
-        raise CaseError(f"--out {out}: a file of that name exists; give a directory")
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise CaseError(f"--out {out}: cannot create the directory ({exc.strerror})") from None
-    if not os.access(out, os.W_OK):
-        raise CaseError(f"--out {out}: the directory is not writable")
+    _writable_dir(out, out)
     return out
 
 
@@ -304,12 +309,7 @@ def _cmd_sweep(args) -> int:
         raise CaseError(f"--out {out}: the file must end in .parquet or .csv")
     if out.is_dir():
         raise CaseError(f"--out {out}: is a directory; give a .parquet or .csv file")
-    try:
-        out.parent.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise CaseError(f"--out {out}: cannot create {out.parent} ({exc.strerror})") from None
-    if not os.access(out.parent, os.W_OK):
-        raise CaseError(f"--out {out}: {out.parent} is not writable")
+    _writable_dir(out.parent, out)
     total = int(np.prod([len(v) for v in vary.values()]))
     scheduler, cluster = args.scheduler, None
     if args.workers:
