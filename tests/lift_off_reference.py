@@ -164,6 +164,19 @@ def _girder(d, n, per_metre=12):
         u[free] = np.linalg.solve(Kf, f[free])
         return u[0::2], u[1::2]
 
+    # bending moment at the nodes by force summation: the FE statics of every load on the girder
+    # (ropes, inertia, damping), M = EI w'' of the element ends, averaged at shared nodes
+    flex = np.zeros((nd, nd))
+    flex[np.ix_(free, free)] = np.linalg.inv(Kf)
+    curv = np.zeros((len(x), nd))
+    for e in range(len(x) - 1):
+        h = x[e + 1] - x[e]
+        idx = np.arange(2 * e, 2 * e + 4)
+        curv[e, idx] += np.array([-6, -4 * h, 6, -2 * h]) / h**2 / (1 if e == 0 else 2)
+        curv[e + 1, idx] += np.array([6, 2 * h, -6, 4 * h]) / h**2 / (1 if e == len(x) - 2 else 2)
+    moment_of_loads = ei * curv @ flex  # nodal moments per nodal load vector
+    inertia = moment_of_loads @ M @ phi  # per unit (eta'' + 2 zeta omega eta')
+
     f_sw = np.zeros(nd)
     for e in range(len(x) - 1):  # consistent nodal loads of the uniform self-weight
         h = x[e + 1] - x[e]
@@ -171,13 +184,14 @@ def _girder(d, n, per_metre=12):
         f_sw[2 * e : 2 * e + 4] -= q * np.array([h / 2, h * h / 12, h / 2, -h * h / 12])
     for p, mass in d["carriages"]:
         f_sw[2 * node[p]] -= mass * d["g"]
-    return x, (phi[0::2], phi[1::2]), np.sqrt(w2), node, static, static(f_sw)[0]
+    moments = (moment_of_loads, inertia, moment_of_loads @ f_sw)
+    return x, (phi[0::2], phi[1::2]), np.sqrt(w2), node, static, static(f_sw)[0], moments
 
 
 def reference(d: dict, dt: float = 2e-5) -> dict:
     """Simulate ``d`` (from :func:`read_case`) and return the summary quantities."""
     n = d["modes"]
-    x, (W, Wslope), om, node, static, w_sw = _girder(d, n)
+    x, (W, Wslope), om, node, static, w_sw, moments = _girder(d, n)
     ropes = d["ropes"]
     Yr = np.array([W[node[r["x"]]] for r in ropes])  # (2, n)
     k = np.array([r["k"] for r in ropes])
@@ -415,6 +429,7 @@ def reference(d: dict, dt: float = 2e-5) -> dict:
         n,
         Yr,
         t_rel,
+        moments,
     )
 
 
@@ -469,6 +484,7 @@ def _summary(
     n,
     Yr,
     t_rel=None,
+    moments=None,
 ):
     W, Wslope = Ws
     m, g = d["m"], d["g"]
@@ -501,6 +517,25 @@ def _summary(
         if wt[jt] > best_tot[0]:
             best_tot = (wt[jt], jt[0], lo + jt[1])
     _, i3, j3 = best
+    # the bending moment: rope loads (downward on the girder) less inertia and damping
+    per_load, inertia, m_sw = moments
+    rope_nodes = [2 * node[r["x"]] for r in d["ropes"]]
+    M_best, M_tot = (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
+    for ts, S_, mode in rows:
+        for lo in range(0, len(ts), 20000):
+            tt, Sc = ts[lo : lo + 20000], S_[:, lo : lo + 20000]
+            Fc = rope(tt, Sc, mode)[2]
+            acc = accel(tt, Sc, mode)[0] + 2 * d["zeta"] * om[:, None] * Sc[n : 2 * n]
+            Mx = -per_load[:, rope_nodes] @ Fc - inertia @ acc
+            for M_, tot in ((Mx, False), (Mx + m_sw[:, None], True)):
+                j = np.unravel_index(np.argmax(np.abs(M_)), M_.shape)
+                best_m = M_tot if tot else M_best
+                if abs(M_[j]) > best_m[0]:
+                    best_m = (abs(float(M_[j])), float(x[j[0]]), float(tt[j[1]]))
+                if tot:
+                    M_tot = best_m
+                else:
+                    M_best = best_m
     # refine the position between the nodes by the FE shape at that instant
     xq = np.linspace(x[max(i3 - 1, 0)], x[min(i3 + 1, len(x) - 1)], 401)
     wq = np.abs(_hermite(x, W @ eta[:, j3], Wslope @ eta[:, j3], xq))
@@ -523,6 +558,11 @@ def _summary(
         "max_beam_deflection_position": x3,
         "total_max_beam_deflection": best_tot[0],
         "max_rope_force_sum": float(fsum.max()),
+        "max_bending_moment": M_best[0],
+        "max_bending_moment_position": M_best[1],
+        "total_max_bending_moment": M_tot[0],
+        "total_max_bending_moment_position": M_tot[1],
+        "self_weight_bending_moment": float(m_sw.max()),
         "max_rope_force": F.max(axis=0).tolist(),
         "min_rope_force": F[after].min(axis=0).tolist(),
         "max_support_reaction": float(R.max()),

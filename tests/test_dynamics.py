@@ -14,6 +14,8 @@ SCALARS = [
     "lift_off_time",
     "max_beam_deflection",
     "max_rope_force_sum",
+    "max_bending_moment",
+    "total_max_bending_moment",
     "phi1",
     "phi2",
     "payload_angle_mean_deg",

@@ -11,7 +11,9 @@ Hermite FE girder (12 elements/m) errs by ~1e-8 on the frequencies; its peaks co
 2e-5 s, which misses a peak by at most (omega dt)^2 / 8 ~ 1e-5 at 60 Hz; its girder peak is read at
 FE nodes 1/12 m apart and refined between them by the elements' Hermite shape (the peak is flat
 in x: its position is compared to 1 cm); quantities that pass through zero, like velocity ranges,
-are compared to 1e-4 of their width.
+are compared to 1e-4 of their width. Its bending moment is by force summation (the FE statics of the
+rope, inertia and damping loads, M = EI w'' at the element ends), not by modes: it errs by ~1e-5 from
+the averaged element-end curvature.
 """
 
 import json
@@ -186,6 +188,9 @@ EXACT = [
     "max_beam_deflection",
     "total_max_beam_deflection",
     "max_rope_force_sum",
+    "max_bending_moment",
+    "total_max_bending_moment",
+    "self_weight_bending_moment",
     "phi1",
     "phi2",
     "max_support_reaction",
@@ -227,6 +232,9 @@ def test_every_summary_quantity(pair):
     assert ours["max_beam_deflection_position"] == pytest.approx(
         ref["max_beam_deflection_position"], abs=0.01
     )
+    for key in ("max_bending_moment_position", "total_max_bending_moment_position"):
+        # the reference reads its moments at the FE nodes only, 1/12 m apart
+        assert ours[key] == pytest.approx(ref[key], abs=1 / 12), key
     for key in ("landings", "slack_events"):
         assert ours[key] == ref[key], key
     if "release_time" in ref:

@@ -14,7 +14,7 @@ from numpy.typing import NDArray
 from .case import Case
 from .crane import crane_model, drive, lift_off_bound, model_key
 from .engine import Run, run
-from .metrics import column_row
+from .metrics import CARRIAGE_KEYS, column_row
 from .metrics import summary_columns as _columns
 from .modes import BeamModes, beam_modes
 
@@ -106,9 +106,8 @@ def summaries(cases: Sequence[Case]) -> list[dict]:
     for b, cs in enumerate(cases):
         d = {"case": cs.name, "formulation": cs.analysis.formulation, "solver": "exact"}
         d.update(column_row(cols, b))
-        d["max_carriage_displacement"] = d["max_carriage_displacement"][: len(cs.carriage)]
-        d["carriage_displacement_at_lift_off"] = d["carriage_displacement_at_lift_off"][: len(cs.carriage)]
-        d["carriage_velocity_at_lift_off"] = d["carriage_velocity_at_lift_off"][: len(cs.carriage)]
+        for key in CARRIAGE_KEYS:  # rows padded to the widest group
+            d[key] = d[key][: len(cs.carriage)]
         d["error"] = errors[b]
         out.append(d)
     return out

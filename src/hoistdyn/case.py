@@ -45,6 +45,11 @@ class BoxSection(_Strict):
             self.h3 + self.h4
         ) * (self.h / 2) ** 2
 
+    @property
+    def section_modulus(self) -> float:
+        """W = I / (h/2 + max(h3, h4)/2) [m^3]: eq. 29 puts the flanges' centres at +-h/2."""
+        return self.second_moment / (self.h / 2 + max(self.h3, self.h4) / 2)
+
 
 class Beam(_Strict):
     span: Positive
@@ -52,6 +57,8 @@ class Beam(_Strict):
     elastic_modulus: Positive
     second_moment: Positive | None = None
     section: BoxSection | None = None
+    #: elastic section modulus W = I / e [m^3] for the bending stress; a [beam.section] gives its own
+    section_modulus: Positive | None = None
     #: modal damping ratio of every mode of the mass-loaded girder (steel: 0.01-0.04)
     damping_ratio: Annotated[float, Field(ge=0, lt=1, allow_inf_nan=False, strict=True)] = 0.0
 
@@ -59,7 +66,17 @@ class Beam(_Strict):
     def _one_inertia(self) -> Beam:
         if (self.second_moment is None) == (self.section is None):
             raise ValueError("give exactly one of beam.second_moment or [beam.section] (eq. 29)")
+        if self.section is not None and self.section_modulus is not None:
+            raise ValueError(
+                "give beam.section_modulus only with beam.second_moment: [beam.section] sets its own "
+                "(I over the distance of the outer flange face, h/2 + max(h3, h4)/2)"
+            )
         return self
+
+    @property
+    def elastic_section_modulus(self) -> float | None:
+        """W [m^3] for sigma = M / W: beam.section_modulus, or the box section's; None if neither."""
+        return self.section.section_modulus if self.section is not None else self.section_modulus
 
     @property
     def bending_stiffness(self) -> float:

@@ -50,35 +50,66 @@ def _fmt_pair(v) -> str:
 
 
 def _print_summary(s: dict) -> None:
+    from . import labels
+
+    pos = s["carriage_positions"]
+    names = ", ".join(labels.carriage_peak(i) for i in range(len(pos)))
+    at = ", ".join(f"{x:.4g}" for x in pos)
+    stress = s["max_bending_stress"]
     rows = [
         ("formulation / solver", f"{s['formulation']} / {s['solver']}, {s['modes']} modes"),
         ("natural frequencies (Hz)", _fmt_pair(s["frequencies_hz"])),
         ("lift-off time t1 (s)", f"{s['lift_off_time']:.5g}"),
+        (f"carriages 1..{len(pos)} at x (m)", at),
         ("carriage displacement at t1 (m)", _fmt_pair(s["carriage_displacement_at_lift_off"])),
         ("carriage velocity at t1 (m/s)", _fmt_pair(s["carriage_velocity_at_lift_off"])),
-        ("max |carriage displacement| D1, D2 (m)", _fmt_pair(s["max_carriage_displacement"])),
+        (f"max |carriage displacement| {names} (m)", _fmt_pair(s["max_carriage_displacement"])),
         (
-            "max |beam deflection| D3 (m)",
-            f"{s['max_beam_deflection']:.4g} at x = {s['max_beam_deflection_position']:.4g} m",
+            f"max |girder deflection| {labels.GIRDER} (m)",
+            f"{s['max_beam_deflection']:.4g} at x = {s['max_beam_deflection_position']:.4g} m, "
+            f"t = {s['max_beam_deflection_time']:.4g} s",
         ),
         ("static deflection y_s there (m)", f"{s['static_deflection']:.4g}"),
-        ("max rope force sum F (kN)", f"{s['max_rope_force_sum'] / 1e3:.5g}"),
-        ("phi1 = D3 / y_s (eq. 32)", f"{s['phi1']:.4f}"),
+        ("max |deflection| with self-weight (m)", f"{s['total_max_beam_deflection']:.4g}"),
+        (
+            f"max bending moment {labels.MOMENT}, ropes (kN m)",
+            f"{s['max_bending_moment'] / 1e3:.5g} at x = {s['max_bending_moment_position']:.4g} m, "
+            f"t = {s['max_bending_moment_time']:.4g} s",
+        ),
+        (
+            "  hanging at rest / self-weight (kN m)",
+            f"{s['static_bending_moment'] / 1e3:.5g} / {s['self_weight_bending_moment'] / 1e3:.5g}",
+        ),
+        (
+            "  with self-weight (kN m)",
+            f"{s['total_max_bending_moment'] / 1e3:.5g} at x = "
+            f"{s['total_max_bending_moment_position']:.4g} m",
+        ),
+        (
+            "max bending stress with self-weight (MPa)",
+            f"{stress / 1e6:.4g}"
+            if stress is not None
+            else "— (give beam.section_modulus or [beam.section])",
+        ),
+        (
+            "max rope force sum F (kN)",
+            f"{s['max_rope_force_sum'] / 1e3:.5g} at t = {s['max_rope_force_sum_time']:.4g} s",
+        ),
+        (f"phi1 = {labels.GIRDER} / y_s (eq. 32)", f"{s['phi1']:.4f}"),
         ("phi2 = F / (m g) (eq. 33)", f"{s['phi2']:.4f}"),
-        ("max rope force F1, F2 (kN)", _fmt_pair(np.asarray(s["max_rope_force"]) / 1e3)),
+        ("max rope force F1, F2 (kN; left, right)", _fmt_pair(np.asarray(s["max_rope_force"]) / 1e3)),
         ("phi2 per rope: max F_i / hanging share", _fmt_pair(s["phi2_per_rope"])),
         (
             "min rope force after lift-off (kN), at (s)",
             f"{_fmt_pair(np.asarray(s['min_rope_force']) / 1e3)}; {_fmt_pair(s['min_rope_force_time'])}",
         ),
-        ("supports leave the ground at (s)", _fmt_pair(s["support_lift_off_times"])),
+        ("supports a, b leave the ground at (s)", _fmt_pair(s["support_lift_off_times"])),
         ("max support reaction (kN)", f"{s['max_support_reaction'] / 1e3:.5g}"),
         (
             "rope slack events, landings",
             f"{s['slack_events']}, {s['landings']}"
             + (f" (first at {s['first_landing_time']:.4g} s)" if s["first_landing_time"] is not None else ""),
         ),
-        ("max |deflection| with self-weight (m)", f"{s['total_max_beam_deflection']:.4g}"),
         ("payload velocity range (m/s)", _fmt_pair(s["payload_velocity_range"])),
         (
             "payload angle range, mean (deg)",
@@ -230,14 +261,19 @@ def _print_validation(d: dict) -> None:
         ("mode", "analytical (Hz)", "multibody (Hz)", "error (%)"),
         rows,
     )
+    from . import labels
+
+    pos = a["carriage_positions"]
     spec = [
         ("t1 lift-off time (s)", "lift_off_time", None),
         ("support a leaves the ground (s)", "support_lift_off_times", 0),
         ("support b leaves the ground (s)", "support_lift_off_times", 1),
-        ("D1 max |left carriage| (m)", "max_carriage_displacement", 0),
-        ("D2 max |right carriage| (m)", "max_carriage_displacement", 1),
-        ("D3 max |beam deflection| (m)", "max_beam_deflection", None),
-        ("x of D3 (m)", "max_beam_deflection_position", None),
+        *(
+            (f"{labels.carriage_peak(i)} max |{labels.carriage(i, x)}| (m)", "max_carriage_displacement", i)
+            for i, x in enumerate(pos)
+        ),
+        (f"{labels.GIRDER} max |girder deflection| (m)", "max_beam_deflection", None),
+        (f"x of {labels.GIRDER} (m)", "max_beam_deflection_position", None),
         ("F max rope force sum (N)", "max_rope_force_sum", None),
         ("phi1", "phi1", None),
         ("phi2", "phi2", None),

@@ -16,6 +16,7 @@ from .case import Case
 from .core.model import Functional
 from .core.search import maximize, maximize_field
 from .engine import Run
+from .girder import largest_static_moment, moment_field, self_weight_moment
 from .modes import BeamModes
 
 
@@ -166,16 +167,19 @@ def summary_columns(
         "total": _Peak(B, 1.0),
         "fsum_min": _Peak(B, -1.0),  # after a release
         "ymin": _Peak(B, -1.0),  # payload rise after lift-off
+        "moment": _Peak(B, 1.0),  # |M(x, t)| of the ropes' loads
+        "moment_total": _Peak(B, 1.0),  # with the self-weight
     }
     angle_integral = np.zeros(B)
     paper = md.formulation == "paper"
     shapes, norms = field_shapes(modes)
     static = self_weight_deflection(cases[0])
+    mshapes, mnorms = moment_field(modes, cases[0])
     x_lines = _field_x(modes)
     released = run.release_time if run.release_time is not None else np.full(B, np.nan)
     first_slack = np.full((B, 2), np.nan)
     # every segment's read-outs in one family, so each search runs once over all of them
-    fams, qfams, offsets = [], [], [0]
+    fams, qfams, mfams, offsets = [], [], [], [0]
     for seg in run.segments:
         sys, sol = seg.system, seg.solution
         cd = sys.carriage_displacement()
@@ -192,6 +196,7 @@ def summary_columns(
             )
         )
         qfams.append(sol.family(sys.coordinate_block(n)))
+        mfams.append(sol.family(Functional.stack([sys.coordinate_block(n), sys.girder_load()])))
         offsets.append(offsets[-1] + len(seg.cases))
         angle_integral[seg.cases] += np.where(seg.lifting, sol.family(ang).integral()[:, 0], 0.0)
     if run.segments:
@@ -200,6 +205,15 @@ def summary_columns(
         val_all, tau_all = maximize(kind.concat(fams), groups=groups)
         fv_all, fx_all, ft_all = maximize_field(
             kind.concat(qfams), shapes, norms, x_lines, [False, True], static, groups=groups
+        )
+        mv_all, mx_all, mt_all = maximize_field(
+            kind.concat(mfams),
+            mshapes,
+            mnorms,
+            x_lines,
+            [False, True],
+            self_weight_moment(cases[0]),
+            groups=groups,
         )
     for k, seg in enumerate(run.segments):
         rows, lift = seg.cases, seg.lifting
@@ -230,6 +244,9 @@ def summary_columns(
         fv, fx, ft = fv_all[part], fx_all[part], ft_all[part]
         peaks["d3"].merge(rows, fv[:, 0], seg.t0 + ft[:, 0], fx[:, 0])
         peaks["total"].merge(rows, fv[:, 1], seg.t0 + ft[:, 1], fx[:, 1])
+        mv, mx, mt = mv_all[part], mx_all[part], mt_all[part]
+        peaks["moment"].merge(rows, mv[:, 0], seg.t0 + mt[:, 0], mx[:, 0])
+        peaks["moment_total"].merge(rows, mv[:, 1], seg.t0 + mt[:, 1], mx[:, 1])
     t1 = run.lift_off_time
     tend = run.end_time
     z1 = run.lift_off_state[:, 0, :n]
@@ -254,6 +271,7 @@ def summary_columns(
     cols = {
         "modes": np.full(B, n),
         "frequencies_hz": np.broadcast_to(modes.frequencies_hz, (B, n)),
+        "carriage_positions": np.broadcast_to(modes.carriage_positions, (B, ncar)),
         "lift_off_time": t1,
         "carriage_displacement_at_lift_off": lb * z1 @ modes.at_carriages.T,
         "carriage_velocity_at_lift_off": lb * zd1 @ modes.at_carriages.T,
@@ -263,6 +281,16 @@ def summary_columns(
         "max_beam_deflection_time": peaks["d3"].time,
         "total_max_beam_deflection": peaks["total"].result,
         "static_deflection": ys,
+        # the girder's bending moment (sagging positive) and stress, see hoistdyn.girder
+        "max_bending_moment": peaks["moment"].result,
+        "max_bending_moment_position": peaks["moment"].where,
+        "max_bending_moment_time": peaks["moment"].time,
+        "static_bending_moment": np.array([_hanging_moment(cs) for cs in cases]),
+        "self_weight_bending_moment": np.array([_self_weight_moment(cs) for cs in cases]),
+        "total_max_bending_moment": peaks["moment_total"].result,
+        "total_max_bending_moment_position": peaks["moment_total"].where,
+        "total_max_bending_moment_time": peaks["moment_total"].time,
+        "max_bending_stress": peaks["moment_total"].result / _section_moduli(cases),
         "max_rope_force_sum": fmax,
         "max_rope_force_sum_time": peaks["fsum"].time,
         "max_rope_force": rope_max,
@@ -299,6 +327,28 @@ def summary_columns(
     return cols
 
 
+def _hanging_moment(case: Case) -> float:
+    """Largest moment [N m] of the payload hanging at rest (its rope shares at the roped carriages)."""
+    pos = [case.carriage[i].position for i in case.roped_carriages]
+    return largest_static_moment(case.beam.span, pos, hanging_rope_forces(case))
+
+
+def _self_weight_moment(case: Case) -> float:
+    """Largest moment [N m] of the girder's own weight and the carriages' weight."""
+    g = case.analysis.gravity
+    return largest_static_moment(
+        case.beam.span,
+        [c.position for c in case.carriage],
+        [c.mass * g for c in case.carriage],
+        case.beam.mass_per_length * g,
+    )
+
+
+def _section_moduli(cases: Sequence[Case]) -> NDArray:
+    """W [m^3] per case; NaN where the case gives none (then no stress is reported)."""
+    return np.array([np.nan if (w := cs.beam.elastic_section_modulus) is None else w for cs in cases])
+
+
 def _phi2_columns(run: Run) -> dict[str, NDArray]:
     md = run.model
     peak = _Peak(md.B, 1.0)
@@ -322,9 +372,22 @@ def _phi2_columns(run: Run) -> dict[str, NDArray]:
     return {k: np.where(ok, np.asarray(v, float), np.nan) for k, v in cols.items()}
 
 
+#: summary keys with one entry per carriage, in case order (D1, D2, ... are 1-based)
+CARRIAGE_KEYS = (
+    "carriage_positions",
+    "max_carriage_displacement",
+    "carriage_displacement_at_lift_off",
+    "carriage_velocity_at_lift_off",
+)
 #: summary keys that are counts (ints in the JSON) and ones that may be absent (None in the JSON)
 INTEGER_KEYS = ("modes", "landings", "slack_events")
-OPTIONAL_KEYS = ("first_landing_time", "release_time", "min_rope_force_sum_after_release", "phi3")
+OPTIONAL_KEYS = (
+    "first_landing_time",
+    "release_time",
+    "min_rope_force_sum_after_release",
+    "phi3",
+    "max_bending_stress",
+)
 
 
 def column_row(cols: dict[str, NDArray], b: int) -> dict:

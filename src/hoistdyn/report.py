@@ -6,6 +6,7 @@ import base64
 import html
 from typing import TYPE_CHECKING
 
+from . import labels
 from .plots import run_images
 
 if TYPE_CHECKING:
@@ -75,7 +76,7 @@ def _table(caption: str, header: list[str], rows: list[list]) -> str:
 
 
 def modal_convergence(result: SimulationResult) -> dict:
-    """D3 and F with the case's mode count and with twice as many (at most 50)."""
+    """D_girder and F with the case's mode count and with twice as many (at most 50)."""
     from .simulate import simulate
 
     n = result.modes.n
@@ -116,7 +117,7 @@ def html_report(
     )
     parts.append(
         _table(
-            "Eigenfrequencies of the mass-loaded girder (Table 4 analogue)",
+            "Eigenfrequencies of the mass-loaded girder (the paper's Table 4)",
             ["mode", "β", "f (Hz)"],
             [
                 [j + 1, float(b), float(f)]
@@ -124,12 +125,13 @@ def html_report(
             ],
         )
     )
+    pos = s["carriage_positions"]
     rows = [
-        [f"y{i + 1}0, carriage {i} displacement", float(y), "m"]
+        [f"y{i + 1}0, {labels.carriage(i, pos[i])} displacement", float(y), "m"]
         for i, y in enumerate(s["carriage_displacement_at_lift_off"])
     ]
     rows += [
-        [f"v{i + 1}0, carriage {i} velocity", float(v), "m/s"]
+        [f"v{i + 1}0, {labels.carriage(i, pos[i])} velocity", float(v), "m/s"]
         for i, v in enumerate(s["carriage_velocity_at_lift_off"])
     ]
     rows.append(
@@ -139,17 +141,43 @@ def html_report(
             "s",
         ]
     )
-    parts.append(_table("State at lift-off (Table 5 analogue)", ["quantity", "value", "unit"], rows))
+    parts.append(_table("State at lift-off (the paper's Table 5)", ["quantity", "value", "unit"], rows))
+    G = labels.GIRDER
     rows = [
-        [f"D{i + 1}, max |carriage {i} displacement|", float(d), "m"]
+        [f"{labels.carriage_peak(i)}, max |{labels.carriage(i, pos[i])} displacement|", float(d), "m"]
         for i, d in enumerate(s["max_carriage_displacement"])
     ]
     rows += [
-        ["D3, max |girder deflection|", float(s["max_beam_deflection"]), "m"],
-        ["x of D3", float(s["max_beam_deflection_position"]), "m"],
-        ["y_s, static deflection at x of D3", float(s["static_deflection"]), "m"],
+        [f"{G}, max |girder deflection| (the paper's D3)", float(s["max_beam_deflection"]), "m"],
+        [
+            f"x, t of {G}",
+            f"{s['max_beam_deflection_position']:.4g} m, {s['max_beam_deflection_time']:.4g} s",
+            "",
+        ],
+        [f"y_s, static deflection at x of {G}", float(s["static_deflection"]), "m"],
+        ["max |girder deflection| with self-weight", float(s["total_max_beam_deflection"]), "m"],
+        [f"{labels.MOMENT}, max bending moment of the ropes' loads", float(s["max_bending_moment"]), "N m"],
+        [
+            f"x, t of {labels.MOMENT}",
+            f"{s['max_bending_moment_position']:.4g} m, {s['max_bending_moment_time']:.4g} s",
+            "",
+        ],
+        ["max bending moment, payload hanging at rest", float(s["static_bending_moment"]), "N m"],
+        [
+            "max bending moment of the self-weight (girder, carriages)",
+            float(s["self_weight_bending_moment"]),
+            "N m",
+        ],
+        ["max bending moment with self-weight", float(s["total_max_bending_moment"]), "N m"],
+        [
+            "max bending stress with self-weight (M / W)",
+            float(s["max_bending_stress"])
+            if s["max_bending_stress"] is not None
+            else "no section modulus given",
+            "Pa",
+        ],
         ["F, max (F1 + F2)", float(s["max_rope_force_sum"]), "N"],
-        ["max F1, F2", " / ".join(f"{v:.6g}" for v in s["max_rope_force"]), "N"],
+        ["max F1, F2 (left, right rope)", " / ".join(f"{v:.6g}" for v in s["max_rope_force"]), "N"],
         ["min F1, F2 after lift-off", " / ".join(f"{v:.6g}" for v in s["min_rope_force"]), "N"],
         [
             "supports leave the ground (a / b)",
@@ -158,8 +186,7 @@ def html_report(
         ],
         ["max support reaction", float(s["max_support_reaction"]), "N"],
         ["rope slack events / landings", f"{s['slack_events']} / {s['landings']}", ""],
-        ["max |girder deflection| with self-weight", float(s["total_max_beam_deflection"]), "m"],
-        ["φ1 = D3 / y_s (eq. 32)", float(s["phi1"]), ""],
+        [f"φ1 = {G} / y_s (eq. 32)", float(s["phi1"]), ""],
         ["φ2 = F / (m g) (eq. 33)", float(s["phi2"]), ""],
         [
             "payload velocity min / max",
@@ -173,7 +200,7 @@ def html_report(
             "deg",
         ],
     ]
-    parts.append(_table("Results (Table 6 analogue)", ["quantity", "value", "unit"], rows))
+    parts.append(_table("Results (the paper's Table 6, extended)", ["quantity", "value", "unit"], rows))
     change = s["rope_length_change"]
     n1, n2 = conv["modes"]
     checks = [
@@ -183,7 +210,7 @@ def html_report(
             ("holds (< 5 %)", "ok") if change < 0.05 else ("violated (≥ 5 %)", "bad"),
         ]
     ]
-    for key, label in (("max_beam_deflection", "D3"), ("max_rope_force_sum", "F")):
+    for key, label in (("max_beam_deflection", labels.GIRDER), ("max_rope_force_sum", "F")):
         v1, v2 = conv[key]
         rel = abs(v2 / v1 - 1)
         checks.append(

@@ -284,7 +284,9 @@ class MassLoadedBeam:
             if Lk < SHORT_SEGMENT:  # the Krylov basis of the short segment
                 d = _krylov_derivatives(bs)  # (4, 4, p, n)
                 for i, o in enumerate(orders):
-                    out[i, sel] = np.einsum("fpn,nf->pn", d[o], c) * betas**o
+                    out[i, sel] = (
+                        np.einsum("fpn,nf->pn", d[o % 4], c) * betas**o
+                    )  # (the 4th derivative of a Krylov function is itself)
                 continue
             grow = np.exp(-betas * Lk)[None, :] * np.exp(bs)  # exp(-beta (L - s)), never overflows
             dec = np.exp(-bs)

@@ -226,8 +226,7 @@ class CraneModel:
         f[:, n, 0] = -np.where(paper_lifting, 0.0, self.M * self.Omega2)
         S = self.stretch_rows
         s0, s1 = self.rope_drive(drive)
-        # eq. 21 as printed leaves the rope stiffness out of the girder while the payload is held
-        rope_on_beam = not (self.formulation == "paper" and regime.hold)
+        rope_on_beam = self.ropes_load_girder(regime)
         for i in ROPES:
             if not self.taut(regime)[i]:
                 continue
@@ -245,6 +244,10 @@ class CraneModel:
                     C += self.Cg[:, None, None] * Gs[:, :, None] * Gs[:, None, :]
                     f[:, :, 0] += (self.Kg * self.delta0[:, s])[:, None] * Gs
         return RegimeSystem(self, regime, m, K, C, f, self.basis(regime), np.asarray(drive, float))
+
+    def ropes_load_girder(self, regime: Regime) -> bool:
+        """Whether the rope stretch loads the girder (eq. 21 as printed leaves it out during the hold)."""
+        return not (self.formulation == "paper" and regime.hold)
 
     def rope_drive(self, drive: NDArray) -> tuple[NDArray, NDArray]:
         """Rope stretch offsets: sigma_i = S_i z + s0_i(tau), its rate S_i z' + s1_i(tau); (B, 2, 3) each."""
@@ -378,6 +381,17 @@ class RegimeSystem:
         fs = md.force[:, None, None]
         K, C = md.K[:, :, None], md.C[:, :, None]
         return Functional(fs * K * S, fs * C * S, np.zeros((B, 2, nz)), fs * (K * s0 + C * s1))
+
+    def girder_load(self) -> Functional:
+        """Downward point loads of the ropes on the girder at the roped carriages (B, 2) [N].
+
+        The rope forces, except in the paper formulation's hold (eq. 21 as printed), where only the
+        winding term k u(t) reaches the girder.
+        """
+        if self.model.ropes_load_girder(self.regime):
+            return self.rope_force()
+        F = self.rope_force()
+        return Functional(np.zeros_like(F.E0), np.zeros_like(F.E1), F.E2, F.D)
 
     def rope_stretch(self) -> Functional:
         """s_i (B, 2) [m]."""
