@@ -38,17 +38,18 @@ def _texts(ax):
 
 
 def test_every_figure_has_lines_and_labelled_axes(figures):
-    assert len(figures) == 11
+    assert len(figures) == 12
     for name, fig in figures.items():
         for ax in fig.axes:
             assert ax.lines or ax.collections, name
-            assert ax.get_ylabel(), name
+            # (a bar chart's categories name its y axis themselves)
+            assert ax.get_ylabel() or all(t.get_text() for t in ax.get_yticklabels()), name
         assert any(ax.get_xlabel() for ax in fig.axes), name
 
 
 def test_paper_figures_use_the_lifting_time_and_units(figures, paper_result):
-    for no, unit in ((5, "mm"), (6, "m/s"), (7, "deg")):
-        fig = next(f for n, f in figures.items() if n.startswith(f"fig{no}_"))
+    for name, unit in (("payload_rise", "mm"), ("payload_velocity", "m/s"), ("payload_rotation", "deg")):
+        fig = figures[f"{name}.png"]
         ax = fig.axes[0]
         assert "time since lift-off" in ax.get_xlabel() and unit in ax.get_ylabel()
         t = ax.lines[0].get_xdata()
@@ -60,7 +61,7 @@ def test_phase_boundary_and_weight_are_marked(figures, paper_result):
     ax = figures["rope_forces.png"].axes[0]
     labels = [line.get_label() for line in ax.lines]
     assert any("lift-off" in s for s in labels) and any("m g" in s for s in labels)
-    assert {"F1 + F2"} <= set(labels)
+    assert {"F1 + F2, hoist load"} <= set(labels)
     weight = next(line for line in ax.lines if "m g" in line.get_label())
     assert weight.get_ydata()[0] == pytest.approx(98.1)
 
@@ -68,15 +69,16 @@ def test_phase_boundary_and_weight_are_marked(figures, paper_result):
 def test_envelope_shows_d3_and_static_deflection(figures, paper_result):
     ax = figures["beam_deflection_envelope.png"].axes[0]
     labels = " ".join(line.get_label() for line in ax.lines)
-    assert "D3" in labels and "static deflection" in labels
-    d3 = next(line for line in ax.lines if line.get_label().startswith("D3"))
+    assert "D_girder" in labels and "hanging at rest" in labels
+    d3 = next(line for line in ax.lines if line.get_label().startswith("D_girder"))
     assert abs(d3.get_ydata()[0]) == pytest.approx(paper_result.summary["max_beam_deflection"] * 1e3)
 
 
 def test_mode_shapes_mark_the_carriages(figures):
     ax = figures["mode_shapes.png"].axes[0]
     assert sum("mode" in line.get_label() for line in ax.lines) == 3
-    assert sum("carriage" in t.get_text() for t in ax.texts) == 2
+    assert [t.get_text() for t in ax.texts] == ["1", "2"]  # numbered above the dotted lines
+    assert sum(line.get_label().startswith("carriages") for line in ax.lines) == 1
 
 
 class _Tables(HTMLParser):
@@ -103,16 +105,16 @@ def test_html_report_is_self_contained_with_every_table(paper_result):
     p.feed(text)
     for title in (
         "Case inputs",
-        "Table 4 analogue",
-        "Table 5 analogue",
-        "Table 6 analogue",
+        "the paper's Table 4",
+        "the paper's Table 5",
+        "the paper's Table 6",
         "Assumption checks",
         "Derived inputs",
         "Provenance",
     ):
         assert any(title in h for h in p.h2), title
     assert p.tables == 7
-    assert len(p.imgs) == 11 and all(src.startswith("data:image/png;base64,") for src in p.imgs)
+    assert len(p.imgs) == 12 and all(src.startswith("data:image/png;base64,") for src in p.imgs)
     assert "http" not in text.replace("data:image", "")
     assert "φ1" in text and "φ2" in text and "eq. 30" in text and "consistent" in text
 
@@ -124,7 +126,8 @@ def test_run_out_writes_report_and_pngs(tmp_path, capsys):
         "summary.json",
         "results.nc",
         "report.html",
-        "fig5_payload_displacement.png",
+        "payload_rise.png",
+        "bending_moment_envelope.png",
         "rope_forces.png",
         "mode_shapes.png",
     } <= names

@@ -257,7 +257,7 @@ def _print_validation(d: dict) -> None:
         for j, (fa, fm, ee) in enumerate(zip(a["frequencies_hz"], m["frequencies_hz"], e["frequencies_hz"]))
     ]
     _table(
-        "Eigenfrequencies of the mass-loaded beam (Table 4 analogue)",
+        "Eigenfrequencies of the mass-loaded girder (as the paper's Table 4)",
         ("mode", "analytical (Hz)", "multibody (Hz)", "error (%)"),
         rows,
     )
@@ -288,7 +288,7 @@ def _print_validation(d: dict) -> None:
         rows.append((label, _g(pick(a[key])), _g(pick(m[key])), f"{pick(e[key]):.2g}"))
     print()
     _table(
-        "Results (Table 6 analogue; error = 100 |multibody - analytical| / |analytical|)",
+        "Results (as the paper's Table 6; error = 100 |multibody - analytical| / |analytical|)",
         ("quantity", "analytical", "multibody", "error (%)"),
         rows,
     )
@@ -388,11 +388,11 @@ def _cmd_sweep(args) -> int:
     if len(vary) == 2 and len(summary):
         x, y = list(vary)
         path = save(sweep_map_figure(df, x, y), out.with_name(out.stem + "_map.png"))
-        print(f"  maps of phi2 and D3 over {x} and {y}: {path}")
+        print(f"  maps of phi2 and the girder's stress (or moment) over {x} and {y}: {path}")
     elif len(vary) == 1 and "hoist.speed" not in vary and len(summary):
         (x,) = vary
         path = save(sweep_line_figure(df, x), out.with_name(out.stem + "_lines.png"))
-        print(f"  phi2 and D3 against {x}: {path}")
+        print(f"  phi2 and the girder's stress (or moment) against {x}: {path}")
     if "hoist.speed" in vary:
         from .plots import phi2_speed_figure
 

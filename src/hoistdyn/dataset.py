@@ -7,6 +7,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 import xarray as xr
 
+from .girder import self_weight_moment
+
 if TYPE_CHECKING:
     from .simulate import SimulationResult
 
@@ -20,6 +22,25 @@ def output_times(t1: float, t_end: float, step: float, events=()) -> np.ndarray:
     if lift[-1] < t_end - 1e-12:
         lift = np.append(lift, t_end)
     return np.union1d(np.concatenate([pre, lift]), np.asarray(events, float))
+
+
+def carriage_coords(case) -> dict:
+    """Carriage and rope coordinates, 1-based: carriages in case order, ropes left to right."""
+    roped = case.roped_carriages
+    return {
+        "carriage": (
+            "carriage",
+            np.arange(1, len(case.carriage) + 1),
+            {"long_name": "carriage (case order)"},
+        ),
+        "carriage_position": (
+            "carriage",
+            np.array([c.position for c in case.carriage]),
+            {"units": "m", "long_name": "carriage distance from the left support"},
+        ),
+        "rope": ("rope", np.array([1, 2]), {"long_name": "rope (1 left, 2 right)"}),
+        "rope_carriage": ("rope", np.array(roped) + 1, {"long_name": "carriage the rope hangs from"}),
+    }
 
 
 def to_dataset(result: SimulationResult, positions: int = 81) -> xr.Dataset:
@@ -52,6 +73,18 @@ def to_dataset(result: SimulationResult, positions: int = 81) -> xr.Dataset:
             "beam_deflection": var(
                 ("time", "position"), traj.beam_deflection(x, t), "m", "beam deflection y(x, t), eq. 15"
             ),
+            "bending_moment": var(
+                ("time", "position"),
+                traj.bending_moment(x, t),
+                "N m",
+                "girder bending moment M(x, t) of the ropes' loads (sagging +, without the self-weight)",
+            ),
+            "self_weight_bending_moment": var(
+                ("position",),
+                self_weight_moment(case)[0](x),
+                "N m",
+                "girder bending moment of its own weight and the carriages' weight",
+            ),
             "rope_force": var(("time", "rope"), forces, "N", "rope force (tension +)"),
             "rope_force_sum": var(("time",), forces.sum(axis=1), "N", "F1 + F2"),
             "payload_displacement": var(("time",), py, "m", "payload centre rise y(t), eq. 23"),
@@ -82,12 +115,7 @@ def to_dataset(result: SimulationResult, positions: int = 81) -> xr.Dataset:
                 {"units": "s", "long_name": "time since lift-off"},
             ),
             "position": ("position", x, {"units": "m", "long_name": "distance from the left support"}),
-            "carriage": ("carriage", np.arange(len(case.carriage))),
-            "rope": (
-                "rope",
-                np.array(case.roped_carriages),
-                {"long_name": "index of the roped carriage (left rope first)"},
-            ),
+            **carriage_coords(case),
             "mode": ("mode", np.arange(1, traj.modes.n + 1)),
             "support": (
                 "support",

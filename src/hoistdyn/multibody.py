@@ -18,6 +18,7 @@ import numpy as np
 import xarray as xr
 
 from .case import Case
+from .dataset import carriage_coords
 
 #: density used for the girder's cross-section area when the case gives no area (EA for ANCF)
 STEEL_DENSITY = 7850.0
@@ -254,8 +255,7 @@ class MultibodyResult:
                 "time": ("time", self.time, {"units": "s"}),
                 "lifting_time": ("time", np.where(lifting, self.time - t1, np.nan), {"units": "s"}),
                 "position": ("position", self.positions, {"units": "m"}),
-                "carriage": np.arange(len(self.case.carriage)),
-                "rope": np.array(self.case.roped_carriages),
+                **carriage_coords(self.case),
             },
             attrs={"source": "exudyn multibody model", "lift_off_time": t1, "case": self.case.name},
         )

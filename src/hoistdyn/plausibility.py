@@ -241,7 +241,8 @@ def after_run(summary, case: Case) -> list[str]:
     if t1 is not None and np.isfinite(t1):
         end = t1 + case.analysis.duration
         for key, name in (
-            ("max_beam_deflection_time", "D3 (girder)"),
+            ("max_beam_deflection_time", "D_girder (girder deflection)"),
+            ("max_bending_moment_time", "M_max (girder bending moment)"),
             ("max_rope_force_sum_time", "F (hoist load)"),
         ):
             t = summary.get(key)

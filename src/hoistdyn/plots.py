@@ -22,61 +22,141 @@ if TYPE_CHECKING:
     from .simulate import SimulationResult
 
 PAYLOAD = {
-    "payload_displacement": ("payload centre rise y (mm)", 1e3, "Fig. 5"),
-    "payload_velocity": ("payload centre velocity (m/s)", 1.0, "Fig. 6"),
-    "payload_angle": ("payload rotation θc (deg, clockwise +)", 1.0, "Fig. 7"),
+    "payload_displacement": ("rise y (mm)", 1e3, "Payload centre rise after lift-off"),
+    "payload_velocity": ("velocity (m/s)", 1.0, "Payload centre velocity after lift-off"),
+    "payload_angle": ("rotation θc (deg)", 1.0, "Payload rotation after lift-off (clockwise +, left end up)"),
+}
+#: the run figures' file names: the payload's, in the order of the paper's Figs. 5-7
+PAYLOAD_FILES = {
+    "payload_displacement": "payload_rise.png",
+    "payload_velocity": "payload_velocity.png",
+    "payload_angle": "payload_rotation.png",
+}
+
+#: what each run figure shows and what its marks mean (the report prints it under the figure)
+CAPTIONS = {
+    "payload_rise.png": "The payload centre's rise from its rest on the ground, from lift-off on "
+    "(the paper's Fig. 5). ▲ marks the largest value.",
+    "payload_velocity.png": "The payload centre's velocity from lift-off on (the paper's Fig. 6); "
+    "dotted: its time mean; ▲/▼ the largest and smallest value.",
+    "payload_rotation.png": "The payload's rotation θc from lift-off on (the paper's Fig. 7), clockwise "
+    "positive (left end up); dotted: its time mean; ▲/▼ the extremes.",
+    "payload_whole_time.png": "Rise, velocity and rotation of the payload over the whole hoisting. Grey: the "
+    "payload still on the ground (the ropes are being stretched, 'pre-tensing'); dashed: lift-off t1.",
+    "carriage_displacement.png": "Vertical displacement of each carriage (up positive); ▼ marks each "
+    "carriage's largest |displacement| (D1, D2, ...). Grey: the payload still on the ground.",
+    "rope_forces.png": "Rope forces (tension positive) and their sum, the hoist load. ▲ marks the largest "
+    "sum F (eq. 33) and each rope's largest force; shaded bands: a rope slack (it carries nothing); "
+    "red band: compression, which only the paper's linear ropes can show (a wire rope cannot push).",
+    "support_reactions.png": "What the ground carries under the payload; dotted: each support leaves the "
+    "ground; dashed: lift-off t1, when the ground carries nothing.",
+    "hoist_speed.png": "The hoist drive's winding speed: ramps, creep and the rated speed.",
+    "regime_timeline.png": "Which support is on the ground and which rope is taut, when (bars).",
+    "beam_deflection_envelope.png": "Largest and smallest girder deflection over the whole time at every x "
+    "(band), the static deflection of the hanging payload, and D_girder (▼), the largest |deflection| "
+    "(the paper's D3); dotted lines: the carriages.",
+    "bending_moment_envelope.png": "Largest and smallest bending moment over the whole time at every x "
+    "(band, sagging positive, from the ropes' loads), the moment of the payload hanging at rest, the "
+    "self-weight's moment, and the largest moment with the self-weight (▼); dotted lines: the carriages.",
+    "mode_shapes.png": "The girder's mode shapes with the carriages as lumped masses (eq. 16); dotted lines: "
+    "the carriages.",
 }
 
 
 def _mark_lift_off(ax, t1: float) -> None:
     ax.axvline(t1, color="k", lw=0.8, ls="--", alpha=0.7, label=f"lift-off t1 = {t1:.4g} s")
-    ax.axvspan(0, t1, color="0.9", zorder=0, label="payload on the ground (before lift-off)")
+    ax.axvspan(0, t1, color="0.9", zorder=0, label="payload on the ground")
 
 
-def _legend_outside(ax) -> None:
+def _legend_outside(ax, **kw) -> None:
     """The legend to the right of the axes, clear of the curves."""
-    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, **kw)
+
+
+def _mark_carriages(ax, case) -> None:
+    """Dotted lines at the carriages, numbered 1, 2, ... above the axes (close ones share a number)."""
+    pos = np.array([c.position for c in case.carriage])
+    for i, x in enumerate(pos):
+        ax.axvline(x, color="0.5", lw=0.7, ls=":", label="carriages (numbered above)" if i == 0 else None)
+    groups: list[list[int]] = []
+    for i in np.argsort(pos):  # numbers closer than 4 % of the span would overlap
+        if groups and pos[i] - pos[groups[-1][-1]] < 0.04 * case.beam.span:
+            groups[-1].append(int(i))
+        else:
+            groups.append([int(i)])
+    for g in groups:
+        label = ",".join(str(i + 1) for i in sorted(g))
+        where = float(pos[g].mean())
+        ax.text(where, 1.01, label, transform=ax.get_xaxis_transform(), ha="center", va="bottom", fontsize=7)
 
 
 def _style(ax, xlabel: str, ylabel: str, title: str | None = None) -> None:
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     if title:
-        ax.set_title(title, fontsize=10)
+        ax.set_title(title, fontsize=10, pad=12)
     ax.grid(alpha=0.3)
 
 
+def _peak(ax, t, y, fmt: str, unit: str, lowest=False, color="C3", what="max", since_lift_off=False) -> None:
+    """Mark the largest (or smallest) value of y(t) with its value and time in the legend."""
+    k = int(np.nanargmin(y) if lowest else np.nanargmax(y))
+    when = f"{t[k]:.4g} s after lift-off" if since_lift_off else f"t = {t[k]:.4g} s"
+    label = f"{what} {y[k]:{fmt}} {unit} at {when}"
+    ax.plot([t[k]], [y[k]], "v" if lowest else "^", color=color, ms=6, label=label)
+
+
 def payload_lifting_figure(ds: xr.Dataset, var: str):
-    """One of the paper's Figs. 5-7: a payload quantity against the lifting time."""
-    label, scale, fig_no = PAYLOAD[var]
+    """One of the paper's Figs. 5-7: a payload quantity against the time since lift-off."""
+    label, scale, title = PAYLOAD[var]
     lift = ds.where(ds.phase == "lifting", drop=True)
-    fig, ax = plt.subplots(figsize=(7, 3.6))
-    ax.plot(lift.lifting_time, lift[var] * scale, lw=1.2, label=var.replace("_", " "))
+    t, y = lift.lifting_time.values, lift[var].values * scale
+    fig, ax = plt.subplots(figsize=(8, 3.6))
+    ax.plot(t, y, lw=1.2, label=label.split(" (")[0])
+    unit = label.split("(")[1].rstrip(")")
+    _peak(ax, t, y, ".4g", unit, since_lift_off=True)
     if var != "payload_displacement":
+        _peak(ax, t, y, ".4g", unit, lowest=True, color="C2", what="min", since_lift_off=True)
         mean = float(np.trapezoid(lift[var], lift.lifting_time) / float(lift.lifting_time[-1]))
         ax.axhline(mean * scale, color="C3", lw=0.8, ls=":", label=f"time mean {mean * scale:.3g}")
-    _style(ax, "time since lift-off (s)", label, f"{fig_no} analogue ({ds.attrs['formulation']} formulation)")
-    ax.legend(fontsize=8)
+    _style(
+        ax, "time since lift-off (s)", "payload " + label, f"{title} ({ds.attrs['formulation']} formulation)"
+    )
+    _legend_outside(ax)
     return fig
 
 
 def payload_full_figure(ds: xr.Dataset):
     """Payload rise, velocity and rotation over the whole time, pre-tensing shaded."""
-    fig, axes = plt.subplots(3, 1, figsize=(7, 7), sharex=True)
+    fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
     t1 = ds.attrs["lift_off_time"]
     for ax, (var, (label, scale, _)) in zip(axes, PAYLOAD.items()):
-        ax.plot(ds.time, ds[var] * scale, lw=1.1)
+        ax.plot(ds.time, ds[var] * scale, lw=1.1, label="payload")
         _mark_lift_off(ax, t1)
         _style(ax, "", label)
-    axes[0].legend(fontsize=8, loc="upper left")
+    axes[0].set_title("Payload over the whole hoisting", fontsize=10)
+    _legend_outside(axes[0])
     axes[-1].set_xlabel("time from the start of hoisting (s)")
+    fig.align_ylabels(axes)
     return fig
 
 
 def carriage_figure(ds: xr.Dataset):
-    fig, ax = plt.subplots(figsize=(7, 3.6))
-    for c in ds.carriage.values:
-        ax.plot(ds.time, ds.carriage_displacement.sel(carriage=c) * 1e3, lw=1.1, label=f"carriage {int(c)}")
+    fig, ax = plt.subplots(figsize=(9, 3.6))
+    t = ds.time.values
+    for k, c in enumerate(ds.carriage.values):
+        y = ds.carriage_displacement.sel(carriage=c).values * 1e3
+        x = float(ds.carriage_position.values[k])
+        ax.plot(t, y, lw=1.1, color=f"C{k}", label=f"carriage {int(c)} (x = {x:.4g} m)")
+        j = int(np.argmax(np.abs(y)))
+        ax.plot(
+            [t[j]],
+            [y[j]],
+            "v" if y[j] < 0 else "^",
+            color=f"C{k}",
+            ms=6,
+            label=f"D{int(c)} = {abs(y[j]):.4g} mm at t = {t[j]:.4g} s",
+        )
     _mark_lift_off(ax, ds.attrs["lift_off_time"])
     _style(
         ax,
@@ -84,7 +164,7 @@ def carriage_figure(ds: xr.Dataset):
         "carriage displacement (mm, up +)",
         "Carriage displacements",
     )
-    ax.legend(fontsize=8)
+    _legend_outside(ax)
     return fig
 
 
@@ -98,17 +178,25 @@ def _spans(t: np.ndarray, on: np.ndarray) -> list[tuple[float, float]]:
 def rope_force_figure(ds: xr.Dataset):
     fig, ax = plt.subplots(figsize=(9, 3.6))
     t = ds.time.values
-    if "rope_taut" in ds:
+    if "rope_taut" in ds and ds.attrs.get("tension_only_ropes", 1):
         for i, r in enumerate(ds.rope.values):
             for k, (a, w) in enumerate(_spans(t, ~ds.rope_taut.sel(rope=r).values)):
                 ax.axvspan(
                     a, a + w, color=f"C{i}", alpha=0.15, lw=0, label=f"rope {i + 1} slack" if k == 0 else None
                 )
     for i, r in enumerate(ds.rope.values):
-        ax.plot(ds.time, ds.rope_force.sel(rope=r) / 1e3, lw=1.0, label=f"F{i + 1} (carriage {int(r)})")
-    ax.plot(ds.time, ds.rope_force_sum / 1e3, "k", lw=1.3, label="F1 + F2")
+        F = ds.rope_force.sel(rope=r).values / 1e3
+        car = int(ds.rope_carriage.values[i])
+        ax.plot(t, F, lw=1.0, color=f"C{i}", label=f"F{i + 1}, {('left', 'right')[i]} rope (carriage {car})")
+        _peak(ax, t, F, ".4g", "kN", color=f"C{i}", what=f"max F{i + 1}")
+    Fs = ds.rope_force_sum.values / 1e3
+    ax.plot(t, Fs, "k", lw=1.3, label="F1 + F2, hoist load")
+    _peak(ax, t, Fs, ".4g", "kN", color="k", what="F = max sum")
     w = ds.attrs["payload_weight"] / 1e3
     ax.axhline(w, color="C3", lw=1.0, ls="-.", label=f"payload weight m g = {w:.4g} kN")
+    low = float(ds.rope_force.min()) / 1e3
+    if low < 0:
+        ax.axhspan(low * 1.1, 0, color="C3", alpha=0.12, lw=0, label="compression: a wire rope cannot push")
     _mark_lift_off(ax, ds.attrs["lift_off_time"])
     _style(ax, "time from the start of hoisting (s)", "rope force (kN, tension +)", "Rope forces")
     _legend_outside(ax)
@@ -164,7 +252,7 @@ def regime_timeline_figure(ds: xr.Dataset):
             rows.append((f"support {s_} on the ground", ds.support_contact.sel(support=s_).values, "C2"))
     for i, r in enumerate(ds.rope.values):
         rows.append((f"rope {i + 1} taut", ds.rope_taut.sel(rope=r).values, "C0"))
-    fig, ax = plt.subplots(figsize=(7, 0.55 * len(rows) + 1.2))
+    fig, ax = plt.subplots(figsize=(8, 0.55 * len(rows) + 1.4))
     for k, (_, on, color) in enumerate(rows):
         ax.broken_barh(_spans(t, on), (k - 0.35, 0.7), facecolors=color, alpha=0.8)
     ax.set_yticks(range(len(rows)), [r[0] for r in rows], fontsize=8)
@@ -172,40 +260,69 @@ def regime_timeline_figure(ds: xr.Dataset):
     ax.invert_yaxis()
     ax.set_xlim(t[0], t[-1])
     t1 = ds.attrs["lift_off_time"]
-    ax.axvline(t1, color="k", lw=0.8, ls="--")
-    _style(
-        ax,
-        "time from the start of hoisting (s)",
-        "element",
-        f"Regime timeline (dashed: lift-off t1 = {t1:.4g} s)",
-    )
+    ax.axvline(t1, color="k", lw=0.8, ls="--", label=f"lift-off t1 = {t1:.4g} s")
+    _style(ax, "time from the start of hoisting (s)", "", "What acts when")
     ax.grid(alpha=0.3, axis="x")
+    _legend_outside(ax)
     return fig
 
 
+def _envelope_times(traj) -> np.ndarray:
+    return np.linspace(0, traj.end_time, int(traj.end_time / traj.search_step()) + 1)
+
+
 def envelope_figure(result: SimulationResult):
-    """Largest and smallest girder deflection over the time at every x, D3 and the static deflection y_s."""
+    """Largest and smallest girder deflection over the time at every x, D_girder and the static y_s."""
     traj, s, case = result.trajectory, result.summary, result.case
-    x = np.linspace(0, case.beam.span, 201)
-    t = np.linspace(0, traj.end_time, int(traj.end_time / traj.search_step()) + 1)
-    y = traj.beam_deflection(x, t) * 1e3
+    x = np.union1d(np.linspace(0, case.beam.span, 201), [c.position for c in case.carriage])
+    y = traj.beam_deflection(x, _envelope_times(traj)) * 1e3
     loads = hanging_rope_forces(case)
     ys = np.array([static_deflection(case, xi, loads) for xi in x]) * 1e3
-    fig, ax = plt.subplots(figsize=(7, 3.6))
+    fig, ax = plt.subplots(figsize=(9, 3.6))
     ax.fill_between(x, y.min(axis=0), y.max(axis=0), color="C0", alpha=0.3, label="dynamic envelope")
-    ax.plot(x, ys, "C2--", lw=1.2, label="static deflection y_s (hanging payload)")
+    ax.plot(x, ys, "C2--", lw=1.2, label="payload hanging at rest (y_s)")
     x3, d3 = s["max_beam_deflection_position"], s["max_beam_deflection"] * 1e3
     sign = -1.0 if y.min() < -y.max() else 1.0
-    ax.plot([x3], [sign * d3], "rv", label=f"D3 = {d3:.3g} mm at x = {x3:.3g} m")
-    for c in case.carriage:
-        ax.axvline(c.position, color="0.5", lw=0.7, ls=":")
+    ax.plot(
+        [x3],
+        [sign * d3],
+        "rv",
+        label=f"D_girder = {d3:.4g} mm at x = {x3:.4g} m,\nt = {s['max_beam_deflection_time']:.4g} s",
+    )
+    _mark_carriages(ax, case)
     _style(
         ax,
         "position along the span x (m)",
         "girder deflection (mm, up +)",
-        f"Deflection envelope, φ1 = D3 / y_s = {s['phi1']:.3f}",
+        f"Girder deflection envelope (φ1 = D_girder / y_s = {s['phi1']:.3f})",
     )
-    ax.legend(fontsize=8)
+    _legend_outside(ax)
+    return fig
+
+
+def moment_envelope_figure(result: SimulationResult):
+    """Largest and smallest bending moment over the time at every x, with the static moments and M_max."""
+    from .girder import point_load_moment, self_weight_moment
+
+    traj, s, case = result.trajectory, result.summary, result.case
+    x = np.union1d(np.linspace(0, case.beam.span, 201), [c.position for c in case.carriage])
+    M = traj.bending_moment(x, _envelope_times(traj)) / 1e3
+    pos = [case.carriage[i].position for i in case.roped_carriages]
+    Ms = point_load_moment(case.beam.span, pos, hanging_rope_forces(case), x)[0] / 1e3
+    Msw = self_weight_moment(case)[0](x) / 1e3
+    fig, ax = plt.subplots(figsize=(9, 3.6))
+    ax.fill_between(x, M.min(axis=0), M.max(axis=0), color="C0", alpha=0.3, label="dynamic envelope (ropes)")
+    ax.plot(x, Ms, "C2--", lw=1.2, label="payload hanging at rest")
+    ax.plot(x, Msw, "C7-.", lw=1.0, label="self-weight (girder, carriages)")
+    ax.plot(x, M.max(axis=0) + Msw, "C3", lw=1.0, label="envelope with self-weight")
+    xm, mt = s["total_max_bending_moment_position"], s["total_max_bending_moment"] / 1e3
+    stress = s["max_bending_stress"]
+    extra = f", σ = {stress / 1e6:.4g} MPa" if stress is not None else ""
+    ax.plot([xm], [mt], "rv", label=f"max with self-weight {mt:.4g} kN m\nat x = {xm:.4g} m{extra}")
+    _mark_carriages(ax, case)
+    ax.set_ylim(bottom=min(0.0, float(M.min()) * 1.1))
+    _style(ax, "position along the span x (m)", "bending moment (kN m, sagging +)", "Girder bending moment")
+    _legend_outside(ax)
     return fig
 
 
@@ -214,19 +331,17 @@ def mode_shape_figure(result: SimulationResult, n: int | None = None):
     n = min(n or modes.n, modes.n)
     x = np.linspace(0, case.beam.span, 301)
     Y = modes.shape(x)
-    fig, ax = plt.subplots(figsize=(7, 3.6))
+    fig, ax = plt.subplots(figsize=(9, 3.6))
     for j in range(n):
         ax.plot(x, Y[:, j], lw=1.2, label=f"mode {j + 1}: {modes.frequencies_hz[j]:.4g} Hz")
-    for i, c in enumerate(case.carriage):
-        ax.axvline(c.position, color="0.4", lw=0.8, ls=":")
-        ax.annotate(f"carriage {i}", (c.position, ax.get_ylim()[1]), fontsize=7, rotation=90, va="top")
+    _mark_carriages(ax, case)
     _style(
         ax,
         "position along the span x (m)",
-        "mode shape Y(ξ) (eq. 16 normalised)",
+        "mode shape Y(ξ) (eq. 16)",
         "Mode shapes of the mass-loaded girder",
     )
-    ax.legend(fontsize=8)
+    _legend_outside(ax)
     return fig
 
 
@@ -248,10 +363,7 @@ def save(fig, path: Path) -> Path:
 
 def _run_figure_makers(result: SimulationResult, ds: xr.Dataset):
     """(file name, maker) of every figure of ``hoistdyn run --out``."""
-    makers = [
-        (f"fig{no}_{var}.png", lambda var=var: payload_lifting_figure(ds, var))
-        for no, var in zip((5, 6, 7), PAYLOAD)
-    ]
+    makers = [(PAYLOAD_FILES[var], lambda var=var: payload_lifting_figure(ds, var)) for var in PAYLOAD]
     makers += [
         ("payload_whole_time.png", lambda: payload_full_figure(ds)),
         ("carriage_displacement.png", lambda: carriage_figure(ds)),
@@ -260,6 +372,7 @@ def _run_figure_makers(result: SimulationResult, ds: xr.Dataset):
         ("hoist_speed.png", lambda: hoist_speed_figure(ds)),
         ("regime_timeline.png", lambda: regime_timeline_figure(ds)),
         ("beam_deflection_envelope.png", lambda: envelope_figure(result)),
+        ("bending_moment_envelope.png", lambda: moment_envelope_figure(result)),
         ("mode_shapes.png", lambda: mode_shape_figure(result)),
     ]
     return makers
@@ -297,7 +410,7 @@ def overlay(datasets: dict[str, xr.Dataset], lift_off_time: float, out: Path) ->
                 ax.plot(ds.time, da, ls, lw=1.2, label=model)
         _mark_lift_off(ax, lift_off_time)
         _style(ax, "time from the start of hoisting (s)", label)
-        ax.legend(fontsize=8)
+        _legend_outside(ax)
         paths.append(save(fig, out / name))
     return paths
 
@@ -330,36 +443,43 @@ def phi2_speed_figure(df, speed: str = "hoist.speed", group_by: list[str] | None
         )
         ax.plot(stats.index, stats["median"], "C0-", lw=1.2, label="hoistdyn, median")
     _style(ax, "hoisting speed v_h (m/s)", "dynamic factor φ2", "φ2 against hoisting speed")
-    ax.legend(fontsize=7)
+    _legend_outside(ax)
     return fig
 
 
+def _girder_output(ok) -> tuple[str, str, float]:
+    """The girder's design quantity of a sweep: the stress if the case gives W, else the moment."""
+    if "max_bending_stress" in ok and ok["max_bending_stress"].notna().any():
+        return "max_bending_stress", "max bending stress with self-weight (MPa)", 1e-6
+    return "total_max_bending_moment", "max bending moment with self-weight (kN m)", 1e-3
+
+
 def sweep_map_figure(df, x: str, y: str):
-    """A 2-D sweep as maps of phi2 and of the girder's D3 over the two varied inputs."""
+    """A 2-D sweep as maps of phi2 and of the girder's stress (or moment) over the two varied inputs."""
     ok = df[df["error"].isna()]
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
-    outputs = (("phi2", "dynamic factor φ2"), ("max_beam_deflection", "D3, max |girder deflection| (m)"))
-    for ax, (key, label) in zip(axes, outputs):
-        grid = ok.pivot_table(index=y, columns=x, values=key)
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.6))
+    for ax, (key, label, scale) in zip(axes, (("phi2", "dynamic factor φ2", 1.0), _girder_output(ok))):
+        grid = ok.pivot_table(index=y, columns=x, values=key) * scale
         mesh = ax.pcolormesh(grid.columns, grid.index, grid.to_numpy(), shading="nearest", cmap="viridis")
         fig.colorbar(mesh, ax=ax, label=label)
         bad = df[df["error"].notna()]
         if len(bad):
-            ax.plot(bad[x], bad[y], "rx", ms=5, label="not a valid case")
-            ax.legend(loc="upper left", bbox_to_anchor=(0, -0.18), fontsize=8, frameon=False)
-        _style(ax, x, y, label)
+            ax.plot(bad[x], bad[y], "rx", ms=5, label="not a valid case (see the error column)")
+            ax.legend(
+                loc="lower right", bbox_to_anchor=(1.0, 1.0), fontsize=8, frameon=False, borderaxespad=0.2
+            )
+        _style(ax, x, y)
+        ax.set_title(label.split(" (")[0], fontsize=10, pad=30 if len(bad) else 12)
     fig.tight_layout()
     return fig
 
 
 def sweep_line_figure(df, x: str):
-    """A 1-D sweep of any input: phi2 and the girder's D3 against it (a speed sweep has its own)."""
+    """A 1-D sweep of any input: phi2 and the girder's stress (or moment) against it."""
     ok = df[df["error"].isna()].sort_values(x)
     fig, axes = plt.subplots(1, 2, figsize=(11, 3.8))
-    for ax, (key, label) in zip(
-        axes, (("phi2", "dynamic factor φ2"), ("max_beam_deflection", "D3, max |girder deflection| (m)"))
-    ):
-        ax.plot(ok[x], ok[key], "o-", ms=3, lw=1.2)
-        _style(ax, x, label, label)
+    for ax, (key, label, scale) in zip(axes, (("phi2", "dynamic factor φ2", 1.0), _girder_output(ok))):
+        ax.plot(ok[x], ok[key] * scale, "o-", ms=3, lw=1.2)
+        _style(ax, x, label, label.split(" (")[0])
     fig.tight_layout()
     return fig

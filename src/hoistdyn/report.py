@@ -7,7 +7,7 @@ import html
 from typing import TYPE_CHECKING
 
 from . import labels
-from .plots import run_images
+from .plots import CAPTIONS, run_images
 
 if TYPE_CHECKING:
     from .simulate import SimulationResult
@@ -41,7 +41,8 @@ UNITS = {
 CSS = """body{font-family:system-ui,sans-serif;max-width:60em;margin:2em auto;color:#222}
 table{border-collapse:collapse;margin:0.5em 0 1.5em}td,th{border:1px solid #bbb;padding:0.25em 0.6em}
 th{background:#eee}td.n{text-align:right;font-variant-numeric:tabular-nums}.bad{color:#b00;font-weight:bold}
-.ok{color:#070}img{max-width:100%;border:1px solid #ddd;margin:0.3em 0}"""
+.ok{color:#070}img{max-width:100%;border:1px solid #ddd;margin:0.3em 0}
+figure{margin:1em 0 2em}figcaption{font-size:0.9em;color:#444}"""
 
 
 def _flatten(d, prefix=""):
@@ -244,8 +245,9 @@ def html_report(
     for name, png in images.items():
         b64 = base64.b64encode(png).decode("ascii")
         parts.append(
-            f"<h3>{html.escape(name.removesuffix('.png').replace('_', ' '))}</h3>"
-            f"<img alt='{html.escape(name)}' src='data:image/png;base64,{b64}'>"
+            f"<figure><img alt='{html.escape(name)}' src='data:image/png;base64,{b64}'>"
+            f"<figcaption>{html.escape(CAPTIONS.get(name, ''))} <code>{html.escape(name)}</code>"
+            "</figcaption></figure>"
         )
     from .provenance import derived_inputs, provenance
 

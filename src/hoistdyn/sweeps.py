@@ -358,7 +358,9 @@ SWEEP_OUTPUTS = (
     ("phi2", "φ2"),
     ("phi1", "φ1 (eq. 32)"),
     ("max_rope_force_sum", "F (N)"),
-    ("max_beam_deflection", "D3 (m)"),
+    ("max_beam_deflection", "D_girder (m)"),
+    ("total_max_bending_moment", "M with self-weight (N m)"),
+    ("max_bending_stress", "σ with self-weight (Pa)"),
     ("lift_off_time", "t1 (s)"),
 )
 

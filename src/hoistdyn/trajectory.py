@@ -86,6 +86,18 @@ class Trajectory:
         z, _ = self.generalized(t)
         return self.case.beam.span * z[:, : self.modes.n] @ self.modes.shape(np.atleast_1d(x)).T
 
+    def bending_moment(self, x: ArrayLike, t: ArrayLike) -> NDArray:
+        """M(x, t) of the ropes' loads [N m], sagging positive, shape (nt, nx); no self-weight.
+
+        The modal moment EI y'' plus the static share of the modes left out (:mod:`hoistdyn.girder`).
+        """
+        from .girder import moment_field
+
+        field, _ = moment_field(self.modes, self.case)
+        z, _ = self.generalized(t)
+        loads = self.read(t, RegimeSystem.girder_load)
+        return np.concatenate([z[:, : self.modes.n], loads], axis=1) @ field(np.atleast_1d(x))[0].T
+
     def rope_forces(self, t: ArrayLike) -> NDArray:
         """Rope forces F_1, F_2 (left, right roped carriage) [N], tension positive, 0 while slack."""
         f = self.read(t, RegimeSystem.rope_force)

@@ -1,4 +1,4 @@
-"""The analytical model beside the independent Exudyn model (the paper's Tables 4 and 6, analogue)."""
+"""The analytical model beside the independent Exudyn model (as the paper's Tables 4 and 6)."""
 
 from __future__ import annotations
 

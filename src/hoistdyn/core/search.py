@@ -287,7 +287,8 @@ def _refine_1d(fam, best, best_t, scale, b, f, a, c, va, vc, bd) -> None:
     for _ in range(MAX_LEVELS):
         tol = PEAK_RTOL * scale[b, f]
         ub = np.maximum(va, vc) + bd * (c - a) ** 2 / 8
-        keep = (ub > best[b, f] + tol) & (c - a > TTOL * np.maximum(c, fam.step[b]))
+        # (an overflowed bound cannot be refined: such a case reports what the grid found)
+        keep = (ub > best[b, f] + tol) & (c - a > TTOL * np.maximum(c, fam.step[b])) & np.isfinite(ub)
         if not keep.any():
             return
         b, f, a, c, va, vc, bd = (x[keep] for x in (b, f, a, c, va, vc, bd))
@@ -465,7 +466,7 @@ def _refine_2d(
     for _ in range(MAX_LEVELS):
         ex, et = (x1 - x0) ** 2 * mxx / 8, (t1 - t0) ** 2 * mtt / 8
         ub = np.maximum(np.maximum(f00, f10), np.maximum(f01, f11)) + ex + et
-        keep = ub > best[b, o] + PEAK_RTOL * scale[b, o]
+        keep = (ub > best[b, o] + PEAK_RTOL * scale[b, o]) & np.isfinite(ub)
         keep &= (x1 - x0 > xtol) | (t1 - t0 > TTOL * np.maximum(t1, step[b]))
         if not keep.any():
             return

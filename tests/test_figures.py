@@ -1,0 +1,185 @@
+"""Issue 10: figures as a reader sees them -- no text box overlaps another, legends stay off the data,
+nothing is cut off, every mark is explained, titles are in words (the paper's figure numbers go in
+the captions). The boxes are the ones matplotlib reports after drawing."""
+
+import itertools
+
+import numpy as np
+import pandas as pd
+import pytest
+from matplotlib.transforms import Bbox
+
+import hoistdyn as hd
+from conftest import edit
+from hoistdyn import plots
+from test_lift_off_reference import CASES
+
+#: boxes may touch (anti-aliasing, rounding of the extents): overlaps below 1.5 px are not overlaps
+TOL = 1.5
+
+
+def _ticks(axis):
+    return [t.label1 for t in axis._update_ticks() if t.label1.get_visible()] + [
+        t.label2 for t in axis._update_ticks() if t.label2.get_visible()
+    ]
+
+
+def boxes(fig):
+    """(what, window extent) of every visible text (each legend as one box) after tight_layout."""
+    fig.tight_layout()
+    fig.canvas.draw()
+    r = fig.canvas.get_renderer()
+    out = []
+    for ax in fig.axes:
+        texts = [ax.title, ax._left_title, ax._right_title, ax.xaxis.label, ax.yaxis.label, *ax.texts]
+        texts += [ax.xaxis.get_offset_text(), ax.yaxis.get_offset_text()]
+        texts += _ticks(ax.xaxis) + _ticks(ax.yaxis)
+        out += [
+            (t.get_text(), t.get_window_extent(r)) for t in texts if t.get_visible() and t.get_text().strip()
+        ]
+        if (leg := ax.get_legend()) is not None:
+            out.append((f"legend of {ax.get_title() or ax.get_ylabel()}", leg.get_window_extent(r)))
+    return out
+
+
+def _overlap(a: Bbox, b: Bbox) -> float:
+    w = min(a.x1, b.x1) - max(a.x0, b.x0)
+    h = min(a.y1, b.y1) - max(a.y0, b.y0)
+    return min(w, h) if w > 0 and h > 0 else 0.0
+
+
+def check(fig, name):
+    bx = boxes(fig)
+    W, H = fig.canvas.get_width_height()
+    for what, b in bx:
+        assert b.x0 >= -TOL and b.y0 >= -TOL and b.x1 <= W + TOL and b.y1 <= H + TOL, (
+            f"{name}: {what!r} cut off"
+        )
+    for (wa, a), (wb, b) in itertools.combinations(bx, 2):
+        assert _overlap(a, b) <= TOL, f"{name}: {wa!r} overlaps {wb!r}"
+    r = fig.canvas.get_renderer()
+    data = [ax.get_window_extent(r) for ax in fig.axes if ax.get_label() != "<colorbar>"]
+    for ax in fig.axes:
+        if (leg := ax.get_legend()) is not None:
+            lb = leg.get_window_extent(r)
+            assert all(_overlap(lb, d) <= TOL for d in data), f"{name}: the legend covers the data"
+            # every mark explained: each line, marker and band drawn has a legend entry
+            labelled = {t.get_text() for t in leg.get_texts()}
+            for art in ax.lines + ax.collections + ax.patches:
+                lab = art.get_label()
+                if lab and not lab.startswith("_"):
+                    assert lab in labelled, f"{name}: {lab!r} not in the legend"
+    for ax in fig.axes:
+        assert "analogue" not in ax.get_title() and "Fig." not in ax.get_title(), name
+
+
+def _run_cases():
+    linear = edit(hd.paper_case(), hoist={"speed": 0.6}, analysis={"ropes": "linear"})
+    slack = hd.builtin_case("paper-on-ground").replace(hoist={"speed": 0.6})
+    three = hd.loads_case(CASES["supports_ramp_three_carriages"])
+    close = hd.paper_case().replace(
+        carriage=[
+            *[c.model_dump(exclude_none=True) for c in hd.paper_case().carriage],
+            {"position": 5.9, "mass": 500.0},
+        ]
+    )
+    return {"paper": hd.paper_case(), "linear": linear, "slack": slack, "three": three, "close": close}
+
+
+@pytest.fixture(scope="module", params=list(_run_cases()))
+def run_figures(request):
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        result = hd.simulate(_run_cases()[request.param])
+    figs = plots.run_figures(result)
+    yield request.param, result, figs
+    import matplotlib.pyplot as plt
+
+    for f in figs.values():
+        plt.close(f)
+
+
+def test_run_figures_have_no_overlapping_text(run_figures):
+    case, _, figs = run_figures
+    assert set(figs) == set(plots.CAPTIONS)  # every figure has its caption
+    for name, fig in figs.items():
+        check(fig, f"{case}/{name}")
+
+
+def test_peaks_are_marked_with_value_and_time(run_figures):
+    case, result, figs = run_figures
+    s = result.summary
+    leg = {name: [t.get_text() for t in f.axes[0].get_legend().get_texts()] for name, f in figs.items()}
+    F = s["max_rope_force_sum"] / 1e3
+    assert any(t.startswith(f"F = max sum {F:.4g} kN at t = ") for t in leg["rope_forces.png"]), leg[
+        "rope_forces.png"
+    ]
+    D = s["max_beam_deflection"] * 1e3
+    assert any(f"D_girder = {D:.4g} mm" in t for t in leg["beam_deflection_envelope.png"])
+    M = s["total_max_bending_moment"] / 1e3
+    assert any(f"{M:.4g} kN m" in t for t in leg["bending_moment_envelope.png"])
+    for i, d in enumerate(s["max_carriage_displacement"]):
+        # the figure's sample of the displacement peaks within the output step of the exact one
+        got = [t for t in leg["carriage_displacement.png"] if t.startswith(f"D{i + 1} = ")]
+        assert len(got) == 1 and float(got[0].split()[2]) == pytest.approx(d * 1e3, rel=1e-3)
+
+
+def test_slack_and_compression_are_shown(run_figures):
+    case, result, figs = run_figures
+    texts = [t.get_text() for t in figs["rope_forces.png"].axes[0].get_legend().get_texts()]
+    pushes = min(result.summary["min_rope_force"]) < 0
+    assert pushes == (case == "linear")
+    assert ("compression: a wire rope cannot push" in texts) == pushes
+    if case == "slack":
+        assert result.summary["slack_events"] > 0 and any(t.endswith("slack") for t in texts)
+
+
+def test_sweep_and_code_figures_have_no_overlapping_text():
+    rng = np.random.default_rng(1)
+    v, k = np.meshgrid(np.linspace(0.05, 0.5, 5), np.linspace(1e6, 5e6, 4))
+    df = pd.DataFrame(
+        {
+            "hoist.speed": v.ravel(),
+            "carriage[0].rope.stiffness": k.ravel(),
+            "phi2": 1 + v.ravel() + 0.01 * rng.random(v.size),
+            "max_beam_deflection": 0.01 * v.ravel(),
+            "total_max_bending_moment": 1e5 * v.ravel(),
+            "max_bending_stress": [np.nan] * v.size,
+            "error": [None] * (v.size - 1) + ["bad"],
+        }
+    )
+    check(plots.sweep_map_figure(df, "hoist.speed", "carriage[0].rope.stiffness"), "map")
+    check(plots.sweep_line_figure(df, "carriage[0].rope.stiffness"), "line")
+    check(plots.phi2_speed_figure(df), "phi2 speed")
+
+
+def test_the_check_finds_what_the_issue_reported():
+    """The checker itself: the old layouts it must reject (long stacked y-labels, a legend on the curves)."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(3, 1, figsize=(7, 7), sharex=True)
+    for ax, lab in zip(
+        axes,
+        [
+            "payload centre rise y (mm)",
+            "payload centre velocity (m/s)",
+            "payload rotation θc (deg, clockwise +)",
+        ],
+    ):
+        ax.plot([0, 1], [0, 1], label="y")
+        ax.set_ylabel(lab)
+    with pytest.raises(AssertionError, match="overlaps"):
+        check(fig, "stacked labels")
+    fig, ax = plt.subplots()
+    ax.plot(np.linspace(0, 1, 50), np.linspace(0, 1, 50) ** 2, label="curve")
+    ax.legend(loc="upper left")
+    with pytest.raises(AssertionError, match="covers the data"):
+        check(fig, "legend inside")
+    fig, ax = plt.subplots()
+    ax.plot([0, 1], [0, 1], "r^", label="peak")
+    ax.legend([ax.lines[0]], ["something else"], loc="upper left", bbox_to_anchor=(1.01, 1))
+    with pytest.raises(AssertionError, match="not in the legend"):
+        check(fig, "unexplained mark")
+    plt.close("all")
