@@ -91,3 +91,28 @@ def test_every_sweep_gives_a_summary_and_a_picture(tmp_path, capsys):
     assert len(sweep_summary(df, ["hoist.speed", "payload.centre"])) == len(table)
     assert main(["sweep", "--vary", "beam.damping_ratio=0,0.02", "--out", str(tmp_path / "one.csv")]) == 0
     assert (tmp_path / "one_lines.png").stat().st_size > 10_000
+
+
+def test_slack_flags_per_rope(paper_result):
+    import warnings
+
+    assert paper_result.summary["rope_went_slack"] == [False, False]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        fast = hd.simulate(hd.builtin_case("paper-on-ground").replace(hoist={"speed": 0.6})).summary
+    assert fast["rope_went_slack"] == [True, True]
+    assert fast["min_rope_force"] == [0.0, 0.0] and fast["slack_events"] >= 2
+
+
+def test_the_report_lists_the_warnings(paper):
+    """The end-of-time peak warning reaches the report too (not only stderr and --json)."""
+    from hoistdyn.report import html_report
+
+    with pytest.warns(PlausibilityWarning):
+        r = hd.simulate(paper.replace(analysis={"duration": 30.0}))
+    text = html_report(r, {"modes": (3, 6), "max_beam_deflection": (1, 1), "max_rope_force_sum": (1, 1)}, {})
+    assert "<h2>Warnings</h2>" in text and "in the last 10 % of the simulated time" in text
+    quiet = html_report(
+        hd.simulate(paper), {"modes": (3, 6), "max_beam_deflection": (1, 1), "max_rope_force_sum": (1, 1)}, {}
+    )
+    assert "<h2>Warnings</h2>" not in quiet

@@ -162,6 +162,7 @@ def _cmd_run(args) -> int:
         s = result.summary
     for w in caught:  # re-issued for main() to print; --json carries them too
         warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    s = {**s, "warnings": [str(w.message) for w in caught if not issubclass(w.category, DeprecationWarning)]}
     with _progress(6 if args.out else 2, "hoistdyn run") as bar:
         bar.update(2)
         if out is not None:
@@ -178,9 +179,9 @@ def _cmd_run(args) -> int:
             for name, png in images.items():
                 (out / name).write_bytes(png)
             bar.update()
-            (out / "report.html").write_text(html_report(result, conv, images), encoding="utf-8")
+            report = html_report(result, conv, images, warnings=s["warnings"])
+            (out / "report.html").write_text(report, encoding="utf-8")
             bar.update()
-    s = {**s, "warnings": [str(w.message) for w in caught if not issubclass(w.category, DeprecationWarning)]}
     return _emit(args, s, _print_summary, "summary.json, results.nc, report.html and figures")
 
 
@@ -201,7 +202,7 @@ def _cmd_paper(args) -> int:
             "(Δ: difference from the published MATLAB value, %)"
         )
         print(table)
-        print("Why they differ: see the README, section 'Comparison with the published numbers'.")
+        print("Why they differ: docs/paper.md (Comparison with the paper).")
     return 0
 
 

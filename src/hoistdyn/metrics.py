@@ -302,6 +302,8 @@ def summary_columns(
         "min_rope_force_time": np.where(
             md.tension_only & (rope_min <= 0) & np.isfinite(first_slack), first_slack, peaks["rope_min"].time
         ),
+        # a slack flag per rope: it went slack after lift-off (tension-only ropes)
+        "rope_went_slack": np.isfinite(first_slack).astype(float),
         "phi1": d3 / ys,
         "phi2": fmax / weight,
         # (the payload's centre, from its rest on the ground; below 0: through the ground)
@@ -379,8 +381,9 @@ CARRIAGE_KEYS = (
     "carriage_displacement_at_lift_off",
     "carriage_velocity_at_lift_off",
 )
-#: summary keys that are counts (ints in the JSON) and ones that may be absent (None in the JSON)
+#: summary keys that are counts (ints in the JSON), flags (bools) and ones that may be absent (None)
 INTEGER_KEYS = ("modes", "landings", "slack_events")
+BOOL_KEYS = ("rope_went_slack",)
 OPTIONAL_KEYS = (
     "first_landing_time",
     "release_time",
@@ -395,7 +398,9 @@ def column_row(cols: dict[str, NDArray], b: int) -> dict:
     out = {}
     for name, v in cols.items():
         x = v[b]
-        if np.ndim(x):
+        if np.ndim(x) and name in BOOL_KEYS:
+            out[name] = [None if np.isnan(e) else bool(e) for e in x]
+        elif np.ndim(x):
             out[name] = (
                 [float(e) for e in x[~np.isnan(x)]] if name == "frequencies_hz" else [float(e) for e in x]
             )

@@ -91,10 +91,29 @@ def modal_convergence(result: SimulationResult) -> dict:
     }
 
 
+def _warnings_block(result, messages: list[str] | None) -> str:
+    """The run's warnings at the top of the report (empty when there are none)."""
+    if messages is None:
+        from .plausibility import after_run, preflight
+
+        messages = preflight(result.case) + after_run(result.summary, result.case)
+    if not messages:
+        return ""
+    items = "".join(f"<li>{html.escape(m)}</li>" for m in messages)
+    return f"<h2>Warnings</h2><ul class='bad'>{items}</ul>"
+
+
 def html_report(
-    result: SimulationResult, convergence: dict | None = None, images: dict[str, bytes] | None = None
+    result: SimulationResult,
+    convergence: dict | None = None,
+    images: dict[str, bytes] | None = None,
+    warnings: list[str] | None = None,
 ) -> str:
-    """The report as one HTML string; ``images`` are PNG bytes by file name (made if not given)."""
+    """The report as one HTML string; ``images`` are PNG bytes by file name (made if not given).
+
+    ``warnings``: the run's warnings (``hoistdyn run`` passes what it caught); by default the
+    plausibility checks of the case and its summary.
+    """
     s, case = result.summary, result.case
     a = case.analysis
     conv = convergence or modal_convergence(result)
@@ -103,6 +122,7 @@ def html_report(
         f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>hoistdyn: {html.escape(case.name)}</title>"
         f"<style>{CSS}</style></head><body>",
         f"<h1>hoistdyn report: {html.escape(case.name)}</h1>",
+        _warnings_block(result if warnings is None else None, warnings),
         f"<p>Formulation <b>{a.formulation}</b>, solver <b>{a.solver}</b>, {result.modes.n} modes, "
         f"{a.duration:g} s of lifting after lift-off. Equation and table numbers refer to the paper.</p>",
     ]
