@@ -461,3 +461,34 @@ def test_tension_only_ropes_never_push_in_a_sweep():
         seed=11,
     )
     assert (lin[["min_rope_force_1", "min_rope_force_2"]].min(axis=1) < 0).mean() > 0.3
+
+
+def test_an_undamped_slack_rope_has_one_event_function(paper):
+    """A slack rope ends its regime when k s (or, with a dashpot, min(k s, k s + c s')) rises
+    through 0. Without a dashpot the pair is one function twice, bit for bit, so the root search
+    treats it as one function (and may finish the root by Newton) instead of bisecting a pair."""
+    from hoistdyn.core.model import Regime
+    from hoistdyn.crane import crane_model
+    from hoistdyn.modes import beam_modes
+
+    damped = edit(
+        paper,
+        carriage=[
+            {
+                **paper.carriage[0].model_dump(exclude_none=True),
+                "rope": {"stiffness": 2.5e6, "length": 14.25, "damping": 5e3},
+            },
+            paper.carriage[1].model_dump(exclude_none=True),
+        ],
+    )
+    md = crane_model([paper, damped], beam_modes(paper))
+    drive = np.array([[1.3e-3, 7.1e-3, 2.9e-4]] * 2)  # u / l_b of a ramp: the winding term in k s
+    sys = md.system(Regime(False, False, False, False, False), drive)
+    for ev in sys.events():
+        a, b = ev.parts[0], ev.parts[1]
+        same = [
+            all(np.array_equal(getattr(a, k)[r], getattr(b, k)[r]) for k in ("E0", "E1", "E2", "D"))
+            for r in (0, 1)
+        ]
+        rope = int(ev.element[-1]) - 1
+        assert same == [True, rope == 1], ev.element  # case 2's rope 1 has a dashpot

@@ -139,3 +139,30 @@ def test_moment_with_damping_and_paper_formulation_is_finite(paper):
     ):
         s = hd.simulate(c).summary
         assert np.isfinite(s["max_bending_moment"]) and s["max_bending_moment"] > s["static_bending_moment"]
+
+
+@settings(max_examples=100, deadline=None)
+@given(
+    span=st.floats(1.0, 60.0),
+    a=st.lists(st.floats(0.0, 1.0), min_size=1, max_size=3),
+    P=st.lists(st.lists(st.floats(0.0, 1e6), min_size=3, max_size=3), min_size=1, max_size=4),
+)
+def test_point_load_peak_is_the_largest_static_moment(span, a, P):
+    from hoistdyn.girder import point_load_peak
+
+    pos = np.array(a) * span
+    loads = np.array(P)[:, : len(a)]
+    got = point_load_peak(span, pos, loads)
+    for row, g in zip(loads, got):
+        assert g == pytest.approx(largest_static_moment(span, pos, row), rel=1e-12, abs=1e-6)
+
+
+def test_a_sweep_over_gravity_takes_each_rows_self_weight(paper):
+    """Gravity is part of the batch key: each row's self-weight (deflection and moment) is its own,
+    as in a single run (a shared batch used the first row's gravity for the totals)."""
+    df = hd.sweep(paper, {"analysis.gravity": [9.81, 1.62]})
+    ratio = df["self_weight_bending_moment"].iloc[1] / df["self_weight_bending_moment"].iloc[0]
+    assert ratio == pytest.approx(1.62 / 9.81, rel=1e-12)
+    moon = hd.simulate(paper.replace(analysis={"gravity": 1.62})).summary
+    for key in ("total_max_beam_deflection", "total_max_bending_moment"):
+        assert df[key].iloc[1] == pytest.approx(moon[key], rel=1e-9), key

@@ -13,6 +13,8 @@ import warnings
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 import hoistdyn as hd
 from hoistdyn.plausibility import PlausibilityWarning, preflight, work_estimate
@@ -282,3 +284,75 @@ def test_design_runs_the_same_preflight(tmp_path):
         [sys.executable, "-m", "hoistdyn.cli", "design", str(f)], capture_output=True, text=True, timeout=30
     )
     assert p.returncode == 2 and "did you enter MPa?" in p.stderr
+
+
+def _finite(v) -> bool:
+    if v is None or isinstance(v, str | bool):
+        return True
+    if isinstance(v, list):
+        return all(_finite(x) for x in v)
+    return bool(np.isfinite(v))
+
+
+@st.composite
+def valid_cases(draw):
+    """Realistic overhead cranes, wide: 5-40 m spans, 0.5-100 t loads, soft to stiff ropes, every
+    ground model, drives with ramps and creep, damping; short lifting times keep the test quick."""
+    span = draw(st.floats(5.0, 40.0))
+    a, b = sorted(draw(st.lists(st.floats(0.05, 0.95), min_size=2, max_size=2, unique=True)))
+    if b - a < 0.02:
+        b = min(a + 0.05, 0.97)
+    x1, x2 = a * span, b * span
+    centre = x1 + draw(st.floats(0.2, 0.8)) * (x2 - x1)
+
+    def rope():
+        return {
+            "stiffness": draw(st.floats(1e5, 5e7)),
+            "length": draw(st.floats(2.0, 40.0)),
+            "damping": draw(st.sampled_from([0.0, 0.0, draw(st.floats(0.0, 2e4))])),
+            "slack": draw(st.sampled_from([0.0, 0.0, draw(st.floats(0.0, 0.05))])),
+        }
+
+    m = draw(st.floats(500.0, 1e5))
+    data = {
+        "name": "random",
+        "beam": {
+            "span": span,
+            "mass": draw(st.floats(2e3, 6e4)),
+            "elastic_modulus": 2.06e11,
+            "second_moment": draw(st.floats(2e-4, 5e-2)),
+            "damping_ratio": draw(st.sampled_from([0.0, 0.02])),
+        },
+        "carriage": [
+            {"position": x1, "mass": draw(st.floats(200.0, 2e4)), "rope": rope()},
+            {"position": x2, "mass": draw(st.floats(200.0, 2e4)), "rope": rope()},
+        ],
+        "payload": {"mass": m, "rotary_inertia": m * draw(st.floats(0.1, 3.0)) ** 2, "centre": centre},
+        "hoist": {"speed": draw(st.floats(0.005, 1.0))},
+        "analysis": {"duration": draw(st.floats(0.3, 1.5)), "modes": draw(st.integers(2, 5))},
+    }
+    if draw(st.booleans()):
+        data["hoist"]["acceleration"] = draw(st.floats(0.1, 1.0))
+    if draw(st.booleans()):
+        d = min(centre - x1, x2 - centre) * draw(st.floats(0.1, 1.0))
+        data["ground"] = {"model": "supports", "supports": [centre - d, centre + d]}
+        if draw(st.booleans()):
+            data["ground"]["stiffness"] = draw(st.floats(1e7, 1e10))
+    return data
+
+
+@settings(max_examples=40, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+@given(valid_cases())
+def test_random_valid_cases_run_or_say_why(data):
+    """No traceback, no hang, nothing non-finite: a valid case runs to the end with a finite summary,
+    or is refused with a message (CaseError) or stopped with one (SimulationError)."""
+    try:
+        case = hd.case_from_dict(data)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            s = hd.simulate(case).summary
+    except (hd.CaseError, hd.SimulationError) as exc:
+        assert str(exc).strip()
+        return
+    bad = [k for k, v in s.items() if not _finite(v) and k != "max_bending_stress"]
+    assert not bad, bad

@@ -96,6 +96,7 @@ def model_key(case: Case) -> tuple:
         case.analysis.formulation,
         case.analysis.tension_only,
         case.ground.kind,
+        case.analysis.gravity,  # the self-weight's deflection and moment are the batch's
     )
 
 

@@ -74,6 +74,16 @@ def largest_static_moment(span: float, positions, loads, q: float = 0.0) -> floa
     return float(M.max())
 
 
+def point_load_peak(span: float, positions, loads) -> NDArray:
+    """max_x M(x) under downward point loads alone, for many load sets (B, k) -> (B,), exactly.
+
+    M is piecewise linear between the loads and 0 at the supports: its largest value is at a load.
+    """
+    a = np.asarray(positions, float)
+    G = np.stack([point_load_moment(span, [ai], [1.0], a)[0] for ai in a])  # G[i, j] = g(a_j, a_i)
+    return (np.atleast_2d(np.asarray(loads, float)) @ G).max(axis=1)
+
+
 def moment_field(modes: BeamModes, case: Case):
     """The shapes and sup norms of M(x, t) = Z(x)^T [q(t), F_1(t), F_2(t)] for :func:`maximize_field`.
 

@@ -16,7 +16,7 @@ from .case import Case
 from .core.model import Functional
 from .core.search import maximize, maximize_field
 from .engine import Run
-from .girder import largest_static_moment, moment_field, self_weight_moment
+from .girder import largest_static_moment, moment_field, point_load_peak, self_weight_moment
 from .modes import BeamModes
 
 
@@ -285,8 +285,13 @@ def summary_columns(
         "max_bending_moment": peaks["moment"].result,
         "max_bending_moment_position": peaks["moment"].where,
         "max_bending_moment_time": peaks["moment"].time,
-        "static_bending_moment": np.array([_hanging_moment(cs) for cs in cases]),
-        "self_weight_bending_moment": np.array([_self_weight_moment(cs) for cs in cases]),
+        "static_bending_moment": point_load_peak(
+            modes.span,
+            modes.carriage_positions[list(cases[0].roped_carriages)],
+            np.array([hanging_rope_forces(cs) for cs in cases]),
+        ),
+        # (a batch shares girder, carriages and gravity)
+        "self_weight_bending_moment": np.full(B, _self_weight_moment(cases[0])),
         "total_max_bending_moment": peaks["moment_total"].result,
         "total_max_bending_moment_position": peaks["moment_total"].where,
         "total_max_bending_moment_time": peaks["moment_total"].time,
@@ -327,12 +332,6 @@ def summary_columns(
         v[~ok] = np.nan
         cols[k] = v
     return cols
-
-
-def _hanging_moment(case: Case) -> float:
-    """Largest moment [N m] of the payload hanging at rest (its rope shares at the roped carriages)."""
-    pos = [case.carriage[i].position for i in case.roped_carriages]
-    return largest_static_moment(case.beam.span, pos, hanging_rope_forces(case))
 
 
 def _self_weight_moment(case: Case) -> float:

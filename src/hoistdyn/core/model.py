@@ -492,6 +492,12 @@ class RegimeSystem:
     # -- events ---------------------------------------------------------------------------------
     def events(self) -> list[EventFunction]:
         """Each element's event function in this regime (its rise through 0 ends the regime)."""
+        # built once per system: the engine asks for them to solve and to settle ties
+        if "_events" not in self.__dict__:
+            self.__dict__["_events"] = self._build_events()
+        return self.__dict__["_events"]
+
+    def _build_events(self) -> list[EventFunction]:
         md, rg = self.model, self.regime
         out: list[EventFunction] = []
         if md.ground == "release":
@@ -518,7 +524,19 @@ class RegimeSystem:
                 pot.E0, np.zeros_like(pot.E1), pot.E2, md.force[:, None, None] * md.K[:, :, None] * s0
             )
             for i, name in zip(ROPES, ("taut_1", "taut_2")):
+                # without a dashpot both are k s: the same function twice, so the search sees one
+                # function and may finish its root by Newton
+                damped = (md.C[:, i] > 0)[:, None, None]
+                if damped.all() or not damped.any():
+                    second = pot[i] if damped.all() else spring[i]
+                else:
+                    second = Functional(
+                        *(
+                            np.where(damped, getattr(pot[i], k), getattr(spring[i], k))
+                            for k in ("E0", "E1", "E2", "D")
+                        )
+                    )
                 out.append(
-                    EventFunction(name, -F[i] if rg.taut[i] else Functional.stack([spring[i], pot[i]]))
+                    EventFunction(name, -F[i] if rg.taut[i] else Functional.stack([spring[i], second]))
                 )
         return out

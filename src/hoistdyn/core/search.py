@@ -163,7 +163,7 @@ def _resolve(fam, rr, ee, flagged, a, b, Va, Vb, scale, h) -> NDArray:
         A, Bt = sa[act, top], sb[act, top]
         VA, VB = sva[act, :, top], svb[act, :, top]
         width = Bt - A
-        bnd = np.stack([fam.bound(rr[act], 2 * ee[act] + c, A, Bt, 2) for c in (0, 1)], axis=1)
+        bnd = _pair_call(fam.bound, rr[act], ee[act], A, Bt, 2)
         ub = np.min(np.maximum(VA, VB) + bnd * width[:, None] ** 2 / 8 - RTOL * scale[act], axis=1)
         crossing = VB.min(axis=1) >= 0
         excluded = (ub < 0) & ~crossing
@@ -187,12 +187,19 @@ def _resolve(fam, rr, ee, flagged, a, b, Va, Vb, scale, h) -> NDArray:
         s = act[split]
         A, Bt, VA, VB = A[split], Bt[split], VA[split], VB[split]
         mid = 0.5 * (A + Bt)
-        vm = np.stack([fam.point_values(rr[s], 2 * ee[s] + c, mid, 0) for c in (0, 1)], axis=1)
+        vm = _pair_call(fam.point_values, rr[s], ee[s], mid, 0)
         p = sp[s]
         sa[s, p], sb[s, p], sva[s, :, p], svb[s, :, p] = mid, Bt, vm, VB
         sa[s, p + 1], sb[s, p + 1], sva[s, :, p + 1], svb[s, :, p + 1] = A, mid, VA, vm
         sp[s] += 2
     return root
+
+
+def _pair_call(method, b, e, *args):
+    """``method`` on both functions 2e and 2e + 1 of each event in one call, as (N, 2)."""
+    n = len(b)
+    both = [np.concatenate([a, a]) if isinstance(a, np.ndarray) else a for a in args]
+    return method(np.concatenate([b, b]), np.concatenate([2 * e, 2 * e + 1]), *both).reshape(2, n).T
 
 
 def _newton_root(fam, b, f, lo, hi, h) -> NDArray:
