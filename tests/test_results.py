@@ -116,3 +116,69 @@ def test_the_report_lists_the_warnings(paper):
         hd.simulate(paper), {"modes": (3, 6), "max_beam_deflection": (1, 1), "max_rope_force_sum": (1, 1)}, {}
     )
     assert "<h2>Warnings</h2>" not in quiet
+
+
+THREE = """name = "three, listed right to left"
+[beam]
+span = 24.0
+mass = 1.4e4
+elastic_modulus = 2.06e11
+second_moment = 1.6e-2
+[[carriage]]
+position = 15.5
+mass = 2.5e3
+rope = { stiffness = 2.0e6, length = 12.0 }
+[[carriage]]
+position = 9.0
+mass = 3.0e3
+rope = { stiffness = 2.0e6, length = 12.0 }
+[[carriage]]
+position = 20.0
+mass = 800.0
+[payload]
+mass = 1.6e4
+rotary_inertia = 6.0e4
+centre = 11.8
+[hoist]
+speed = 0.1
+"""
+
+
+def test_one_naming_scheme_everywhere(tmp_path, capsys):
+    """Carriages 1, 2, 3 in case order with their positions (the first listed is on the right),
+    ropes 1 left / 2 right, the girder's peak D_girder: in the CLI, the report, results.nc, validate."""
+    from hoistdyn.cli import _print_validation, main
+    from hoistdyn.report import html_report
+
+    f = tmp_path / "three.toml"
+    f.write_text(THREE)
+    assert main(["run", str(f)]) == 0
+    out = capsys.readouterr().out
+    assert "max |carriage displacement| D1, D2, D3 (m)" in out and "carriages 1..3 at x (m)" in out
+    assert "15.5, 9, 20" in out and "D_girder" in out and "D3 max" not in out
+    case = hd.loads_case(THREE)
+    with pytest.warns(PlausibilityWarning):  # (its peak comes late: not what this test is about)
+        r = hd.simulate(case)
+    text = html_report(r, {"modes": (3, 6), "max_beam_deflection": (1, 1), "max_rope_force_sum": (1, 1)}, {})
+    for i, x in enumerate((15.5, 9, 20)):
+        assert f"D{i + 1}, max |carriage {i + 1} (x = {x:g} m) displacement|" in text
+    assert "carriage 0" not in text and "D_girder, max |girder deflection|" in text
+    ds = r.to_xarray()
+    assert list(ds.carriage.values) == [1, 2, 3] and list(ds.carriage_position.values) == [15.5, 9.0, 20.0]
+    # rope 1 is the left one: it hangs from carriage 2 (x = 9 m)
+    assert list(ds.rope.values) == [1, 2] and list(ds.rope_carriage.values) == [2, 1]
+    s = r.summary
+    _print_validation(
+        {
+            "analytical": s,
+            "multibody": {**s, "model": "the same, for the labels"},
+            "relative_error_percent": {
+                k: np.zeros_like(np.asarray(v, float)).tolist() if isinstance(v, list) else 0.0
+                for k, v in s.items()
+                if not isinstance(v, str | bool | type(None))
+            },
+        }
+    )
+    table = capsys.readouterr().out
+    assert "D1 max |carriage 1 (x = 15.5 m)|" in table and "D3 max |carriage 3 (x = 20 m)|" in table
+    assert "left carriage" not in table and "D_girder max |girder deflection|" in table

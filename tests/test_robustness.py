@@ -356,3 +356,41 @@ def test_random_valid_cases_run_or_say_why(data):
         return
     bad = [k for k, v in s.items() if not _finite(v) and k != "max_bending_stress"]
     assert not bad, bad
+
+
+def test_ctrl_c_stops_a_sweep_at_once(tmp_path):
+    """The issue: the first Ctrl-C was ignored by the worker threads. A chunk of this sweep takes
+    well over 10 s (chattering ropes); after SIGINT the program must end with status 130 without
+    waiting for it (3 s allowed for the interpreter to wind down)."""
+    import signal
+    import time
+
+    f = tmp_path / "c.toml"
+    f.write_text(hd.paper_case_text().replace("duration = 3.0", "duration = 8.0"))
+    p = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "hoistdyn.cli",
+            "sweep",
+            str(f),
+            "--vary",
+            "hoist.speed=0.4:1.0:250",
+            "--out",
+            str(tmp_path / "r.csv"),
+        ],
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    time.sleep(6.0)  # imported and inside the first chunk
+    assert p.poll() is None, p.stderr.read()
+    sent = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    try:
+        p.wait(timeout=20)
+    finally:
+        p.kill()
+    waited = time.monotonic() - sent
+    assert p.returncode == 130 and "interrupted" in p.stderr.read()
+    assert waited < 3.0, waited
+    assert not (tmp_path / "r.csv").exists()

@@ -317,3 +317,20 @@ def test_sweep_cli(tmp_path, capsys):
     assert main(["sweep", "--vary", "hoist.sped=1:2:2", "--out", str(tmp_path / "x.parquet")]) == 2
     assert "'hoist.sped'" in capsys.readouterr().err
     assert main(["sweep", "--vary", "hoist.speed=0.1:0.2:2", "--out", str(tmp_path / "x.xlsx")]) == 2
+
+
+def test_an_undamped_case_batched_with_a_damped_one_is_computed_as_alone(paper):
+    """A batch used the damped (state-space) closed form for every case as soon as one was damped:
+    the same motion to roundoff, but a chattering case amplifies a last-digit difference (the random
+    case 29 of the test above: its first event 1 ulp off, phi2 6e-8 off after 32 slack events). Now
+    each case keeps its own form, so its row is its single run."""
+    from hoistdyn.batch import summaries
+
+    fast = paper.replace(hoist={"speed": 0.6})  # slack ropes: 30-odd regime changes
+    damped = fast.replace(beam={"damping_ratio": 0.02})
+    row = summaries([fast, damped])[0]
+    single = hd.simulate(fast).summary
+    for k, v in single.items():
+        if isinstance(v, float):
+            assert row[k] == pytest.approx(v, rel=1e-13, abs=1e-300), k
+    assert row["slack_events"] == single["slack_events"] > 10

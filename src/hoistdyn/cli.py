@@ -620,5 +620,19 @@ def main(argv: list[str] | None = None) -> int:
     return code
 
 
+def cli() -> None:
+    """The ``hoistdyn`` program: :func:`main`, and on Ctrl-C an exit at once.
+
+    A sweep's worker threads cannot be stopped inside a chunk; the interpreter would wait for them
+    at exit, so the program leaves without waiting (nothing is written after an interrupt anyway).
+    """
+    code = main()
+    if code == 130:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(130)
+    sys.exit(code)
+
+
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    cli()

@@ -165,10 +165,17 @@ def run(
         keys: dict[tuple, list[int]] = {}
         for rg in {tuple(r) for r in reg[act]}:
             sel = act[np.all(reg[act] == np.array(rg), axis=1)]
-            nrig[sel] = model[sel].rigid_modes(Regime(*rg))
+            sub = model[sel]
+            nrig[sel] = sub.rigid_modes(Regime(*rg))
+            # undamped cases keep the undamped closed form whatever the others in the batch do, so
+            # a batch computes each case exactly as a single run would
+            damp = sub.damped_rows(Regime(*rg))
             for nr in np.unique(nrig[sel]):
-                keys[(rg, int(nr))] = list(sel[nrig[sel] == nr])
-        for (rg, nr), idx in keys.items():
+                for d in (False, True):
+                    pick = sel[(nrig[sel] == nr) & (damp == d)]
+                    if len(pick):
+                        keys[(rg, int(nr), d)] = list(pick)
+        for (rg, nr, _), idx in keys.items():
             rows = np.array(idx)
             regime = Regime(*rg)
             D, nxt = drive_coeffs(rows)

@@ -203,6 +203,18 @@ class CraneModel:
         rank = np.sum(sv > tol * np.maximum(np.abs(R).max(axis=(1, 2)), 1e-300)[:, None], axis=1)
         return free - rank
 
+    def damped_rows(self, regime: Regime) -> NDArray:
+        """Cases (B,) whose equations in ``regime`` have damping (the system's C is not 0)."""
+        out = self.zeta > 0
+        for i in ROPES:
+            if self.taut(regime)[i] and self.ropes_load_girder(regime):
+                out = out | (self.C[:, i] > 0)
+        if self.ground == "compliant":
+            for s in SUPPORTS:
+                if regime.contact[s]:
+                    out = out | (self.Cg > 0)
+        return out
+
     def taut(self, regime: Regime) -> tuple[bool, bool]:
         """Ropes that act as springs in ``regime`` (linear ropes always do)."""
         return regime.taut if self.tension_only else (True, True)
