@@ -36,6 +36,8 @@ def test_paper_responses(paper_validation):
         assert e[key] < 0.01, (key, e[key])  # percent (issue: 2 %)
     for key in ("max_beam_deflection", "phi1"):
         assert e[key] < 0.2, (key, e[key])
+    # the girder's bending moment: Exudyn's ANCF elements' own curvature (measured 0.07 %)
+    assert e["max_bending_moment"] < 0.3 and e["max_bending_moment_position"] == 0.0
     assert max(e["max_carriage_displacement"]) < 0.3
     assert e["payload_velocity_range"][1] < 0.05 and e["payload_angle_range_deg"][1] < 0.5
 
@@ -129,7 +131,7 @@ def test_lift_off_physics_in_the_multibody_model(name):
     e = v.relative_error_percent
     assert e["lift_off_time"] < 0.5
     assert max(e["support_lift_off_times"]) < 0.5
-    for key in ("max_beam_deflection", "max_rope_force_sum", "phi1", "phi2"):
+    for key in ("max_beam_deflection", "max_bending_moment", "max_rope_force_sum", "phi1", "phi2"):
         assert e[key] < 2, (key, e[key])
     assert max(e["max_carriage_displacement"]) < 2
     a, m = v.analytical.summary, v.multibody.summary

@@ -275,6 +275,8 @@ def _print_validation(d: dict) -> None:
         ),
         (f"{labels.GIRDER} max |girder deflection| (m)", "max_beam_deflection", None),
         (f"x of {labels.GIRDER} (m)", "max_beam_deflection_position", None),
+        (f"{labels.MOMENT} max |bending moment| (N m)", "max_bending_moment", None),
+        (f"x of {labels.MOMENT} (m)", "max_bending_moment_position", None),
         ("F max rope force sum (N)", "max_rope_force_sum", None),
         ("phi1", "phi1", None),
         ("phi2", "phi2", None),

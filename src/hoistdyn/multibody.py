@@ -707,6 +707,25 @@ def _max_deflection(r: MultibodyResult) -> tuple[float, float, int]:
     return float(max(w[k], absd[it, ix])), float(xs[k] if w[k] >= absd[it, ix] else r.positions[ix]), int(it)
 
 
+def _max_moment(r: MultibodyResult) -> tuple[float, float, float]:
+    """Largest |M| = EI |w''| over nodes and samples, and where and when.
+
+    w'' at each end of an element from its cubic Hermite shape (nodal deflections and slopes, as the
+    ANCF cable element interpolates), averaged where two elements meet: the elements' own bending.
+    """
+    x, w, th = r.positions, r.beam_deflection, r.beam_slope
+    h = np.diff(x)
+    left = (-6 * w[:, :-1] - 4 * h * th[:, :-1] + 6 * w[:, 1:] - 2 * h * th[:, 1:]) / h**2
+    right = (6 * w[:, :-1] + 2 * h * th[:, :-1] - 6 * w[:, 1:] + 4 * h * th[:, 1:]) / h**2
+    curv = np.zeros_like(w)
+    curv[:, :-1] += left
+    curv[:, 1:] += right
+    curv[:, 1:-1] /= 2
+    M = np.abs(r.case.beam.bending_stiffness * curv)
+    it, ix = np.unravel_index(np.argmax(M), M.shape)
+    return float(M[it, ix]), float(x[ix]), float(r.time[it])
+
+
 def multibody_summary(r: MultibodyResult) -> dict:
     """The quantities of ``hoistdyn run --json`` from the sampled multibody histories (same definitions)."""
     case = r.case
@@ -751,6 +770,12 @@ def multibody_summary(r: MultibodyResult) -> dict:
         "max_beam_deflection_position": x3,
         "max_beam_deflection_time": float(t[it]),
         "static_deflection": ys,
+        **dict(
+            zip(
+                ("max_bending_moment", "max_bending_moment_position", "max_bending_moment_time"),
+                _max_moment(r),
+            )
+        ),
         "max_rope_force_sum": float(fsum.max()),
         "max_rope_force": r.rope_force.max(axis=0).tolist(),
         "min_rope_force": r.rope_force[after].min(axis=0).tolist(),

@@ -20,6 +20,8 @@ COMPARED = (
     "max_carriage_displacement",
     "max_beam_deflection",
     "max_beam_deflection_position",
+    "max_bending_moment",
+    "max_bending_moment_position",
     "max_rope_force_sum",
     "phi1",
     "phi2",
