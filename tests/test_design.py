@@ -99,6 +99,20 @@ def test_checks_against_the_assumed_class(ground):
     assert not c1["ok"] and c1["limit"] == pytest.approx(1.10 + 0.34 * 0.133)
     for c in r.checks:
         assert c["ok"] == (c["simulated"] <= c["limit"]) and c["clause"].startswith("EN 13001-2:2014")
+    # the moment check's limit: max_x [M_self-weight + phi2 M_payload], on a dense grid of closed forms
+    from hoistdyn.girder import point_load_moment
+    from hoistdyn.metrics import hanging_rope_forces
+
+    m = by["HD3 C1: girder bending moment with self-weight <= self-weight + HC2 phi2 x payload (static)"]
+    case, g, L = ground, ground.analysis.gravity, ground.beam.span
+    x = np.union1d(np.linspace(0, L, 200001), [c.position for c in case.carriage])
+    M = point_load_moment(L, [c.position for c in case.carriage], [c.mass * g for c in case.carriage], x)[0]
+    M += case.beam.mass_per_length * g * x * (L - x) / 2
+    pos = [case.carriage[i].position for i in case.roped_carriages]
+    M += (1.10 + 0.34 * 0.133) * point_load_moment(L, pos, hanging_rope_forces(case), x)[0]
+    assert m["limit"] == pytest.approx(M.max(), rel=1e-9)
+    lc = next(lc for lc in r.load_cases if lc.combination == "C1")
+    assert m["simulated"] == lc.summary["total_max_bending_moment"]
 
 
 def test_monte_carlo_is_reproducible_by_seed(ground):

@@ -138,6 +138,8 @@ class LoadCase:
             "phi1",
             "max_beam_deflection",
             "total_max_beam_deflection",
+            "total_max_bending_moment",
+            "max_bending_stress",
             "max_rope_force_sum",
             "max_rope_force",
             "slack_events",
@@ -215,6 +217,19 @@ def _design_deflection(case: Case, phi2: float) -> float:
     pos = [case.carriage[i].position for i in case.roped_carriages]
     w_p = point_load_deflection(L, case.beam.bending_stiffness, pos, hanging_rope_forces(case), x)[0]
     return float(np.abs(w_sw + phi2 * w_p).max())
+
+
+def _design_moment(case: Case, phi2: float) -> float:
+    """max_x [M_self-weight(x) + phi2 M_payload(x)]: the static design moment the codes imply [N m]."""
+    from .girder import largest_static_moment
+
+    g = case.analysis.gravity
+    loads = {c.position: c.mass * g for c in case.carriage}
+    for i, F in zip(case.roped_carriages, hanging_rope_forces(case)):
+        loads[case.carriage[i].position] += phi2 * F
+    return largest_static_moment(
+        case.beam.span, list(loads), list(loads.values()), case.beam.mass_per_length * g
+    )
 
 
 def design(case: Case, *, scheduler=None, progress=None) -> DesignResult:
@@ -327,6 +342,18 @@ def _checks(result: DesignResult) -> list[dict]:
                 "simulated": total,
                 "limit": static,
                 "ok": bool(total <= static),
+                "clause": f"{tag}; self-weight with phi1 = 1",
+            }
+        )
+        moment = lc.summary["total_max_bending_moment"]
+        limit = _design_moment(result.case, code)
+        out.append(
+            {
+                "check": f"{dc} {lc.combination}: girder bending moment with self-weight <= self-weight + "
+                f"{hc} phi2 x payload (static)",
+                "simulated": moment,
+                "limit": limit,
+                "ok": bool(moment <= limit),
                 "clause": f"{tag}; self-weight with phi1 = 1",
             }
         )

@@ -182,6 +182,8 @@ def design_html(result: DesignResult, images: dict[str, bytes]) -> str:
                 "deflection amplification (eq. 32)",
                 "max deflection (m)",
                 "with self-weight (m)",
+                "max bending moment with self-weight (N m)",
+                "bending stress with self-weight (Pa)",
             ],
             [
                 [
@@ -190,6 +192,10 @@ def design_html(result: DesignResult, images: dict[str, bytes]) -> str:
                     lc.summary["phi1"],
                     lc.summary["max_beam_deflection"],
                     lc.summary["total_max_beam_deflection"],
+                    lc.summary["total_max_bending_moment"],
+                    "no section modulus"
+                    if lc.summary["max_bending_stress"] is None
+                    else lc.summary["max_bending_stress"],
                 ]
                 for lc in result.load_cases
                 if not lc.summary["error"]
