@@ -302,61 +302,51 @@ def design(case: Case, *, scheduler=None, progress=None) -> DesignResult:
     return result
 
 
+def _check(check: str, simulated: float, limit: float, clause: str) -> dict:
+    """One verdict of the design note: the simulated value against its limit, with the clause."""
+    return {
+        "check": check,
+        "simulated": simulated,
+        "limit": limit,
+        "ok": bool(simulated <= limit),
+        "clause": clause,
+    }
+
+
 def _checks(result: DesignResult) -> list[dict]:
-    """Simulated phi2 <= the assumed class's phi2; girder deflection covered by phi2 x static."""
+    """Simulated phi2 <= the assumed class's phi2; girder deflection and moment within phi2 x static."""
     hc, dc = result.inputs.hoisting_class, result.inputs.drive_class
     if hc is None or dc is None:
         return []
     out = []
+    tag = f"{codes.EN13001} 4.2.2.2, Tables 2A/2B"
+    static = f"<= self-weight + {hc} phi2 x payload (static)"
     for lc in result.of_class(dc):
         if lc.summary["error"]:
             continue
-        code = lc.en_phi2[hc]
-        tag = f"{codes.EN13001} 4.2.2.2, Tables 2A/2B"
-        out.append(
-            {
-                "check": f"{dc} {lc.combination}: simulated phi2 <= {hc} phi2 at {lc.speed_rule}",
-                "simulated": lc.phi2,
-                "limit": code,
-                "ok": bool(lc.phi2 <= code),
-                "clause": tag,
-            }
-        )
-        amp = lc.summary["phi1"]  # the nominal case: the Monte Carlo samples the hoist load only
-        out.append(
-            {
-                "check": f"{dc} {lc.combination}: girder deflection amplification (paper eq. 32) "
-                f"<= {hc} phi2",
-                "simulated": amp,
-                "limit": code,
-                "ok": bool(amp <= code),
-                "clause": f"{tag}; paper eq. 32",
-            }
-        )
-        total = lc.summary["total_max_beam_deflection"]
-        static = _design_deflection(result.case, code)
-        out.append(
-            {
-                "check": f"{dc} {lc.combination}: girder deflection with self-weight <= self-weight + "
-                f"{hc} phi2 x payload (static)",
-                "simulated": total,
-                "limit": static,
-                "ok": bool(total <= static),
-                "clause": f"{tag}; self-weight with phi1 = 1",
-            }
-        )
-        moment = lc.summary["total_max_bending_moment"]
-        limit = _design_moment(result.case, code)
-        out.append(
-            {
-                "check": f"{dc} {lc.combination}: girder bending moment with self-weight <= self-weight + "
-                f"{hc} phi2 x payload (static)",
-                "simulated": moment,
-                "limit": limit,
-                "ok": bool(moment <= limit),
-                "clause": f"{tag}; self-weight with phi1 = 1",
-            }
-        )
+        code, name = lc.en_phi2[hc], f"{dc} {lc.combination}"
+        s = lc.summary  # the nominal case: the Monte Carlo samples the hoist load only
+        out += [
+            _check(f"{name}: simulated phi2 <= {hc} phi2 at {lc.speed_rule}", lc.phi2, code, tag),
+            _check(
+                f"{name}: girder deflection amplification (paper eq. 32) <= {hc} phi2",
+                s["phi1"],
+                code,
+                f"{tag}; paper eq. 32",
+            ),
+            _check(
+                f"{name}: girder deflection with self-weight {static}",
+                s["total_max_beam_deflection"],
+                _design_deflection(result.case, code),
+                f"{tag}; self-weight with phi1 = 1",
+            ),
+            _check(
+                f"{name}: girder bending moment with self-weight {static}",
+                s["total_max_bending_moment"],
+                _design_moment(result.case, code),
+                f"{tag}; self-weight with phi1 = 1",
+            ),
+        ]
     return out
 
 
