@@ -13,6 +13,7 @@ import xarray as xr
 import hoistdyn as hd
 from hoistdyn.metrics import hanging_rope_forces
 from hoistdyn.plausibility import PlausibilityWarning
+from test_lift_off_reference import CASES
 
 
 def test_phi2_per_rope_is_each_rope_over_its_hanging_share(paper_result, paper):
@@ -118,30 +119,8 @@ def test_the_report_lists_the_warnings(paper):
     assert "<h2>Warnings</h2>" not in quiet
 
 
-THREE = """name = "three, listed right to left"
-[beam]
-span = 24.0
-mass = 1.4e4
-elastic_modulus = 2.06e11
-second_moment = 1.6e-2
-[[carriage]]
-position = 15.5
-mass = 2.5e3
-rope = { stiffness = 2.0e6, length = 12.0 }
-[[carriage]]
-position = 9.0
-mass = 3.0e3
-rope = { stiffness = 2.0e6, length = 12.0 }
-[[carriage]]
-position = 20.0
-mass = 800.0
-[payload]
-mass = 1.6e4
-rotary_inertia = 6.0e4
-centre = 11.8
-[hoist]
-speed = 0.1
-"""
+# carriages listed right to left: 15.5 m (roped), 9 m (roped), 20 m (a lumped mass)
+THREE = CASES["supports_ramp_three_carriages"]
 
 
 def test_one_naming_scheme_everywhere(tmp_path, capsys):
@@ -157,8 +136,7 @@ def test_one_naming_scheme_everywhere(tmp_path, capsys):
     assert "max |carriage displacement| D1, D2, D3 (m)" in out and "carriages 1..3 at x (m)" in out
     assert "15.5, 9, 20" in out and "D_girder" in out and "D3 max" not in out
     case = hd.loads_case(THREE)
-    with pytest.warns(PlausibilityWarning):  # (its peak comes late: not what this test is about)
-        r = hd.simulate(case)
+    r = hd.simulate(case)
     text = html_report(r, {"modes": (3, 6), "max_beam_deflection": (1, 1), "max_rope_force_sum": (1, 1)}, {})
     for i, x in enumerate((15.5, 9, 20)):
         assert f"D{i + 1}, max |carriage {i + 1} (x = {x:g} m) displacement|" in text

@@ -19,6 +19,7 @@ import numpy as np
 
 from . import codes
 from .case import Case, CaseError, Design, case_from_dict
+from .girder import static_design_moment
 from .metrics import hanging_rope_forces, point_load_deflection, self_weight_deflection
 
 COMBINATIONS = ("A1/B1", "C1")
@@ -219,19 +220,6 @@ def _design_deflection(case: Case, phi2: float) -> float:
     return float(np.abs(w_sw + phi2 * w_p).max())
 
 
-def _design_moment(case: Case, phi2: float) -> float:
-    """max_x [M_self-weight(x) + phi2 M_payload(x)]: the static design moment the codes imply [N m]."""
-    from .girder import largest_static_moment
-
-    g = case.analysis.gravity
-    loads = {c.position: c.mass * g for c in case.carriage}
-    for i, F in zip(case.roped_carriages, hanging_rope_forces(case)):
-        loads[case.carriage[i].position] += phi2 * F
-    return largest_static_moment(
-        case.beam.span, list(loads), list(loads.values()), case.beam.mass_per_length * g
-    )
-
-
 def design(case: Case, *, scheduler=None, progress=None) -> DesignResult:
     """phi2 by simulation for the drive classes of ``case.design`` (all five when none is chosen).
 
@@ -343,7 +331,7 @@ def _checks(result: DesignResult) -> list[dict]:
             _check(
                 f"{name}: girder bending moment with self-weight {static}",
                 s["total_max_bending_moment"],
-                _design_moment(result.case, code),
+                static_design_moment(result.case, code),
                 f"{tag}; self-weight with phi1 = 1",
             ),
         ]

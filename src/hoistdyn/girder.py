@@ -74,6 +74,21 @@ def largest_static_moment(span: float, positions, loads, q: float = 0.0) -> floa
     return float(M.max())
 
 
+def static_design_moment(case: Case, phi2: float = 0.0) -> float:
+    """max_x [M_self-weight(x) + phi2 M_payload(x)] [N m], exactly: the girder's and the carriages'
+    weight, plus phi2 times the hanging payload's rope shares at the roped carriages (phi2 = 0: the
+    self-weight alone)."""
+    from .metrics import hanging_rope_forces
+
+    g = case.analysis.gravity
+    loads = {c.position: c.mass * g for c in case.carriage}
+    for i, F in zip(case.roped_carriages, hanging_rope_forces(case)):
+        loads[case.carriage[i].position] += phi2 * F
+    return largest_static_moment(
+        case.beam.span, list(loads), list(loads.values()), case.beam.mass_per_length * g
+    )
+
+
 def point_load_peak(span: float, positions, loads) -> NDArray:
     """max_x M(x) under downward point loads alone, for many load sets (B, k) -> (B,), exactly.
 
@@ -84,16 +99,19 @@ def point_load_peak(span: float, positions, loads) -> NDArray:
     return (np.atleast_2d(np.asarray(loads, float)) @ G).max(axis=1)
 
 
-def moment_field(modes: BeamModes, case: Case):
+def moment_field(modes: BeamModes, case: Case, field_shapes=None):
     """The shapes and sup norms of M(x, t) = Z(x)^T [q(t), F_1(t), F_2(t)] for :func:`maximize_field`.
 
     Columns: the n modal moments EI y_j''(x) and one static correction per roped carriage (see the
-    module). Returns (shapes, norms) in the form of :func:`hoistdyn.metrics.field_shapes`.
+    module). Returns (shapes, norms) in the form of :func:`hoistdyn.metrics.field_shapes`, whose
+    result for ``modes`` may be passed as ``field_shapes``.
     """
-    from .metrics import field_shapes
+    if field_shapes is None:
+        from .metrics import field_shapes as deflection_field
 
+        field_shapes = deflection_field(modes)
     L, ei = modes.span, case.beam.bending_stiffness
-    shapes, (s0, s2, s4) = field_shapes(modes)
+    shapes, (s0, s2, s4) = field_shapes
     beta4 = (modes.beta / L) ** 4
     roped = list(case.roped_carriages)
     a = modes.carriage_positions[roped]

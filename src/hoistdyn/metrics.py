@@ -16,7 +16,13 @@ from .case import Case
 from .core.model import Functional
 from .core.search import maximize, maximize_field
 from .engine import Run
-from .girder import largest_static_moment, moment_field, point_load_peak, self_weight_moment
+from .girder import (
+    moment_field,
+    point_load_moment,
+    point_load_peak,
+    self_weight_moment,
+    static_design_moment,
+)
 from .modes import BeamModes
 
 
@@ -36,7 +42,7 @@ def static_deflection(case: Case, x: float, loads: NDArray) -> float:
 def point_load_deflection(span: float, ei: float, positions, loads, x: NDArray) -> tuple[NDArray, ...]:
     """w, w', w'' at x [m] under downward point loads P at ``positions`` (simply supported, closed form)."""
     x = np.asarray(x, float)
-    w, w1, w2 = np.zeros_like(x), np.zeros_like(x), np.zeros_like(x)
+    w, w1 = np.zeros_like(x), np.zeros_like(x)
     for a, P in zip(positions, loads):
         left = x <= a
         # mirror the right part so the formula of the left part serves both
@@ -45,8 +51,7 @@ def point_load_deflection(span: float, ei: float, positions, loads, x: NDArray) 
         s = np.where(left, 1.0, -1.0)
         w -= P * b * u * (span**2 - b**2 - u**2) / (6 * ei * span)
         w1 -= s * P * b * (span**2 - b**2 - 3 * u**2) / (6 * ei * span)
-        w2 += P * b * u / (ei * span)
-    return w, w1, w2
+    return w, w1, point_load_moment(span, positions, loads, x)[0] / ei  # w'' = M / EI
 
 
 def self_weight_deflection(case: Case):
@@ -64,17 +69,15 @@ def self_weight_deflection(case: Case):
 
     def parts(x):
         x = np.asarray(x, float)
-        w, w1, w2 = point_load_deflection(L, ei, pos, loads, x)
+        w, w1, _ = point_load_deflection(L, ei, pos, loads, x)
         w = w - q * x * (L**3 - 2 * L * x**2 + x**3) / (24 * ei)
         w1 = w1 - q * (L**3 - 6 * L * x**2 + 4 * x**3) / (24 * ei)
-        w2 = w2 + q * x * (L - x) / (2 * ei)
-        return w, w1, w2
+        return w, w1
 
-    # the bending moment is piecewise quadratic and concave: its largest value is on this grid to
-    # within (L / 4000)^2 q / 8; the bound adds that
-    grid = np.union1d(np.linspace(0, L, 4001), pos)
-    s2 = float(np.abs(parts(grid)[2]).max()) + q * (L / 4000) ** 2 / (8 * ei)
-    return (lambda x: parts(x)[0], lambda x: parts(x)[1], lambda x: parts(x)[2], s2, q / ei)
+    moment = self_weight_moment(case)[0]
+    # w'' = M / EI >= 0 (every load is downward): its sup is the largest moment, exactly
+    s2 = static_design_moment(case) / ei
+    return (lambda x: parts(x)[0], lambda x: parts(x)[1], lambda x: moment(x) / ei, s2, q / ei)
 
 
 def hanging_static_deflection(cases: Sequence[Case], x: NDArray) -> NDArray:
@@ -174,7 +177,7 @@ def summary_columns(
     paper = md.formulation == "paper"
     shapes, norms = field_shapes(modes)
     static = self_weight_deflection(cases[0])
-    mshapes, mnorms = moment_field(modes, cases[0])
+    mshapes, mnorms = moment_field(modes, cases[0], (shapes, norms))
     x_lines = _field_x(modes)
     released = run.release_time if run.release_time is not None else np.full(B, np.nan)
     first_slack = np.full((B, 2), np.nan)
@@ -291,7 +294,7 @@ def summary_columns(
             np.array([hanging_rope_forces(cs) for cs in cases]),
         ),
         # (a batch shares girder, carriages and gravity)
-        "self_weight_bending_moment": np.full(B, _self_weight_moment(cases[0])),
+        "self_weight_bending_moment": np.full(B, static_design_moment(cases[0])),
         "total_max_bending_moment": peaks["moment_total"].result,
         "total_max_bending_moment_position": peaks["moment_total"].where,
         "total_max_bending_moment_time": peaks["moment_total"].time,
@@ -332,17 +335,6 @@ def summary_columns(
         v[~ok] = np.nan
         cols[k] = v
     return cols
-
-
-def _self_weight_moment(case: Case) -> float:
-    """Largest moment [N m] of the girder's own weight and the carriages' weight."""
-    g = case.analysis.gravity
-    return largest_static_moment(
-        case.beam.span,
-        [c.position for c in case.carriage],
-        [c.mass * g for c in case.carriage],
-        case.beam.mass_per_length * g,
-    )
 
 
 def _section_moduli(cases: Sequence[Case]) -> NDArray:

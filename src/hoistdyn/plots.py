@@ -16,6 +16,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
+from . import labels  # noqa: E402
 from .metrics import hanging_rope_forces, static_deflection  # noqa: E402
 
 if TYPE_CHECKING:
@@ -147,7 +148,7 @@ def carriage_figure(ds: xr.Dataset):
     for k, c in enumerate(ds.carriage.values):
         y = ds.carriage_displacement.sel(carriage=c).values * 1e3
         x = float(ds.carriage_position.values[k])
-        ax.plot(t, y, lw=1.1, color=f"C{k}", label=f"carriage {int(c)} (x = {x:.4g} m)")
+        ax.plot(t, y, lw=1.1, color=f"C{k}", label=labels.carriage(k, x))
         j = int(np.argmax(np.abs(y)))
         ax.plot(
             [t[j]],
@@ -155,7 +156,7 @@ def carriage_figure(ds: xr.Dataset):
             "v" if y[j] < 0 else "^",
             color=f"C{k}",
             ms=6,
-            label=f"D{int(c)} = {abs(y[j]):.4g} mm at t = {t[j]:.4g} s",
+            label=f"{labels.carriage_peak(k)} = {abs(y[j]):.4g} mm at t = {t[j]:.4g} s",
         )
     _mark_lift_off(ax, ds.attrs["lift_off_time"])
     _style(
@@ -187,7 +188,7 @@ def rope_force_figure(ds: xr.Dataset):
     for i, r in enumerate(ds.rope.values):
         F = ds.rope_force.sel(rope=r).values / 1e3
         car = int(ds.rope_carriage.values[i])
-        ax.plot(t, F, lw=1.0, color=f"C{i}", label=f"F{i + 1}, {('left', 'right')[i]} rope (carriage {car})")
+        ax.plot(t, F, lw=1.0, color=f"C{i}", label=f"F{i + 1}, {labels.rope(i)} from carriage {car}")
         _peak(ax, t, F, ".4g", "kN", color=f"C{i}", what=f"max F{i + 1}")
     Fs = ds.rope_force_sum.values / 1e3
     ax.plot(t, Fs, "k", lw=1.3, label="F1 + F2, hoist load")
@@ -271,10 +272,15 @@ def _envelope_times(traj) -> np.ndarray:
     return np.linspace(0, traj.end_time, int(traj.end_time / traj.search_step()) + 1)
 
 
+def _span_points(case) -> np.ndarray:
+    """x along the span for the envelopes: a fine grid with the carriages (where the kinks are)."""
+    return np.union1d(np.linspace(0, case.beam.span, 201), [c.position for c in case.carriage])
+
+
 def envelope_figure(result: SimulationResult):
     """Largest and smallest girder deflection over the time at every x, D_girder and the static y_s."""
     traj, s, case = result.trajectory, result.summary, result.case
-    x = np.union1d(np.linspace(0, case.beam.span, 201), [c.position for c in case.carriage])
+    x = _span_points(case)
     y = traj.beam_deflection(x, _envelope_times(traj)) * 1e3
     loads = hanging_rope_forces(case)
     ys = np.array([static_deflection(case, xi, loads) for xi in x]) * 1e3
@@ -305,7 +311,7 @@ def moment_envelope_figure(result: SimulationResult):
     from .girder import point_load_moment, self_weight_moment
 
     traj, s, case = result.trajectory, result.summary, result.case
-    x = np.union1d(np.linspace(0, case.beam.span, 201), [c.position for c in case.carriage])
+    x = _span_points(case)
     M = traj.bending_moment(x, _envelope_times(traj)) / 1e3
     pos = [case.carriage[i].position for i in case.roped_carriages]
     Ms = point_load_moment(case.beam.span, pos, hanging_rope_forces(case), x)[0] / 1e3

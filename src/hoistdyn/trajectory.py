@@ -91,12 +91,17 @@ class Trajectory:
 
         The modal moment EI y'' plus the static share of the modes left out (:mod:`hoistdyn.girder`).
         """
-        from .girder import moment_field
-
-        field, _ = moment_field(self.modes, self.case)
         z, _ = self.generalized(t)
         loads = self.read(t, RegimeSystem.girder_load)
-        return np.concatenate([z[:, : self.modes.n], loads], axis=1) @ field(np.atleast_1d(x))[0].T
+        return (
+            np.concatenate([z[:, : self.modes.n], loads], axis=1) @ self._moment_field(np.atleast_1d(x))[0].T
+        )
+
+    @cached_property
+    def _moment_field(self):
+        from .girder import moment_field
+
+        return moment_field(self.modes, self.case)[0]
 
     def rope_forces(self, t: ArrayLike) -> NDArray:
         """Rope forces F_1, F_2 (left, right roped carriage) [N], tension positive, 0 while slack."""

@@ -203,17 +203,27 @@ class CraneModel:
         rank = np.sum(sv > tol * np.maximum(np.abs(R).max(axis=(1, 2)), 1e-300)[:, None], axis=1)
         return free - rank
 
-    def damped_rows(self, regime: Regime) -> NDArray:
-        """Cases (B,) whose equations in ``regime`` have damping (the system's C is not 0)."""
-        out = self.zeta > 0
-        for i in ROPES:
-            if self.taut(regime)[i] and self.ropes_load_girder(regime):
-                out = out | (self.C[:, i] > 0)
+    def damping(self, regime: Regime) -> NDArray:
+        """C (B, nz, nz) of ``regime``: the girder's modal damping, taut ropes' and contacts' dashpots."""
+        B, n, nz = self.B, self.n, self.nz
+        C = np.zeros((B, nz, nz))
+        idx = np.arange(n)
+        C[:, idx, idx] = 2 * self.zeta[:, None] * self.omega
+        if self.ropes_load_girder(regime):
+            S = self.stretch_rows
+            for i in ROPES:
+                if self.taut(regime)[i]:
+                    C += self.C[:, i, None, None] * S[:, i, :, None] * S[:, i, None, :]
         if self.ground == "compliant":
+            G = self.support_rows
             for s in SUPPORTS:
                 if regime.contact[s]:
-                    out = out | (self.Cg > 0)
-        return out
+                    C += self.Cg[:, None, None] * G[:, s, :, None] * G[:, s, None, :]
+        return C
+
+    def damped_rows(self, regime: Regime) -> NDArray:
+        """Cases (B,) whose equations in ``regime`` have damping (their C is not 0)."""
+        return np.any(self.damping(regime) != 0, axis=(1, 2))
 
     def taut(self, regime: Regime) -> tuple[bool, bool]:
         """Ropes that act as springs in ``regime`` (linear ropes always do)."""
@@ -229,10 +239,8 @@ class CraneModel:
         B, n, nz = self.B, self.n, self.nz
         m = self.mass
         K = np.zeros((B, nz, nz))
-        C = np.zeros((B, nz, nz))
         idx = np.arange(n)
         K[:, idx, idx] = self.omega**2
-        C[:, idx, idx] = 2 * self.zeta[:, None] * self.omega
         f = np.zeros((B, nz, 3))
         paper_lifting = np.zeros(B, bool) if lifted is None or self.formulation != "paper" else lifted
         f[:, n, 0] = -np.where(paper_lifting, 0.0, self.M * self.Omega2)
@@ -245,7 +253,6 @@ class CraneModel:
             Si = S[:, i]
             if rope_on_beam:
                 K += self.K[:, i, None, None] * Si[:, :, None] * Si[:, None, :]
-                C += self.C[:, i, None, None] * Si[:, :, None] * Si[:, None, :]
             f -= (self.K[:, i, None] * s0[:, i] + self.C[:, i, None] * s1[:, i])[:, None, :] * Si[:, :, None]
         if self.ground == "compliant":
             G = self.support_rows
@@ -253,8 +260,8 @@ class CraneModel:
                 if regime.contact[s]:
                     Gs = G[:, s]
                     K += self.Kg[:, None, None] * Gs[:, :, None] * Gs[:, None, :]
-                    C += self.Cg[:, None, None] * Gs[:, :, None] * Gs[:, None, :]
                     f[:, :, 0] += (self.Kg * self.delta0[:, s])[:, None] * Gs
+        C = self.damping(regime)
         return RegimeSystem(self, regime, m, K, C, f, self.basis(regime), np.asarray(drive, float))
 
     def ropes_load_girder(self, regime: Regime) -> bool:
