@@ -366,24 +366,29 @@ def settle(
     natural[:, 0] &= cur[:, 0]
     best = natural.copy()
     best_score = np.full(R, np.inf)
-    elements = [e for e in range(5) if tied[:, e].any()]
+
+    def score(cand, todo):
+        for c in {tuple(c) for c in cand[todo]}:
+            sel = todo[np.all(cand[todo] == np.array(c), axis=1)]
+            sys = model[rows[sel]].system(Regime(*c), D[sel], lifted[rows[sel]])
+            viol = violations(sys, z[rows[sel]], zd[rows[sel]])
+            s = viol * 16.0 + np.sum(np.array(c)[None, :] != natural[sel], axis=1)
+            better = s < best_score[sel]
+            best[sel[better]] = np.array(c)
+            best_score[sel[better]] = s[better]
+
+    # the natural candidate first: where it is consistent (score 0) nothing can be nearer
+    score(natural, np.arange(R))
+    todo = np.flatnonzero(best_score > 0)
+    if not len(todo):
+        return best
+    elements = [e for e in range(5) if tied[todo, e].any()]
     for bits in product((False, True), repeat=len(elements)):
         cand = cur.copy()
         for e, v in zip(elements, bits):
             cand[:, e] = np.where(tied[:, e], v, cur[:, e])
         cand[:, 0] &= cur[:, 0]
-        same = {tuple(c) for c in cand}
-        for c in same:
-            sel = np.flatnonzero(np.all(cand == np.array(c), axis=1))
-            regime = Regime(*c)
-            sub = model[rows[sel]]
-            sys = sub.system(regime, D[sel], lifted[rows[sel]])
-            viol = violations(sys, z[rows[sel]], zd[rows[sel]])
-            dist = np.sum(np.array(c)[None, :] != natural[sel], axis=1)
-            score = viol * 16.0 + dist
-            better = score < best_score[sel]
-            best[sel[better]] = np.array(c)
-            best_score[sel[better]] = score[better]
+        score(cand, todo[np.any(cand[todo] != natural[todo], axis=1)])
     return best
 
 

@@ -18,7 +18,6 @@ from .core.search import maximize, maximize_field
 from .engine import Run
 from .girder import (
     moment_field,
-    point_load_moment,
     point_load_peak,
     self_weight_moment,
     static_design_moment,
@@ -39,8 +38,9 @@ def static_deflection(case: Case, x: float, loads: NDArray) -> float:
     )
 
 
-def point_load_deflection(span: float, ei: float, positions, loads, x: NDArray) -> tuple[NDArray, ...]:
-    """w, w', w'' at x [m] under downward point loads P at ``positions`` (simply supported, closed form)."""
+def point_load_deflection(span: float, ei: float, positions, loads, x: NDArray) -> tuple[NDArray, NDArray]:
+    """w, w' at x [m] under downward point loads P at ``positions`` (simply supported, closed form);
+    w'' is M / EI (:func:`hoistdyn.girder.point_load_moment`)."""
     x = np.asarray(x, float)
     w, w1 = np.zeros_like(x), np.zeros_like(x)
     for a, P in zip(positions, loads):
@@ -51,7 +51,7 @@ def point_load_deflection(span: float, ei: float, positions, loads, x: NDArray) 
         s = np.where(left, 1.0, -1.0)
         w -= P * b * u * (span**2 - b**2 - u**2) / (6 * ei * span)
         w1 -= s * P * b * (span**2 - b**2 - 3 * u**2) / (6 * ei * span)
-    return w, w1, point_load_moment(span, positions, loads, x)[0] / ei  # w'' = M / EI
+    return w, w1
 
 
 def self_weight_deflection(case: Case):
@@ -61,23 +61,36 @@ def self_weight_deflection(case: Case):
 
     Closed forms: uniform load q = rho A g, w = -q x (L^3 - 2 L x^2 + x^3) / (24 EI); point loads as above.
     """
-    L, ei = case.beam.span, case.beam.bending_stiffness
-    g = case.analysis.gravity
-    q = case.beam.mass_per_length * g
-    pos = [c.position for c in case.carriage]
-    loads = [c.mass * g for c in case.carriage]
-
-    def parts(x):
-        x = np.asarray(x, float)
-        w, w1, _ = point_load_deflection(L, ei, pos, loads, x)
-        w = w - q * x * (L**3 - 2 * L * x**2 + x**3) / (24 * ei)
-        w1 = w1 - q * (L**3 - 6 * L * x**2 + 4 * x**3) / (24 * ei)
-        return w, w1
-
+    ei = case.beam.bending_stiffness
+    q = case.beam.mass_per_length * case.analysis.gravity
     moment = self_weight_moment(case)[0]
     # w'' = M / EI >= 0 (every load is downward): its sup is the largest moment, exactly
     s2 = static_design_moment(case) / ei
-    return (lambda x: parts(x)[0], lambda x: parts(x)[1], lambda x: moment(x) / ei, s2, q / ei)
+    return (
+        lambda x: self_weight_slope(case, x)[0],
+        lambda x: self_weight_slope(case, x)[1],
+        lambda x: moment(x) / ei,
+        s2,
+        q / ei,
+    )
+
+
+def self_weight_slope(case: Case, x: NDArray, hanging: bool = False) -> tuple[NDArray, NDArray]:
+    """w and w' [m, -] at x of the girder under its own weight and the carriages' (closed forms);
+    ``hanging``: with the hanging payload's rope forces as well."""
+    L, ei = case.beam.span, case.beam.bending_stiffness
+    g = case.analysis.gravity
+    q = case.beam.mass_per_length * g
+    x = np.asarray(x, float)
+    pos = [c.position for c in case.carriage]
+    loads = [c.mass * g for c in case.carriage]
+    if hanging:
+        pos += [case.carriage[i].position for i in case.roped_carriages]
+        loads += list(hanging_rope_forces(case))
+    w, w1 = point_load_deflection(L, ei, pos, loads, x)
+    w = w - q * x * (L**3 - 2 * L * x**2 + x**3) / (24 * ei)
+    w1 = w1 - q * (L**3 - 6 * L * x**2 + 4 * x**3) / (24 * ei)
+    return w, w1
 
 
 def hanging_static_deflection(cases: Sequence[Case], x: NDArray) -> NDArray:
@@ -205,7 +218,7 @@ def summary_columns(
     if run.segments:
         kind = type(fams[0])
         groups = np.concatenate([seg.cases for seg in run.segments])
-        val_all, tau_all = maximize(kind.concat(fams), groups=groups)
+        val_all, tau_all = maximize(kind.concat(fams), groups=_wanted(run, groups, ncar, released))
         fv_all, fx_all, ft_all = maximize_field(
             kind.concat(qfams), shapes, norms, x_lines, [False, True], static, groups=groups
         )
@@ -337,6 +350,18 @@ def summary_columns(
     return cols
 
 
+def _wanted(run: Run, groups: NDArray, ncar: int, released: NDArray) -> NDArray:
+    """(rows, F) case of each segment's read-out in the one family of summary_columns, -1 where it
+    does not count (the ones taken after lift-off or after a release): nothing is searched there."""
+    lift = np.concatenate([seg.lifting for seg in run.segments])
+    rel = np.concatenate([seg.t0 >= released[seg.cases] for seg in run.segments])
+    every = np.ones(len(groups), bool)
+    use_f = lift if run.model.formulation == "paper" else every
+    # the order of the read-outs in summary_columns' Functional.stack
+    masks = [every] * (2 * ncar + 2) + [lift] * 2 + [use_f] + [every] * 2 + [lift] * 4 + [rel, lift]
+    return np.where(np.stack(masks, axis=1), groups[:, None], -1)
+
+
 def _section_moduli(cases: Sequence[Case]) -> NDArray:
     """W [m^3] per case; NaN where the case gives none (then no stress is reported)."""
     return np.array([np.nan if (w := cs.beam.elastic_section_modulus) is None else w for cs in cases])
@@ -348,6 +373,8 @@ def _phi2_columns(run: Run) -> dict[str, NDArray]:
     if run.segments:
         fams = [seg.solution.family(_rope_force_sum(seg.system)) for seg in run.segments]
         groups = np.concatenate([seg.cases for seg in run.segments])
+        if md.formulation == "paper":  # eq. 33 of the paper form: the lifting phase
+            groups = np.where(np.concatenate([seg.lifting for seg in run.segments]), groups, -1)
         val_all, tau_all = maximize(type(fams[0]).concat(fams), groups=groups)
         start = 0
         for seg in run.segments:

@@ -84,12 +84,9 @@ def output_stride(case: Case) -> int:
 
 def _mid_span_static_deflection(case: Case) -> float:
     """|static mid-span deflection| [m] under self-weight, carriages and the hanging payload."""
-    from .metrics import hanging_rope_forces, point_load_deflection, self_weight_deflection
+    from .metrics import self_weight_slope
 
-    b, x = case.beam, case.beam.span / 2
-    pos = [case.carriage[i].position for i in case.roped_carriages]
-    w_payload = point_load_deflection(b.span, b.bending_stiffness, pos, hanging_rope_forces(case), x)[0]
-    return abs(float(self_weight_deflection(case)[0](x) + w_payload))
+    return abs(float(self_weight_slope(case, case.beam.span / 2, hanging=True)[0]))
 
 
 def _mid_span_flexibility(case: Case) -> float:

@@ -12,6 +12,7 @@ Unit-free: speeds may be in m/s or divided by the span, as long as they agree.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -49,12 +50,15 @@ class Drive:
     def creeps_until_lift_off(self) -> bool:
         return self.creep_speed is not None and self.creep_end == "lift-off"
 
-    def pieces(self, switch: float | None = None) -> list[DrivePiece]:
+    def pieces(self, switch: float | None = None) -> tuple[DrivePiece, ...]:
         """The profile from t = 0 as polynomial pieces; the last one lasts for ever.
 
         ``switch``: the end of the creep when it is "lift-off" (None while not yet known: the drive
         then creeps for ever).
         """
+        return _pieces(self, switch)
+
+    def _build(self, switch: float | None) -> tuple[DrivePiece, ...]:
         if self.creep_speed is None:
             targets = [(0.0, self.speed)]
         else:
@@ -81,7 +85,7 @@ class Drive:
                 piece = out[-1]
                 u, v, t = float(piece.at(ramp_end)), target, ramp_end
                 out.append(DrivePiece(t, u, v, 0.0))
-        return _merge(out)
+        return tuple(_merge(out))
 
     def breakpoints(self, switch: float | None = None) -> np.ndarray:
         """Start times of the pieces after t = 0 (where the hoist acceleration changes)."""
@@ -131,6 +135,12 @@ class Drive:
                 good = [r for r in roots if r >= -1e-15]
                 return p.start + min(good) if good else np.inf
         return np.inf
+
+
+@lru_cache(maxsize=4096)
+def _pieces(drive: Drive, switch: float | None) -> tuple[DrivePiece, ...]:
+    """The engine asks for a case's pieces at every regime change: build them once."""
+    return drive._build(switch)
 
 
 def _merge(pieces: list[DrivePiece]) -> list[DrivePiece]:

@@ -151,9 +151,8 @@ class ExpPolyFamily:
             rot = np.cumprod(rot, axis=1)
         tau = start[:, None] + h[:, None] * np.arange(count)[None, :]
         # Re(w e) = [Re w, -Im w] . [Re e, Im e]: one real batched product
-        wc = np.concatenate([self.w.real, -self.w.imag], axis=2)
         ec = np.concatenate([rot.real, rot.imag], axis=2)
-        out = np.matmul(wc, np.swapaxes(ec, 1, 2))
+        out = np.matmul(self._real_weights(), np.swapaxes(ec, 1, 2))
         out += poly_values(self.p[:, :, None, :], tau[:, None, :])
         return out
 
@@ -169,10 +168,17 @@ class ExpPolyFamily:
     def point_all(self, b: NDArray, tau: NDArray, order: int = 0) -> NDArray:
         """All F functions of cases b at times tau (each (N,)) -> (N, F), one exponential per point."""
         lam = self.lam[b]
-        e = np.exp(lam * tau[:, None]) * lam**order  # (N, m)
-        w = self.w[b]  # (N, F, m)
-        osc = np.einsum("nm,nfm->nf", e.real, w.real) - np.einsum("nm,nfm->nf", e.imag, w.imag)
-        return osc + poly_values(poly_derivative(self.p[b], order), tau[:, None])
+        e = np.exp(lam * tau[:, None])  # (N, m)
+        if order:
+            e *= lam**order
+        # Re(w e) = [Re w, -Im w] . [Re e, Im e]: one real product per point
+        osc = np.einsum("nfk,nk->nf", self._real_weights()[b], np.concatenate([e.real, e.imag], axis=1))
+        return osc + poly_values(self._derivative(order)[b], tau[:, None])
+
+    def _real_weights(self) -> NDArray:
+        if "_wc" not in self.__dict__:
+            self._wc = np.concatenate([self.w.real, -self.w.imag], axis=2)
+        return self._wc
 
     def bound(self, b: NDArray, f: NDArray, lo: NDArray, hi: NDArray, order: int) -> NDArray:
         """An upper bound of |g^(order)| on [lo, hi] for individual (case, function) pairs (N,)."""

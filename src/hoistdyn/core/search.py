@@ -92,41 +92,44 @@ def first_rise(fam, lo: NDArray, hi: NDArray) -> NDArray:
         sub = fam.subset(rows)
         tau, V, valid, _ = _window(sub, k0[rows], W, hi[rows])
         scale[rows] = np.maximum(scale[rows], np.abs(V).max(axis=2))
-        # the interval holding lo starts at lo
-        a_t = np.broadcast_to(tau[:, None, :-1], (len(rows), E, W)).copy()
-        b_t = np.broadcast_to(tau[:, None, 1:], (len(rows), E, W))
-        Va = np.stack([V[:, 0::2, :-1], V[:, 1::2, :-1]], axis=2)  # (R, E, 2, W)
-        Vb = np.stack([V[:, 0::2, 1:], V[:, 1::2, 1:]], axis=2)
         lo_r = lo[rows]
-        inside = (a_t < lo_r[:, :, None]) & (b_t > lo_r[:, :, None])
-        ok = valid[:, None, :] & (b_t > lo_r[:, :, None]) & todo[rows][:, :, None]
-        if inside.any():
-            r, e, j = np.nonzero(inside & ok)
-            a_t[r, e, j] = lo_r[r, e]
-            for c in (0, 1):
-                Va[r, e, c, j] = sub.point_values(r, 2 * e + c, lo_r[r, e], 0)
-        hw = b_t - a_t
+        hw = tau[:, 1:] - tau[:, :-1]
         gb = sub.grid_bound(tau, 2)
-        bnd = np.stack([gb[:, 0::2], gb[:, 1::2]], axis=2)
-        sc = np.stack([scale[rows][:, 0::2], scale[rows][:, 1::2]], axis=2)[..., None]
-        # a rise to within roundoff of zero (RTOL of the function's scale) is not an event
-        ub = np.min(np.maximum(Va, Vb) + bnd * hw[:, :, None, :] ** 2 / 8 - RTOL * sc, axis=2)
-        cross = Vb.min(axis=2) >= 0
-        flagged = ok & (cross | (ub >= 0))
-        rr, ee = np.nonzero(flagged.any(axis=2))
+        # a flagged interval has both functions' max(g_a, g_b) + bound h^2 / 8 >= RTOL scale (or both
+        # ends >= 0): first the (case, event) rows with such intervals by the window's largest bound
+        # term, then the exact test on those rows alone
+        bmax = gb[:, :, 0] if gb.strides[2] == 0 else gb.max(axis=2)
+        floor = np.minimum(0.0, RTOL * scale[rows] - bmax * hw.max(axis=1)[:, None] ** 2 / 8)
+        above = V >= floor[:, :, None]
+        near = above[:, :, :-1] | above[:, :, 1:]
+        near = near[:, 0::2] & near[:, 1::2]  # (R, E, W)
+        b_all = tau[:, None, 1:]
+        # the interval holding lo starts at lo: always tested
+        inside = (tau[:, None, :-1] < lo_r[:, :, None]) & (b_all > lo_r[:, :, None])
+        ok = valid[:, None, :] & (b_all > lo_r[:, :, None]) & todo[rows][:, :, None]
+        rr, ee = np.nonzero(((near | inside) & ok).any(axis=2))
         if len(rr):
-            roots = _resolve(
-                sub,
-                rr,
-                ee,
-                flagged[rr, ee],
-                a_t[rr, ee],
-                b_t[rr, ee],
-                Va[rr, ee],
-                Vb[rr, ee],
-                sc[rr, ee, :, 0],
-                h[rows][rr],
+            a_t = tau[rr, :-1].copy()  # (K, W)
+            b_t = tau[rr, 1:]
+            Va = np.stack([V[rr, 2 * ee, :-1], V[rr, 2 * ee + 1, :-1]], axis=1)  # (K, 2, W)
+            Vb = np.stack([V[rr, 2 * ee, 1:], V[rr, 2 * ee + 1, 1:]], axis=1)
+            lo_k = lo_r[rr, ee]
+            k, j = np.nonzero(inside[rr, ee] & ok[rr, ee])
+            if len(k):
+                a_t[k, j] = lo_k[k]
+                for c in (0, 1):
+                    Va[k, c, j] = sub.point_values(rr[k], 2 * ee[k] + c, lo_k[k], 0)
+            bnd = np.stack([gb[rr, 2 * ee], gb[rr, 2 * ee + 1]], axis=1)
+            sc = np.stack([scale[rows[rr], 2 * ee], scale[rows[rr], 2 * ee + 1]], axis=1)  # (K, 2)
+            ub = np.min(
+                np.maximum(Va, Vb) + bnd * (b_t - a_t)[:, None, :] ** 2 / 8 - RTOL * sc[:, :, None], axis=1
             )
+            cross = Vb.min(axis=1) >= 0
+            flagged = ok[rr, ee] & (cross | (ub >= 0))
+            f = flagged.any(axis=1)
+            rr, ee, flagged, a_t, b_t, Va, Vb, sc = (x[f] for x in (rr, ee, flagged, a_t, b_t, Va, Vb, sc))
+        if len(rr):
+            roots = _resolve(sub, rr, ee, flagged, a_t, b_t, Va, Vb, sc, h[rows][rr])
             hit = np.isfinite(roots)
             out[rows[rr[hit]], ee[hit]] = roots[hit]
             todo[rows[rr[hit]], ee[hit]] = False
@@ -231,8 +234,11 @@ def maximize(
     """Global maximum of every function on [0, hi] (default: duration): (value, tau), each (B, F).
 
     The grid is the coarsest on which the interval bound stays below ``eps`` of each function's size.
-    ``groups`` (B,): rows that are parts of one quantity (the segments of one case): the tolerance is
-    relative to the largest size in the group, so a segment where the function is ~0 costs nothing.
+    ``groups`` (B,) or (B, F): rows that are parts of one quantity (the segments of one case), -1 for
+    a row whose function is not wanted (left at -inf). Only the group's maximum is certified: the
+    tolerance is relative to the group's largest size, and a row's interval is dropped as soon as it
+    cannot beat the best value of the whole group (so a segment that holds no peak costs little);
+    the other rows' values are the lower values their own search reached.
     """
     if hasattr(fam, "curvature_step"):
         fam = fam.with_step(fam.curvature_step(eps))
@@ -243,8 +249,9 @@ def maximize(
     best = np.full((B, F), -np.inf)
     best_t = np.zeros((B, F))
     scale = np.zeros((B, F))
+    key = _group_keys(groups, B, F)
     cands = []
-    k0 = np.zeros(B)
+    k0 = np.where((key >= 0).any(axis=1), 0.0, np.inf)
     while True:
         rows = np.flatnonzero(k0 * h < hi)
         if not len(rows):
@@ -262,40 +269,63 @@ def maximize(
         vmin = np.min(V if pts.all() else np.where(pts[:, None, :], V, np.inf), axis=2)
         scale[rows] = np.maximum(scale[rows], np.maximum(np.abs(v), np.abs(vmin)))
         bnd = sub.grid_bound(tau, 2)
-        hw = (tau[:, 1:] - tau[:, :-1])[:, None, :]
-        ub = np.maximum(V[:, :, :-1], V[:, :, 1:])
-        ub += bnd * hw**2 / 8
-        keep = valid[:, None, :] & (ub > best[rows][:, :, None] + PEAK_RTOL * scale[rows][:, :, None])
-        r, f, jj = np.nonzero(keep)
+        hw = tau[:, 1:] - tau[:, :-1]
+        thr = _group_best(best, key)[rows] + PEAK_RTOL * scale[rows]
+        # an interval is kept when max(g_a, g_b) + bound h^2 / 8 > thr: first the intervals with an
+        # end above thr less the window's largest bound term, then the exact test on those alone
+        bmax = bnd[:, :, 0] if bnd.strides[2] == 0 else bnd.max(axis=2)  # (a constant bound: a view)
+        above = V > (thr - bmax * hw.max(axis=1)[:, None] ** 2 / 8)[:, :, None]
+        r, f, jj = np.nonzero((above[:, :, :-1] | above[:, :, 1:]) & valid[:, None, :])
+        ub = np.maximum(V[r, f, jj], V[r, f, jj + 1]) + bnd[r, f, jj] * hw[r, jj] ** 2 / 8
+        keep = ub > thr[r, f]
+        r, f, jj = r[keep], f[keep], jj[keep]
         if len(r):
             cands.append(
                 (rows[r], f, tau[r, jj], tau[r, jj + 1], V[r, f, jj], V[r, f, jj + 1], bnd[r, f, jj])
             )
         k0[rows] += Wn
-    scale = _group_scale(scale, groups)
+    scale = _group_scale(scale, key)
     if cands:
         b, f, a, c, va, vc, bd = (np.concatenate(x) for x in zip(*cands))
-        _refine_1d(fam, best, best_t, scale, b, f, a, c, va, vc, bd)
-    _polish_1d(fam, best, best_t, hi)
+        _refine_1d(fam, best, best_t, scale, key, b, f, a, c, va, vc, bd)
+    _polish_1d(fam, best, best_t, hi, key >= 0)
+    best[key < 0] = -np.inf
     return best, best_t
 
 
-def _group_scale(scale: NDArray, groups: NDArray | None) -> NDArray:
-    """Each row's scale raised to the largest of its group (per function)."""
+def _group_keys(groups: NDArray | None, B: int, F: int) -> NDArray:
+    """(B, F) index of each row's function in its group, -1 where it is not wanted."""
     if groups is None:
-        return scale
-    top = np.zeros((int(groups.max()) + 1, *scale.shape[1:]))
-    np.maximum.at(top, groups, scale)
-    return np.maximum(scale, top[groups])
+        return np.arange(B * F).reshape(B, F)
+    G = np.asarray(groups)
+    G = np.broadcast_to(G[:, None], (B, F)) if G.ndim == 1 else G
+    return np.where(G >= 0, G * F + np.arange(F)[None, :], -1)
 
 
-def _refine_1d(fam, best, best_t, scale, b, f, a, c, va, vc, bd) -> None:
-    """Split candidate intervals until none can hold a value above the best by more than the tolerance."""
+def _group_best(best: NDArray, key: NDArray) -> NDArray:
+    """The best value of each row's group (inf where the row is not wanted: nothing is kept there)."""
+    ok = key >= 0
+    top = np.full(int(key.max()) + 1 if ok.any() else 1, -np.inf)
+    np.maximum.at(top, key[ok], best[ok])
+    return np.where(ok, top[np.maximum(key, 0)], np.inf)
+
+
+def _group_scale(scale: NDArray, key: NDArray) -> NDArray:
+    """Each row's scale raised to the largest of its group (per function)."""
+    ok = key >= 0
+    top = np.zeros(int(key.max()) + 1 if ok.any() else 1)
+    np.maximum.at(top, key[ok], scale[ok])
+    return np.where(ok, np.maximum(scale, top[np.maximum(key, 0)]), scale)
+
+
+def _refine_1d(fam, best, best_t, scale, key, b, f, a, c, va, vc, bd) -> None:
+    """Split candidate intervals until none can hold a value above its group's best by the tolerance."""
     for _ in range(MAX_LEVELS):
         tol = PEAK_RTOL * scale[b, f]
         ub = np.maximum(va, vc) + bd * (c - a) ** 2 / 8
+        top = _group_best(best, key)[b, f]
         # (an overflowed bound cannot be refined: such a case reports what the grid found)
-        keep = (ub > best[b, f] + tol) & (c - a > TTOL * np.maximum(c, fam.step[b])) & np.isfinite(ub)
+        keep = (ub > top + tol) & (c - a > TTOL * np.maximum(c, fam.step[b])) & np.isfinite(ub)
         if not keep.any():
             return
         b, f, a, c, va, vc, bd = (x[keep] for x in (b, f, a, c, va, vc, bd))
@@ -317,13 +347,12 @@ def _scatter_best(best, best_t, b, f, v, t) -> None:
     best_t[b[better], f[better]] = t[better]
 
 
-def _polish_1d(fam, best, best_t, hi) -> None:
-    """Newton on g' = 0 from each maximum (quadratic convergence), kept if it does not lower g."""
-    B, F = best.shape
-    b, f = np.repeat(np.arange(B), F), np.tile(np.arange(F), B)
-    t = best_t.ravel().copy()
+def _polish_1d(fam, best, best_t, hi, wanted) -> None:
+    """Newton on g' = 0 from each wanted maximum (quadratic convergence), kept if it does not lower g."""
+    b, f = np.nonzero(wanted)
+    t = best_t[b, f]
     top = hi[b]
-    v = best.ravel().copy()
+    v = best[b, f]
     for _ in range(3):
         g1 = fam.point_values(b, f, t, 1)
         g2 = fam.point_values(b, f, t, 2)
@@ -333,8 +362,8 @@ def _polish_1d(fam, best, best_t, hi) -> None:
         vn = fam.point_values(b, f, tn, 0)
         ok = vn >= v
         t, v = np.where(ok, tn, t), np.where(ok, vn, v)
-    best[:] = v.reshape(B, F)
-    best_t[:] = t.reshape(B, F)
+    best[b, f] = v
+    best_t[b, f] = t
 
 
 def maximize_field(
@@ -359,7 +388,8 @@ def maximize_field(
     bound (hx^2 sup|f_xx| + ht^2 sup|f_tt|) / 8, with |f_tt| <= sum_j sup|Y_j| sup|Q_j''| over the
     time interval and |f_xx| bounded the same way from its own corner values (Y is smooth between
     the carriages); a rectangle is split across whichever term is larger. The time grid is the
-    coarsest on which the time term stays below ``eps`` of the field's size.
+    coarsest on which the time term stays below ``eps`` of the field's size. ``groups`` as in
+    :func:`maximize`, (B,) or (B, len(objectives)).
     Returns (value, x, tau), each (B, len(objectives)).
     """
     B, n = fam.shape
@@ -380,9 +410,10 @@ def maximize_field(
     best = np.full((B, no), -np.inf)
     best_x, best_t = np.zeros((B, no)), np.zeros((B, no))
     scale = np.zeros((B, no))
+    key = _group_keys(groups, B, no)
     cands = []
     hx = np.diff(x)
-    k0 = np.zeros(B)
+    k0 = np.where((key >= 0).any(axis=1), 0.0, np.inf)
     while True:
         rows = np.flatnonzero(k0 * h < hi)
         if not len(rows):
@@ -395,31 +426,38 @@ def maximize_field(
         Qa, Q2 = sub.grid_bound(tau, 0), sub.grid_bound(tau, 2)
         Mtt = np.einsum("n,bnw->bw", Y0, Q2)
         ht2 = (tau[:, 1:] - tau[:, :-1])[:, None, :] ** 2
-        hx2 = hx[None, :, None] ** 2
         glob = np.einsum("n,bnw->bw", Y2, Qa)
-        pts = (np.arange(Wn + 1)[None, :] <= np.minimum(first, Wn)[:, None])[:, None, :]
+        pts = np.arange(Wn + 1)[None, :] <= np.minimum(first, Wn)[:, None]
+        hx2max = float(np.max(hx)) ** 2 if len(hx) else 0.0
         for o in range(no):
             ws = 1.0 if with_s[o] else 0.0
             A = np.abs(base + sx[None, :, None]) if with_s[o] else np.abs(base)
-            A *= pts  # |f| >= 0: points past the end count as 0
-            flat = A.reshape(R, -1)
-            k = np.argmax(flat, axis=1)
-            val = flat[np.arange(R), k]
-            ix, it = np.unravel_index(k, A.shape[1:])
+            # the largest |f| over the x lines at each instant: first the time intervals whose
+            # rectangles may hold a peak at all, then the x intervals of those alone
+            col = A.max(axis=1) * pts  # |f| >= 0: points past the end count as 0
+            it = np.argmax(col, axis=1)
+            val = col[np.arange(R), it]
+            ix = np.argmax(A[np.arange(R), :, it], axis=1)
             better = val > best[rows, o]
             best[rows, o] = np.where(better, val, best[rows, o])
             best_x[rows, o] = np.where(better, x[ix], best_x[rows, o])
             best_t[rows, o] = np.where(better, tau[np.arange(R), it], best_t[rows, o])
             scale[rows, o] = np.maximum(scale[rows, o], val)
-            corner = np.maximum(
-                np.maximum(A[:, :-1, :-1], A[:, 1:, :-1]), np.maximum(A[:, :-1, 1:], A[:, 1:, 1:])
-            )
-            tol = (best[rows, o] + PEAK_RTOL * scale[rows, o])[:, None, None]
+            top = _group_best(best, key)[rows, o]
+            tol = top + PEAK_RTOL * scale[rows, o]
             # the global bound of f_xx first; where even that clears a rectangle, nothing more is needed
-            rough = corner + (hx2 * (glob + ws * s2)[:, None, :] + ht2 * Mtt[:, None, :]) / 8
-            r, i, j = np.nonzero(valid[:, None, :] & (rough > tol))
+            gxx = glob + ws * s2  # (R, W)
+            screen = np.maximum(col[:, :-1], col[:, 1:]) + (hx2max * gxx + ht2[:, 0] * Mtt) / 8
+            r, j = np.nonzero(valid & (screen > tol[:, None]))
             if not len(r):
                 continue
+            corner = np.maximum(A[r, :, j], A[r, :, j + 1])  # (K, nx)
+            corner = np.maximum(corner[:, :-1], corner[:, 1:])
+            rough = corner + (hx[None, :] ** 2 * gxx[r, j][:, None] + (ht2[r, 0, j] * Mtt[r, j])[:, None]) / 8
+            k, i = np.nonzero(rough > tol[r][:, None])
+            if not len(k):
+                continue
+            r, j, corner = r[k], j[k], corner[k, i]
             # |f_xx| on the rectangle: its largest corner value plus the bilinear error of f_xx itself
             # (|f_xxxx| <= sum |Y_j^(4)| |Q_j| + |s^(4)|, |f_xxtt| <= sum |Y_j''| |Q_j''|)
             cxx = np.zeros(len(r))
@@ -429,9 +467,9 @@ def maximize_field(
             x4 = np.einsum("n,kn->k", Y4, Qa[r, :, j]) + ws * s4
             xtt = np.einsum("n,kn->k", Y2, Q2[r, :, j])
             h2x, h2t = hx[i] ** 2, ht2[r, 0, j]
-            mxx = np.minimum(cxx + (h2x * x4 + h2t * xtt) / 8, glob[r, j] + ws * s2)
-            ub = corner[r, i, j] + (h2x * mxx + h2t * Mtt[r, j]) / 8
-            keep = ub > tol[r, 0, 0]
+            mxx = np.minimum(cxx + (h2x * x4 + h2t * xtt) / 8, gxx[r, j])
+            ub = corner + (h2x * mxx + h2t * Mtt[r, j]) / 8
+            keep = ub > tol[r]
             r, i, j, mxx = r[keep], i[keep], j[keep], mxx[keep]
             if len(r):
                 cands.append(
@@ -448,75 +486,102 @@ def maximize_field(
                         A[r, i + 1, j + 1],
                         mxx,
                         Mtt[r, j],
+                        Yx[i],
+                        Yx[i + 1],
+                        ws * sx[i],
+                        ws * sx[i + 1],
+                        Q[r, :, j],
+                        Q[r, :, j + 1],
+                        np.full(len(r), ws),
                     )
                 )
         k0[rows] += Wn
 
-    def value(oo, b, xs, ts):
-        f = np.einsum("nj,nj->n", shapes(xs, (0,))[0], fam.point_all(b, ts, 0))
-        if static is not None:
-            f = f + np.where(with_s[oo], static[0](xs), 0.0)
-        return np.abs(f)
+    def shape_at(xs):
+        """Y(x) and s(x) at the points xs (each distinct x once: splits share their x lines)."""
+        u, inv = np.unique(xs, return_inverse=True)
+        Y = shapes(u, (0,))[0][inv]
+        return Y, (static[0](u)[inv] if static is not None else np.zeros(len(xs)))
 
-    scale = _group_scale(scale, groups)
+    scale = _group_scale(scale, key)
     if cands:
         c = [np.concatenate(part) for part in zip(*cands)]
-        _refine_2d(value, best, best_x, best_t, scale, (x[-1] - x[0]) * 1e-13, fam.step, *c)
-    _polish_2d(fam, shapes, static, with_s, best, best_x, best_t, x[0], x[-1], hi)
+        _refine_2d(
+            shape_at, fam.point_all, best, best_x, best_t, scale, key, (x[-1] - x[0]) * 1e-13, fam.step, c
+        )
+    _polish_2d(fam, shapes, static, with_s, best, best_x, best_t, x[0], x[-1], hi, key >= 0)
+    best[key < 0] = -np.inf
     return best, best_x, best_t
 
 
-def _refine_2d(
-    value, best, best_x, best_t, scale, xtol, step, o, b, x0, x1, t0, t1, f00, f10, f01, f11, mxx, mtt
-) -> None:
-    """Split candidate rectangles (across the larger error term) until none can beat the incumbent."""
+def _refine_2d(shape_at, q_at, best, best_x, best_t, scale, key, xtol, step, cands) -> None:
+    """Split candidate rectangles (across the larger error term) until none can beat its group's best.
+
+    A rectangle carries Y and s at its x edges and Q at its time edges, so an x split evaluates the
+    shapes at the new x alone and a time split the closed form at the new time alone.
+    """
+    o, b, x0, x1, t0, t1, f00, f10, f01, f11, mxx, mtt, Y0, Y1, S0, S1, Q0, Q1, ws = cands
     for _ in range(MAX_LEVELS):
         ex, et = (x1 - x0) ** 2 * mxx / 8, (t1 - t0) ** 2 * mtt / 8
         ub = np.maximum(np.maximum(f00, f10), np.maximum(f01, f11)) + ex + et
-        keep = (ub > best[b, o] + PEAK_RTOL * scale[b, o]) & np.isfinite(ub)
+        keep = (ub > _group_best(best, key)[b, o] + PEAK_RTOL * scale[b, o]) & np.isfinite(ub)
         keep &= (x1 - x0 > xtol) | (t1 - t0 > TTOL * np.maximum(t1, step[b]))
         if not keep.any():
             return
-        o, b, x0, x1, t0, t1, f00, f10, f01, f11, mxx, mtt, ex, et = (
-            a[keep] for a in (o, b, x0, x1, t0, t1, f00, f10, f01, f11, mxx, mtt, ex, et)
-        )
         sx = ex >= et  # split in x (else in time)
-        xm = np.where(sx, 0.5 * (x0 + x1), x0)
-        tm = np.where(sx, t0, 0.5 * (t0 + t1))
-        # the two new points: on the low and high edges of the other coordinate
-        pa_x, pa_t = np.where(sx, xm, x0), np.where(sx, t0, tm)
-        pb_x, pb_t = np.where(sx, xm, x1), np.where(sx, t1, tm)
-        N = len(o)
-        px, pt = np.r_[pa_x, pb_x], np.r_[pa_t, pb_t]
-        oo, bb = np.r_[o, o], np.r_[b, b]
-        vals = value(oo, bb, px, pt)
-        fa, fb = vals[:N], vals[N:]
-        order = np.argsort(vals)
-        oo, bb, val, xx, tt = oo[order], bb[order], vals[order], px[order], pt[order]
-        better = val > best[bb, oo]
-        best[bb[better], oo[better]] = val[better]
-        best_x[bb[better], oo[better]] = xx[better]
-        best_t[bb[better], oo[better]] = tt[better]
-        # x split: left child corners (f00, fa, f01, fb), right child (fa, f10, fb, f11);
-        # time split: low child (f00, f10, fa, fb), high child (fa, fb, f01, f11)
-        x0, x1 = np.r_[x0, np.where(sx, xm, x0)], np.r_[np.where(sx, xm, x1), x1]
-        t0, t1 = np.r_[t0, np.where(sx, t0, tm)], np.r_[np.where(sx, t1, tm), t1]
-        f00, f10, f01, f11 = (
-            np.r_[f00, fa],
-            np.r_[np.where(sx, fa, f10), np.where(sx, f10, fb)],
-            np.r_[np.where(sx, f01, fa), np.where(sx, fb, f01)],
-            np.r_[fb, f11],
+        X, T = np.flatnonzero(keep & sx), np.flatnonzero(keep & ~sx)
+        # x split: the new x line at both time edges
+        xm = 0.5 * (x0[X] + x1[X])
+        Ym, Sm = shape_at(xm)
+        Sm = Sm * ws[X]
+        fa_x = np.abs(np.einsum("kn,kn->k", Ym, Q0[X]) + Sm)  # (xm, t0)
+        fb_x = np.abs(np.einsum("kn,kn->k", Ym, Q1[X]) + Sm)  # (xm, t1)
+        # time split: the new instant at both x edges
+        tm = 0.5 * (t0[T] + t1[T])
+        Qm = q_at(b[T], tm)
+        fa_t = np.abs(np.einsum("kn,kn->k", Y0[T], Qm) + S0[T])  # (x0, tm)
+        fb_t = np.abs(np.einsum("kn,kn->k", Y1[T], Qm) + S1[T])  # (x1, tm)
+        _scatter_best_2d(
+            best,
+            best_x,
+            best_t,
+            np.r_[b[X], b[X], b[T], b[T]],
+            np.r_[o[X], o[X], o[T], o[T]],
+            np.r_[fa_x, fb_x, fa_t, fb_t],
+            np.r_[xm, xm, x0[T], x1[T]],
+            np.r_[t0[X], t1[X], tm, tm],
         )
-        o, b = np.r_[o, o], np.r_[b, b]
-        mxx, mtt = np.r_[mxx, mxx], np.r_[mtt, mtt]
+        # children: x split left (x0, xm), right (xm, x1); time split low (t0, tm), high (tm, t1)
+        p = np.r_[X, X, T, T]
+        o, b, mxx, mtt, ws = o[p], b[p], mxx[p], mtt[p], ws[p]
+        x0, x1 = np.r_[x0[X], xm, x0[T], x0[T]], np.r_[xm, x1[X], x1[T], x1[T]]
+        t0, t1 = np.r_[t0[X], t0[X], t0[T], tm], np.r_[t1[X], t1[X], tm, t1[T]]
+        Y0, Y1 = np.r_[Y0[X], Ym, Y0[T], Y0[T]], np.r_[Ym, Y1[X], Y1[T], Y1[T]]
+        S0, S1 = np.r_[S0[X], Sm, S0[T], S0[T]], np.r_[Sm, S1[X], S1[T], S1[T]]
+        Q0, Q1 = np.r_[Q0[X], Q0[X], Q0[T], Qm], np.r_[Q1[X], Q1[X], Qm, Q1[T]]
+        f00, f10, f01, f11 = (
+            np.r_[f00[X], fa_x, f00[T], fa_t],
+            np.r_[fa_x, f10[X], f10[T], fb_t],
+            np.r_[f01[X], fb_x, fa_t, f01[T]],
+            np.r_[fb_x, f11[X], fb_t, f11[T]],
+        )
 
 
-def _polish_2d(fam, shapes, static, with_s, best, best_x, best_t, x_lo, x_hi, hi) -> None:
-    """2-D Newton on the gradient of |f| from each maximum, kept where it does not lower the value."""
-    B, no = best.shape
-    b = np.repeat(np.arange(B), no)
-    ws = np.tile(with_s, B)
-    xs, ts, val = best_x.ravel().copy(), best_t.ravel().copy(), best.ravel().copy()
+def _scatter_best_2d(best, best_x, best_t, b, o, v, x, t) -> None:
+    """best[b, o] = max(best, v) with where and when (duplicates resolved by the largest v)."""
+    order = np.argsort(v)
+    b, o, v, x, t = b[order], o[order], v[order], x[order], t[order]
+    better = v > best[b, o]
+    best[b[better], o[better]] = v[better]
+    best_x[b[better], o[better]] = x[better]
+    best_t[b[better], o[better]] = t[better]
+
+
+def _polish_2d(fam, shapes, static, with_s, best, best_x, best_t, x_lo, x_hi, hi, wanted) -> None:
+    """2-D Newton on the gradient of |f| from each wanted maximum, kept where it does not lower it."""
+    b, o = np.nonzero(wanted)
+    ws = with_s[o]
+    xs, ts, val = best_x[b, o], best_t[b, o], best[b, o]
     for _ in range(3):
         Y, Y1, Y2 = shapes(xs, (0, 1, 2))
         Q = [fam.point_all(b, ts, k) for k in (0, 1, 2)]
@@ -550,6 +615,6 @@ def _polish_2d(fam, shapes, static, with_s, best, best_x, best_t, x_lo, x_hi, hi
         vn = np.abs(vn)
         better = vn >= val
         xs, ts, val = np.where(better, xn, xs), np.where(better, tn, ts), np.where(better, vn, val)
-    best[:] = val.reshape(B, no)
-    best_x[:] = xs.reshape(B, no)
-    best_t[:] = ts.reshape(B, no)
+    best[b, o] = val
+    best_x[b, o] = xs
+    best_t[b, o] = ts
