@@ -323,14 +323,20 @@ def test_an_undamped_case_batched_with_a_damped_one_is_computed_as_alone(paper):
     """A batch used the damped (state-space) closed form for every case as soon as one was damped:
     the same motion to roundoff, but a chattering case amplifies a last-digit difference (the random
     case 29 of the test above: its first event 1 ulp off, phi2 6e-8 off after 32 slack events). Now
-    each case keeps its own form, so its row is its single run."""
+    each case keeps its own form, so its row is its single run.
+
+    Every value to 1e-13. Where a smooth peak lies (its position and time) its values fix only to
+    ~sqrt(eps): a batch and a single run, whose grids differ, polish it to points 3e-11 apart, and
+    y_s at that position (phi1's denominator) follows; those to 1e-9 (the issue asks 1e-8)."""
     from hoistdyn.batch import summaries
 
     fast = paper.replace(hoist={"speed": 0.6})  # slack ropes: 30-odd regime changes
     damped = fast.replace(beam={"damping_ratio": 0.02})
     row = summaries([fast, damped])[0]
     single = hd.simulate(fast).summary
+    where = ("static_deflection", "phi1")
     for k, v in single.items():
         if isinstance(v, float):
-            assert row[k] == pytest.approx(v, rel=1e-13, abs=1e-300), k
+            rel = 1e-9 if k.endswith(("_position", "_time")) or k in where else 1e-13
+            assert row[k] == pytest.approx(v, rel=rel, abs=1e-300), k
     assert row["slack_events"] == single["slack_events"] > 10

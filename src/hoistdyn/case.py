@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import tomllib
+from functools import cached_property
 from importlib import resources
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -446,13 +447,13 @@ class Case(_Strict):
                 "lift-off physics"
             )
 
-    @property
+    @cached_property
     def roped_carriages(self) -> tuple[int, ...]:
         """Indices of the carriages with a rope, left one first."""
         idx = [i for i, c in enumerate(self.carriage) if c.rope is not None]
         return tuple(sorted(idx, key=lambda i: self.carriage[i].position))
 
-    @property
+    @cached_property
     def arms(self) -> tuple[float, float]:
         """(l1, l2): horizontal distances of the payload centre from the left and right rope [m]."""
         left, right = (self.carriage[i].position for i in self.roped_carriages)

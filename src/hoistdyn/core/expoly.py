@@ -159,11 +159,11 @@ class ExpPolyFamily:
     def point_values(self, b: NDArray, f: NDArray, tau: NDArray, order: int = 0) -> NDArray:
         """g_{b f}^(order)(tau) for individual (case, function, time) triples, each (N,)."""
         lam = self.lam[b]
-        e = np.exp(lam * tau[:, None]) * lam**order
-        osc = np.einsum("nm,nm->n", e.real, self.w[b, f].real) - np.einsum(
-            "nm,nm->n", e.imag, self.w[b, f].imag
-        )
-        return osc + poly_values(poly_derivative(self.p[b, f], order), tau)
+        e = np.exp(lam * tau[:, None])
+        if order:
+            e *= lam**order
+        osc = np.einsum("nk,nk->n", self._real_weights()[b, f], np.concatenate([e.real, e.imag], axis=1))
+        return osc + poly_values(self._derivative(order)[b, f], tau)
 
     def point_all(self, b: NDArray, tau: NDArray, order: int = 0) -> NDArray:
         """All F functions of cases b at times tau (each (N,)) -> (N, F), one exponential per point."""

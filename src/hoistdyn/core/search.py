@@ -22,7 +22,7 @@ RTOL = 1e-11
 PEAK_RTOL = 1e-9
 #: grids on which the interval bound is this fraction of a function's size: coarser grids cost less
 #: to scan and leave more intervals to split (the results do not depend on them)
-PEAK_EPS = 2e-3
+PEAK_EPS = 2e-2
 EVENT_EPS = 2e-2
 #: relative time tolerance of a located root
 TTOL = 1e-15
@@ -288,7 +288,7 @@ def maximize(
     if cands:
         b, f, a, c, va, vc, bd = (np.concatenate(x) for x in zip(*cands))
         _refine_1d(fam, best, best_t, scale, key, b, f, a, c, va, vc, bd)
-    _polish_1d(fam, best, best_t, hi, key >= 0)
+    _polish_1d(fam, best, best_t, hi, _group_top(best, key))
     best[key < 0] = -np.inf
     return best, best_t
 
@@ -308,6 +308,17 @@ def _group_best(best: NDArray, key: NDArray) -> NDArray:
     top = np.full(int(key.max()) + 1 if ok.any() else 1, -np.inf)
     np.maximum.at(top, key[ok], best[ok])
     return np.where(ok, top[np.maximum(key, 0)], np.inf)
+
+
+def _group_top(best: NDArray, key: NDArray) -> NDArray:
+    """(B, F) True at one row of each group holding the group's best value (the one to polish)."""
+    b, f = np.nonzero(key >= 0)
+    order = np.lexsort((best[b, f], key[b, f]))  # by group, then value: each group's best last
+    k = key[b, f][order]
+    last = np.append(k[1:] != k[:-1], True)
+    out = np.zeros(key.shape, bool)
+    out[b[order[last]], f[order[last]]] = True
+    return out
 
 
 def _group_scale(scale: NDArray, key: NDArray) -> NDArray:
@@ -332,14 +343,19 @@ def _refine_1d(fam, best, best_t, scale, key, b, f, a, c, va, vc, bd) -> None:
         m = 0.5 * (a + c)
         vm = fam.point_values(b, f, m, 0)
         _scatter_best(best, best_t, b, f, vm, m)
-        b, f = np.r_[b, b], np.r_[f, f]
-        a, c, va, vc = np.r_[a, m], np.r_[m, c], np.r_[va, vm], np.r_[vm, vc]
-        bd = np.r_[bd, bd]
+        b, f = np.concatenate((b, b)), np.concatenate((f, f))
+        a, c, va, vc = (
+            np.concatenate((a, m)),
+            np.concatenate((m, c)),
+            np.concatenate((va, vm)),
+            np.concatenate((vm, vc)),
+        )
+        bd = np.concatenate((bd, bd))
 
 
 def _scatter_best(best, best_t, b, f, v, t) -> None:
     """best[b, f] = max(best, v) with the time of the maximum (duplicates resolved by the largest v)."""
-    order = np.argsort(v)
+    order = np.argsort(v, kind="stable")  # ties: the first found wins, whatever else is in the batch
     b, f, v, t = b[order], f[order], v[order], t[order]
     better = v > best[b, f]
     # with duplicate (b, f) the last write wins, and the sort puts the largest last
@@ -374,7 +390,7 @@ def maximize_field(
     objectives,
     static=None,
     hi: NDArray | None = None,
-    eps: float = 2e-3,
+    eps: float = 1e-2,
     groups: NDArray | None = None,
 ):
     """Global maxima over (x, tau) of ``|Y(x)^T Q(tau) + [s(x)]|``, e.g. the girder deflection.
@@ -509,7 +525,7 @@ def maximize_field(
         _refine_2d(
             shape_at, fam.point_all, best, best_x, best_t, scale, key, (x[-1] - x[0]) * 1e-13, fam.step, c
         )
-    _polish_2d(fam, shapes, static, with_s, best, best_x, best_t, x[0], x[-1], hi, key >= 0)
+    _polish_2d(fam, shapes, static, with_s, best, best_x, best_t, x[0], x[-1], hi, _group_top(best, key))
     best[key < 0] = -np.inf
     return best, best_x, best_t
 
@@ -545,31 +561,31 @@ def _refine_2d(shape_at, q_at, best, best_x, best_t, scale, key, xtol, step, can
             best,
             best_x,
             best_t,
-            np.r_[b[X], b[X], b[T], b[T]],
-            np.r_[o[X], o[X], o[T], o[T]],
-            np.r_[fa_x, fb_x, fa_t, fb_t],
-            np.r_[xm, xm, x0[T], x1[T]],
-            np.r_[t0[X], t1[X], tm, tm],
+            np.concatenate((b[X], b[X], b[T], b[T])),
+            np.concatenate((o[X], o[X], o[T], o[T])),
+            np.concatenate((fa_x, fb_x, fa_t, fb_t)),
+            np.concatenate((xm, xm, x0[T], x1[T])),
+            np.concatenate((t0[X], t1[X], tm, tm)),
         )
         # children: x split left (x0, xm), right (xm, x1); time split low (t0, tm), high (tm, t1)
-        p = np.r_[X, X, T, T]
+        p = np.concatenate((X, X, T, T))
         o, b, mxx, mtt, ws = o[p], b[p], mxx[p], mtt[p], ws[p]
-        x0, x1 = np.r_[x0[X], xm, x0[T], x0[T]], np.r_[xm, x1[X], x1[T], x1[T]]
-        t0, t1 = np.r_[t0[X], t0[X], t0[T], tm], np.r_[t1[X], t1[X], tm, t1[T]]
-        Y0, Y1 = np.r_[Y0[X], Ym, Y0[T], Y0[T]], np.r_[Ym, Y1[X], Y1[T], Y1[T]]
-        S0, S1 = np.r_[S0[X], Sm, S0[T], S0[T]], np.r_[Sm, S1[X], S1[T], S1[T]]
-        Q0, Q1 = np.r_[Q0[X], Q0[X], Q0[T], Qm], np.r_[Q1[X], Q1[X], Qm, Q1[T]]
+        x0, x1 = np.concatenate((x0[X], xm, x0[T], x0[T])), np.concatenate((xm, x1[X], x1[T], x1[T]))
+        t0, t1 = np.concatenate((t0[X], t0[X], t0[T], tm)), np.concatenate((t1[X], t1[X], tm, t1[T]))
+        Y0, Y1 = np.concatenate((Y0[X], Ym, Y0[T], Y0[T])), np.concatenate((Ym, Y1[X], Y1[T], Y1[T]))
+        S0, S1 = np.concatenate((S0[X], Sm, S0[T], S0[T])), np.concatenate((Sm, S1[X], S1[T], S1[T]))
+        Q0, Q1 = np.concatenate((Q0[X], Q0[X], Q0[T], Qm)), np.concatenate((Q1[X], Q1[X], Qm, Q1[T]))
         f00, f10, f01, f11 = (
-            np.r_[f00[X], fa_x, f00[T], fa_t],
-            np.r_[fa_x, f10[X], f10[T], fb_t],
-            np.r_[f01[X], fb_x, fa_t, f01[T]],
-            np.r_[fb_x, f11[X], fb_t, f11[T]],
+            np.concatenate((f00[X], fa_x, f00[T], fa_t)),
+            np.concatenate((fa_x, f10[X], f10[T], fb_t)),
+            np.concatenate((f01[X], fb_x, fa_t, f01[T])),
+            np.concatenate((fb_x, f11[X], fb_t, f11[T])),
         )
 
 
 def _scatter_best_2d(best, best_x, best_t, b, o, v, x, t) -> None:
     """best[b, o] = max(best, v) with where and when (duplicates resolved by the largest v)."""
-    order = np.argsort(v)
+    order = np.argsort(v, kind="stable")  # ties: the first found wins, whatever else is in the batch
     b, o, v, x, t = b[order], o[order], v[order], x[order], t[order]
     better = v > best[b, o]
     best[b[better], o[better]] = v[better]
