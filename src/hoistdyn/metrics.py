@@ -42,15 +42,15 @@ def point_load_deflection(span: float, ei: float, positions, loads, x: NDArray) 
     """w, w' at x [m] under downward point loads P at ``positions`` (simply supported, closed form);
     w'' is M / EI (:func:`hoistdyn.girder.point_load_moment`)."""
     x = np.asarray(x, float)
-    w, w1 = np.zeros_like(x), np.zeros_like(x)
-    for a, P in zip(positions, loads):
-        left = x <= a
-        # mirror the right part so the formula of the left part serves both
-        u = np.where(left, x, span - x)
-        b = np.where(left, span - a, a)
-        s = np.where(left, 1.0, -1.0)
-        w -= P * b * u * (span**2 - b**2 - u**2) / (6 * ei * span)
-        w1 -= s * P * b * (span**2 - b**2 - 3 * u**2) / (6 * ei * span)
+    xs = x[..., None]  # every load at once: (..., loads)
+    a, P = np.asarray(positions, float), np.asarray(loads, float)
+    left = xs <= a
+    # mirror the right part so the formula of the left part serves both
+    u = np.where(left, xs, span - xs)
+    b = np.where(left, span - a, a)
+    c = P * b / (6 * ei * span)
+    w = -(c * u * (span**2 - b**2 - u**2)).sum(axis=-1)
+    w1 = -(np.where(left, c, -c) * (span**2 - b**2 - 3 * u**2)).sum(axis=-1)
     return w, w1
 
 

@@ -21,8 +21,9 @@ from pydantic import BaseModel
 
 from .case import Case, CaseError, case_from_dict
 
-#: cases per task: the unit of work in-process and on Dask alike, so results are identical
-CHUNK = 250
+#: cases per task: the unit of work in-process and on Dask alike, so results are identical (a larger
+#: batch spreads the engine's per-round Python work over more cases: 500 runs ~20 % faster than 250)
+CHUNK = 500
 #: threads for in-process sweeps (the machine has 2 cores)
 THREADS = max(1, min(4, os.cpu_count() or 1))
 
