@@ -277,7 +277,7 @@ def summary_columns(
     if md.tension_only:  # F = max(0, k s + c s'): only roundoff at a slackening instant is below 0
         rope_min, rope_max = np.maximum(rope_min, 0.0), np.maximum(rope_max, 0.0)
     wound = np.array(
-        [dr.wound_in(np.array([te]), sw)[0] for dr, te, sw in zip(run.drives, tend, run.drive_switch)]
+        [float(dr.piece_at(te, sw)[0].at(te)) for dr, te, sw in zip(run.drives, tend, run.drive_switch)]
     )
     l0 = np.array([[cs.carriage[i].rope.length for i in cs.roped_carriages] for cs in cases])
     ok = np.array([e is None for e in run.errors])

@@ -342,7 +342,7 @@ def _refine_1d(fam, best, best_t, scale, key, b, f, a, c, va, vc, bd) -> None:
         b, f, a, c, va, vc, bd = (x[keep] for x in (b, f, a, c, va, vc, bd))
         m = 0.5 * (a + c)
         vm = fam.point_values(b, f, m, 0)
-        _scatter_best(best, best_t, b, f, vm, m)
+        _scatter_best(best, b, f, vm, (best_t, m))
         b, f = np.concatenate((b, b)), np.concatenate((f, f))
         a, c, va, vc = (
             np.concatenate((a, m)),
@@ -353,14 +353,23 @@ def _refine_1d(fam, best, best_t, scale, key, b, f, a, c, va, vc, bd) -> None:
         bd = np.concatenate((bd, bd))
 
 
-def _scatter_best(best, best_t, b, f, v, t) -> None:
-    """best[b, f] = max(best, v) with the time of the maximum (duplicates resolved by the largest v)."""
-    order = np.argsort(v, kind="stable")  # ties: the first found wins, whatever else is in the batch
-    b, f, v, t = b[order], f[order], v[order], t[order]
-    better = v > best[b, f]
-    # with duplicate (b, f) the last write wins, and the sort puts the largest last
-    best[b[better], f[better]] = v[better]
-    best_t[b[better], f[better]] = t[better]
+def _scatter_best(best, b, f, v, *where) -> None:
+    """best[b, f] = max(best, v), and each (target, values) pair of ``where`` written where it rose.
+
+    Among equal values for one (b, f) the first in order wins: the order of one case's points is its
+    own, so the choice does not depend on the other cases of a batch. NaN never wins.
+    """
+    flat = b * best.shape[1] + f
+    top = best.reshape(-1).copy()
+    np.fmax.at(top, flat, v)
+    win = np.flatnonzero((v == top[flat]) & (v > best.reshape(-1)[flat]))
+    if not len(win):
+        return
+    win = win[np.unique(flat[win], return_index=True)[1]]
+    bw, fw = b[win], f[win]
+    best[bw, fw] = v[win]
+    for target, values in where:
+        target[bw, fw] = values[win]
 
 
 def _polish_1d(fam, best, best_t, hi, wanted) -> None:
@@ -557,15 +566,13 @@ def _refine_2d(shape_at, q_at, best, best_x, best_t, scale, key, xtol, step, can
         Qm = q_at(b[T], tm)
         fa_t = np.abs(np.einsum("kn,kn->k", Y0[T], Qm) + S0[T])  # (x0, tm)
         fb_t = np.abs(np.einsum("kn,kn->k", Y1[T], Qm) + S1[T])  # (x1, tm)
-        _scatter_best_2d(
+        _scatter_best(
             best,
-            best_x,
-            best_t,
             np.concatenate((b[X], b[X], b[T], b[T])),
             np.concatenate((o[X], o[X], o[T], o[T])),
             np.concatenate((fa_x, fb_x, fa_t, fb_t)),
-            np.concatenate((xm, xm, x0[T], x1[T])),
-            np.concatenate((t0[X], t1[X], tm, tm)),
+            (best_x, np.concatenate((xm, xm, x0[T], x1[T]))),
+            (best_t, np.concatenate((t0[X], t1[X], tm, tm))),
         )
         # children: x split left (x0, xm), right (xm, x1); time split low (t0, tm), high (tm, t1)
         p = np.concatenate((X, X, T, T))
@@ -581,16 +588,6 @@ def _refine_2d(shape_at, q_at, best, best_x, best_t, scale, key, xtol, step, can
             np.concatenate((f01[X], fb_x, fa_t, f01[T])),
             np.concatenate((fb_x, f11[X], fb_t, f11[T])),
         )
-
-
-def _scatter_best_2d(best, best_x, best_t, b, o, v, x, t) -> None:
-    """best[b, o] = max(best, v) with where and when (duplicates resolved by the largest v)."""
-    order = np.argsort(v, kind="stable")  # ties: the first found wins, whatever else is in the batch
-    b, o, v, x, t = b[order], o[order], v[order], x[order], t[order]
-    better = v > best[b, o]
-    best[b[better], o[better]] = v[better]
-    best_x[b[better], o[better]] = x[better]
-    best_t[b[better], o[better]] = t[better]
 
 
 def _polish_2d(fam, shapes, static, with_s, best, best_x, best_t, x_lo, x_hi, hi, wanted) -> None:
