@@ -150,11 +150,14 @@ def _resolve(fam, rr, ee, flagged, a, b, Va, Vb, scale, h) -> NDArray:
     count = flagged.sum(axis=1)
     # push the flagged intervals in reverse order: the leftmost is on top
     order = np.argsort(~flagged, axis=1, kind="stable")  # flagged first, in time order
-    for k in range(int(count.max())):
-        sel = np.flatnonzero(count > k)
-        j = order[sel, count[sel] - 1 - k]
-        sa[sel, k], sb[sel, k] = a[sel, j], b[sel, j]
-        sva[sel, :, k], svb[sel, :, k] = Va[sel, :, j], Vb[sel, :, j]
+    K = int(count.max())
+    slot = np.arange(K)[None, :]
+    j = np.take_along_axis(order, np.clip(count[:, None] - 1 - slot, 0, W - 1), axis=1)  # (R, K)
+    used = slot < count[:, None]
+    sa[:, :K] = np.where(used, np.take_along_axis(a, j, axis=1), 0.0)
+    sb[:, :K] = np.where(used, np.take_along_axis(b, j, axis=1), 0.0)
+    sva[:, :, :K] = np.where(used[:, None], np.take_along_axis(Va, j[:, None, :], axis=2), 0.0)
+    svb[:, :, :K] = np.where(used[:, None], np.take_along_axis(Vb, j[:, None, :], axis=2), 0.0)
     sp = count.copy()
     root = np.full(R, np.inf)
     for _ in range(MAX_LEVELS * (W + 2)):
