@@ -108,3 +108,26 @@ def test_field_maximum_is_never_below_a_dense_sample():
     assert np.all(val[:, 0] >= dmax - 1e-7 * dmax)
     again = np.abs(np.einsum("bn,bn->b", shapes(xs[:, 0])[0], fam.point_all(np.arange(12), ts[:, 0], 0)))
     np.testing.assert_allclose(again, val[:, 0], rtol=1e-12)
+
+
+def test_a_group_certifies_its_own_maximum_and_skips_the_rows_not_wanted():
+    """Rows of one group are the regimes of one case: the group's maximum must equal the largest of
+    the rows searched alone (each row's own maximum certified), a row marked -1 gives -inf, and the
+    other rows report values they take (lower bounds of their own maxima)."""
+    rng = np.random.default_rng(11)
+    fam = random_family(rng, 24, 3)
+    alone, _ = maximize(fam)
+    groups = np.repeat(np.arange(8), 3)  # 8 cases of 3 regimes
+    wanted = np.broadcast_to(groups[:, None], (24, 3)).copy()
+    wanted[::5, 1] = -1  # a read-out that does not count in some regimes
+    val, tau = maximize(fam, groups=wanted)
+    assert np.all(np.isneginf(val[wanted < 0]))
+    ref = np.where(wanted >= 0, alone, -np.inf).reshape(8, 3, 3).max(axis=1)
+    got = val.reshape(8, 3, 3).max(axis=1)
+    scale = np.abs(alone).reshape(8, 3, 3).max(axis=1)
+    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-9 * scale.max())
+    b, f = np.nonzero(wanted >= 0)
+    np.testing.assert_allclose(
+        fam.point_values(b, f, tau[b, f], 0), val[b, f], rtol=0, atol=1e-12 * scale.max()
+    )
+    assert np.all(val[b, f] <= alone[b, f] + 1e-12 * scale.max())
