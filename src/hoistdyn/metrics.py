@@ -195,7 +195,7 @@ def summary_columns(
     released = run.release_time if run.release_time is not None else np.full(B, np.nan)
     first_slack = np.full((B, 2), np.nan)
     # every segment's read-outs in one family, so each search runs once over all of them
-    fams, qfams, mfams, offsets = [], [], [], [0]
+    fams, qfams, mfams, offsets, wanted = [], [], [], [0], []
     for seg in run.segments:
         sys, sol = seg.system, seg.solution
         cd = sys.carriage_displacement()
@@ -204,13 +204,26 @@ def summary_columns(
         vel = sys.coordinate(n, 1, md.length[seg.cases])
         rise = sys.coordinate(n, 0, md.length[seg.cases])
         ang = sys.coordinate(n + 1, 0, 1.0)
-        fams.append(
-            sol.family(
-                Functional.stack(
-                    [cd, -cd, F, -F, fsum, sys.support_reaction(), -vel, vel, -ang, ang, -fsum, -rise]
-                )
-            )
-        )
+        # each read-out with the regimes in which it counts (elsewhere it is not searched: -inf)
+        lift, every = seg.lifting, np.ones(len(seg.cases), bool)
+        after_release = seg.t0 >= released[seg.cases]  # NaN (no release): False
+        use_f = lift if paper else every  # eq. 33 of the paper form: the lifting phase
+        reads = [
+            (cd, every),
+            (-cd, every),
+            (F, every),
+            (-F, lift),
+            (fsum, use_f),
+            (sys.support_reaction(), every),
+            (-vel, lift),
+            (vel, lift),
+            (-ang, lift),
+            (ang, lift),
+            (-fsum, after_release),
+            (-rise, lift),
+        ]
+        fams.append(sol.family(Functional.stack([r for r, _ in reads])))
+        wanted.append(np.concatenate([np.repeat(when[:, None], r.F, axis=1) for r, when in reads], axis=1))
         qfams.append(sol.family(sys.coordinate_block(n)))
         mfams.append(sol.family(Functional.stack([sys.coordinate_block(n), sys.girder_load()])))
         offsets.append(offsets[-1] + len(seg.cases))
@@ -218,7 +231,9 @@ def summary_columns(
     if run.segments:
         kind = type(fams[0])
         groups = np.concatenate([seg.cases for seg in run.segments])
-        val_all, tau_all = maximize(kind.concat(fams), groups=_wanted(run, groups, ncar, released))
+        val_all, tau_all = maximize(
+            kind.concat(fams), groups=np.where(np.concatenate(wanted), groups[:, None], -1)
+        )
         fv_all, fx_all, ft_all = maximize_field(
             kind.concat(qfams), shapes, norms, x_lines, [False, True], static, groups=groups
         )
@@ -233,29 +248,26 @@ def summary_columns(
         )
     for k, seg in enumerate(run.segments):
         rows, lift = seg.cases, seg.lifting
-        R = len(rows)
         part = slice(offsets[k], offsets[k + 1])
         val, t = val_all[part], seg.t0[:, None] + tau_all[part]
         d = np.maximum(val[:, :ncar], val[:, ncar : 2 * ncar])
         dt = np.where(val[:, :ncar] >= val[:, ncar : 2 * ncar], t[:, :ncar], t[:, ncar : 2 * ncar])
         peaks["disp"].merge(rows, d, dt)
         c = 2 * ncar
+        # (a read-out that does not count in this regime comes back as -inf)
         peaks["rope_max"].merge(rows, val[:, c : c + 2], t[:, c : c + 2])
-        after = lift[:, None]
-        peaks["rope_min"].merge(rows, np.where(after, val[:, c + 2 : c + 4], -np.inf), t[:, c + 2 : c + 4])
-        use_f = lift if paper else np.ones(R, bool)  # eq. 33 of the paper form: the lifting phase
-        peaks["fsum"].merge(rows, np.where(use_f, val[:, c + 4], -np.inf), t[:, c + 4])
+        peaks["rope_min"].merge(rows, val[:, c + 2 : c + 4], t[:, c + 2 : c + 4])
+        peaks["fsum"].merge(rows, val[:, c + 4], t[:, c + 4])
         peaks["react"].merge(rows, val[:, c + 5 : c + 7], t[:, c + 5 : c + 7])
         for i, name in enumerate(("vmin", "vmax", "amin", "amax")):
-            peaks[name].merge(rows, np.where(lift, val[:, c + 7 + i], -np.inf), t[:, c + 7 + i])
+            peaks[name].merge(rows, val[:, c + 7 + i], t[:, c + 7 + i])
         for i, taut in enumerate(seg.regime.taut):
             if not taut:  # the first instant each rope is slack after lift-off
                 first_slack[rows, i] = np.where(
                     lift, np.fmin(first_slack[rows, i], seg.t0), first_slack[rows, i]
                 )
-        after_release = seg.t0 >= released[rows]  # NaN (no release): False
-        peaks["fsum_min"].merge(rows, np.where(after_release, val[:, c + 11], -np.inf), t[:, c + 11])
-        peaks["ymin"].merge(rows, np.where(lift, val[:, c + 12], -np.inf), t[:, c + 12])
+        peaks["fsum_min"].merge(rows, val[:, c + 11], t[:, c + 11])
+        peaks["ymin"].merge(rows, val[:, c + 12], t[:, c + 12])
         # the girder: largest |y(x, t)|, dynamic and with the self-weight
         fv, fx, ft = fv_all[part], fx_all[part], ft_all[part]
         peaks["d3"].merge(rows, fv[:, 0], seg.t0 + ft[:, 0], fx[:, 0])
@@ -350,18 +362,6 @@ def summary_columns(
     return cols
 
 
-def _wanted(run: Run, groups: NDArray, ncar: int, released: NDArray) -> NDArray:
-    """(rows, F) case of each segment's read-out in the one family of summary_columns, -1 where it
-    does not count (the ones taken after lift-off or after a release): nothing is searched there."""
-    lift = np.concatenate([seg.lifting for seg in run.segments])
-    rel = np.concatenate([seg.t0 >= released[seg.cases] for seg in run.segments])
-    every = np.ones(len(groups), bool)
-    use_f = lift if run.model.formulation == "paper" else every
-    # the order of the read-outs in summary_columns' Functional.stack
-    masks = [every] * (2 * ncar + 2) + [lift] * 2 + [use_f] + [every] * 2 + [lift] * 4 + [rel, lift]
-    return np.where(np.stack(masks, axis=1), groups[:, None], -1)
-
-
 def _section_moduli(cases: Sequence[Case]) -> NDArray:
     """W [m^3] per case; NaN where the case gives none (then no stress is reported)."""
     return np.array([np.nan if (w := cs.beam.elastic_section_modulus) is None else w for cs in cases])
@@ -377,11 +377,10 @@ def _phi2_columns(run: Run) -> dict[str, NDArray]:
             groups = np.where(np.concatenate([seg.lifting for seg in run.segments]), groups, -1)
         val_all, tau_all = maximize(type(fams[0]).concat(fams), groups=groups)
         start = 0
-        for seg in run.segments:
+        for seg in run.segments:  # (the regimes left out above come back as -inf)
             part = slice(start, start + len(seg.cases))
             start = part.stop
-            use = seg.lifting if md.formulation == "paper" else np.ones(len(seg.cases), bool)
-            peak.merge(seg.cases, np.where(use, val_all[part, 0], -np.inf), seg.t0 + tau_all[part, 0])
+            peak.merge(seg.cases, val_all[part, 0], seg.t0 + tau_all[part, 0])
     fmax = peak.result
     ok = np.array([e is None for e in run.errors])
     cols = {

@@ -158,22 +158,22 @@ class ExpPolyFamily:
 
     def point_values(self, b: NDArray, f: NDArray, tau: NDArray, order: int = 0) -> NDArray:
         """g_{b f}^(order)(tau) for individual (case, function, time) triples, each (N,)."""
-        lam = self.lam[b]
-        e = np.exp(lam * tau[:, None])
-        if order:
-            e *= lam**order
-        osc = np.einsum("nk,nk->n", self._real_weights()[b, f], np.concatenate([e.real, e.imag], axis=1))
+        osc = np.einsum("nk,nk->n", self._real_weights()[b, f], self._exponentials(b, tau, order))
         return osc + poly_values(self._derivative(order)[b, f], tau)
 
     def point_all(self, b: NDArray, tau: NDArray, order: int = 0) -> NDArray:
         """All F functions of cases b at times tau (each (N,)) -> (N, F), one exponential per point."""
+        osc = np.einsum("nfk,nk->nf", self._real_weights()[b], self._exponentials(b, tau, order))
+        return osc + poly_values(self._derivative(order)[b], tau[:, None])
+
+    def _exponentials(self, b: NDArray, tau: NDArray, order: int) -> NDArray:
+        """[Re, Im] of lambda^order exp(lambda tau) at one time per point (N, 2 m): with the real
+        weights [Re w, -Im w], Re(w e) is one real product per point."""
         lam = self.lam[b]
-        e = np.exp(lam * tau[:, None])  # (N, m)
+        e = np.exp(lam * tau[:, None])
         if order:
             e *= lam**order
-        # Re(w e) = [Re w, -Im w] . [Re e, Im e]: one real product per point
-        osc = np.einsum("nfk,nk->nf", self._real_weights()[b], np.concatenate([e.real, e.imag], axis=1))
-        return osc + poly_values(self._derivative(order)[b], tau[:, None])
+        return np.concatenate([e.real, e.imag], axis=1)
 
     def _real_weights(self) -> NDArray:
         if "_wc" not in self.__dict__:

@@ -51,6 +51,12 @@ def _window(fam, k0: NDArray, W: int, hi: NDArray):
     return tau, V, valid, first
 
 
+def _largest_bound(bnd: NDArray) -> NDArray:
+    """max over a window's intervals of a grid bound (B, F, W) -> (B, F); a bound constant over the
+    window (undamped) comes as a broadcast view, read at its first interval."""
+    return bnd[:, :, 0] if bnd.strides[2] == 0 else bnd.max(axis=2)
+
+
 def _needed(k0: NDArray, h: NDArray, hi: NDArray, W: int) -> int:
     """Grid intervals this window needs: the most any case has left, at most W."""
     return int(min(W, max(1, np.ceil(np.max((hi - k0 * h) / h) - 1e-9))))
@@ -98,8 +104,7 @@ def first_rise(fam, lo: NDArray, hi: NDArray) -> NDArray:
         # a flagged interval has both functions' max(g_a, g_b) + bound h^2 / 8 >= RTOL scale (or both
         # ends >= 0): first the (case, event) rows with such intervals by the window's largest bound
         # term, then the exact test on those rows alone
-        bmax = gb[:, :, 0] if gb.strides[2] == 0 else gb.max(axis=2)
-        floor = np.minimum(0.0, RTOL * scale[rows] - bmax * hw.max(axis=1)[:, None] ** 2 / 8)
+        floor = np.minimum(0.0, RTOL * scale[rows] - _largest_bound(gb) * hw.max(axis=1)[:, None] ** 2 / 8)
         above = V >= floor[:, :, None]
         near = above[:, :, :-1] | above[:, :, 1:]
         near = near[:, 0::2] & near[:, 1::2]  # (R, E, W)
@@ -276,8 +281,7 @@ def maximize(
         thr = _group_best(best, key)[rows] + PEAK_RTOL * scale[rows]
         # an interval is kept when max(g_a, g_b) + bound h^2 / 8 > thr: first the intervals with an
         # end above thr less the window's largest bound term, then the exact test on those alone
-        bmax = bnd[:, :, 0] if bnd.strides[2] == 0 else bnd.max(axis=2)  # (a constant bound: a view)
-        above = V > (thr - bmax * hw.max(axis=1)[:, None] ** 2 / 8)[:, :, None]
+        above = V > (thr - _largest_bound(bnd) * hw.max(axis=1)[:, None] ** 2 / 8)[:, :, None]
         r, f, jj = np.nonzero((above[:, :, :-1] | above[:, :, 1:]) & valid[:, None, :])
         ub = np.maximum(V[r, f, jj], V[r, f, jj + 1]) + bnd[r, f, jj] * hw[r, jj] ** 2 / 8
         keep = ub > thr[r, f]
@@ -305,12 +309,17 @@ def _group_keys(groups: NDArray | None, B: int, F: int) -> NDArray:
     return np.where(G >= 0, G * F + np.arange(F)[None, :], -1)
 
 
-def _group_best(best: NDArray, key: NDArray) -> NDArray:
-    """The best value of each row's group (inf where the row is not wanted: nothing is kept there)."""
+def _group_max(values: NDArray, key: NDArray, elsewhere) -> NDArray:
+    """The largest of ``values`` over each row's group, ``elsewhere`` where the row is not wanted."""
     ok = key >= 0
     top = np.full(int(key.max()) + 1 if ok.any() else 1, -np.inf)
-    np.maximum.at(top, key[ok], best[ok])
-    return np.where(ok, top[np.maximum(key, 0)], np.inf)
+    np.maximum.at(top, key[ok], values[ok])
+    return np.where(ok, top[np.maximum(key, 0)], elsewhere)
+
+
+def _group_best(best: NDArray, key: NDArray) -> NDArray:
+    """The best value of each row's group (inf where the row is not wanted: nothing is kept there)."""
+    return _group_max(best, key, np.inf)
 
 
 def _group_top(best: NDArray, key: NDArray) -> NDArray:
@@ -326,10 +335,7 @@ def _group_top(best: NDArray, key: NDArray) -> NDArray:
 
 def _group_scale(scale: NDArray, key: NDArray) -> NDArray:
     """Each row's scale raised to the largest of its group (per function)."""
-    ok = key >= 0
-    top = np.zeros(int(key.max()) + 1 if ok.any() else 1)
-    np.maximum.at(top, key[ok], scale[ok])
-    return np.where(ok, np.maximum(scale, top[np.maximum(key, 0)]), scale)
+    return _group_max(scale, key, scale)
 
 
 def _refine_1d(fam, best, best_t, scale, key, b, f, a, c, va, vc, bd) -> None:
