@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from hoistdyn.core.expoly import ExpPolyFamily
-from hoistdyn.core.search import first_rise, maximize, maximize_field
+from hoistdyn.core.search import first_rise, hermite_max, maximize, maximize_field
 
 
 def random_family(rng, B, F, m=6, damped=True):
@@ -131,3 +131,63 @@ def test_a_group_certifies_its_own_maximum_and_skips_the_rows_not_wanted():
         fam.point_values(b, f, tau[b, f], 0), val[b, f], rtol=0, atol=1e-12 * scale.max()
     )
     assert np.all(val[b, f] <= alone[b, f] + 1e-12 * scale.max())
+
+
+def test_hermite_maximum_is_the_cubics_largest_value():
+    """The interpolant's peak (the 1-D search's bound and split point) against a dense sample."""
+    rng = np.random.default_rng(7)
+    n = 300
+    va, vc, da, dc = rng.normal(size=(4, n))
+    da[: n // 4] = 0.0  # a vanishing cubic coefficient (a quadratic) and flat ends
+    dc[: n // 8] = 0.0
+    h = rng.uniform(1e-3, 2.0, n)
+    s = np.linspace(0.0, 1.0, 100_001)[:, None]
+    H = (
+        (2 * s**3 - 3 * s**2 + 1) * va
+        + (s**3 - 2 * s**2 + s) * h * da
+        + (-2 * s**3 + 3 * s**2) * vc
+        + (s**3 - s**2) * h * dc
+    )
+    top, at = hermite_max(va, vc, da, dc, h)
+    scale = np.abs(H).max(axis=0)
+    # never below the sample, above it by at most |H''| times the sample's spacing squared
+    assert np.all(top >= H.max(axis=0) - 1e-14 * scale)
+    assert np.all(top <= H.max(axis=0) + 1e-8 * scale)
+    # and it is the interpolant's value where it says
+    k = np.rint(at * 100_000).astype(int)
+    np.testing.assert_allclose(H[k, np.arange(n)], top, rtol=0, atol=1e-8 * scale.max())
+    assert np.all((at >= 0) & (at <= 1))
+
+
+def test_first_rise_of_a_pair_lingering_below_zero():
+    """min(g_a, g_b) with g_a just below zero over many grid intervals before it rises: the first
+    instant both are >= 0, against a dense sample and a bracketing root finder."""
+    from scipy.optimize import brentq
+
+    B = 30
+    rng = np.random.default_rng(8)
+    w1 = rng.uniform(20.0, 60.0, B)
+    t_up = rng.uniform(0.5, 1.5, B)  # where g_a rises through zero
+    # g_a = -1e-9 + 1e-3 (t - t_up) - 1e-6 sin(w1 t): nearly zero and flat for a long stretch;
+    # g_b = sin(w1 t / 3) + 0.2: its own zeros interleave
+    lam = np.stack([1j * w1, 1j * w1 / 3], axis=1)
+    w = np.zeros((B, 2, 2), complex)
+    w[:, 0, 0] = 1j * 1e-6  # Re(1j e^{i w t}) = -sin(w t)
+    w[:, 1, 1] = -1j  # sin(w t / 3)
+    p = np.zeros((B, 2, 2))
+    p[:, 0, 0], p[:, 0, 1] = -1e-9 - 1e-3 * t_up, 1e-3
+    p[:, 1, 0] = 0.2
+    fam = ExpPolyFamily(lam, w, p, np.full(B, 3.0))
+    roots = first_rise(fam, np.zeros((B, 1)), fam.duration)[:, 0]
+    t = np.linspace(0.0, 3.0, 300_001)
+    v = fam.values(np.broadcast_to(t, (B, len(t))), 0).min(axis=1)
+    for b in range(B):
+        k = np.argmax(v[b] >= 0)
+        assert v[b, k] >= 0 and np.all(v[b, :k] < 0)
+
+        # the sample's first non-negative point brackets the root with the point before it
+        def g(tau, b=b):
+            return fam.point_values(np.array([b, b]), np.array([0, 1]), np.full(2, tau), 0).min()
+
+        exact = brentq(g, t[k - 1], t[k], xtol=1e-15, rtol=1e-15)
+        assert roots[b] == pytest.approx(exact, rel=1e-12, abs=1e-14)

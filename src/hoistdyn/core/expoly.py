@@ -58,6 +58,9 @@ class ExpPolyFamily:
     duration (B,): each case's function lives on [0, duration].
     """
 
+    #: every derivative is continuous, so a search may bound g by its cubic Hermite interpolant
+    smooth = True
+
     def __init__(self, lam: NDArray, w: NDArray, p: NDArray, duration: NDArray):
         # trim the polynomial to its highest non-zero power (most read-outs are at most linear)
         nonzero = np.flatnonzero(np.any(p != 0, axis=(0, 1)))
@@ -160,6 +163,19 @@ class ExpPolyFamily:
         """g_{b f}^(order)(tau) for individual (case, function, time) triples, each (N,)."""
         osc = np.einsum("nk,nk->n", self._real_weights()[b, f], self._exponentials(b, tau, order))
         return osc + poly_values(self._derivative(order)[b, f], tau)
+
+    def point_jet(self, b: NDArray, f: NDArray, tau: NDArray) -> tuple[NDArray, NDArray]:
+        """g and g' of individual (case, function, time) triples, each (N,), from one exponential."""
+        wc = self._real_weights()[b, f]
+        lam = self.lam[b]
+        e = np.exp(lam * tau[:, None])
+        g = np.einsum("nk,nk->n", wc, np.concatenate([e.real, e.imag], axis=1))
+        e *= lam
+        g1 = np.einsum("nk,nk->n", wc, np.concatenate([e.real, e.imag], axis=1))
+        return (
+            g + poly_values(self._derivative(0)[b, f], tau),
+            g1 + poly_values(self._derivative(1)[b, f], tau),
+        )
 
     def point_all(self, b: NDArray, tau: NDArray, order: int = 0) -> NDArray:
         """All F functions of cases b at times tau (each (N,)) -> (N, F), one exponential per point."""

@@ -144,65 +144,50 @@ def first_rise(fam, lo: NDArray, hi: NDArray) -> NDArray:
 
 
 def _resolve(fam, rr, ee, flagged, a, b, Va, Vb, scale, h) -> NDArray:
-    """Depth-first search of the flagged intervals of each row, leftmost first: the first root or inf.
+    """The first root of each row in its flagged intervals, or inf: all intervals of all rows split
+    side by side (one level per pass), so a row with many intervals near zero costs no more passes.
 
-    rr, ee (R,): case and event; flagged, a, b (R, W); Va, Vb (R, 2, W); scale (R, 2).
+    rr, ee (R,): case and event; flagged, a, b (R, W); Va, Vb (R, 2, W); scale (R, 2). An interval
+    is dropped once it starts at or after its row's earliest root found so far, or where both
+    functions are already >= 0 at its start (the rise is then in the interval to its left).
     """
-    R, W = flagged.shape
-    S = W + 2 * MAX_LEVELS + 4
-    sa, sb = np.zeros((R, S)), np.zeros((R, S))
-    sva, svb = np.zeros((R, 2, S)), np.zeros((R, 2, S))
-    count = flagged.sum(axis=1)
-    # push the flagged intervals in reverse order: the leftmost is on top
-    order = np.argsort(~flagged, axis=1, kind="stable")  # flagged first, in time order
-    K = int(count.max())
-    slot = np.arange(K)[None, :]
-    j = np.take_along_axis(order, np.clip(count[:, None] - 1 - slot, 0, W - 1), axis=1)  # (R, K)
-    used = slot < count[:, None]
-    sa[:, :K] = np.where(used, np.take_along_axis(a, j, axis=1), 0.0)
-    sb[:, :K] = np.where(used, np.take_along_axis(b, j, axis=1), 0.0)
-    sva[:, :, :K] = np.where(used[:, None], np.take_along_axis(Va, j[:, None, :], axis=2), 0.0)
-    svb[:, :, :K] = np.where(used[:, None], np.take_along_axis(Vb, j[:, None, :], axis=2), 0.0)
-    sp = count.copy()
+    R = len(rr)
+    row, j = np.nonzero(flagged)
+    A, Bt = a[row, j], b[row, j]
+    VA, VB = Va[row, :, j], Vb[row, :, j]
     root = np.full(R, np.inf)
-    for _ in range(MAX_LEVELS * (W + 2)):
-        act = np.flatnonzero((sp > 0) & ~np.isfinite(root))
-        if not len(act):
+    for _ in range(MAX_LEVELS):
+        live = (A < root[row]) & (VA.min(axis=1) < 0)
+        row, A, Bt, VA, VB = row[live], A[live], Bt[live], VA[live], VB[live]
+        if not len(row):
             break
-        sp[act] -= 1
-        top = sp[act]
-        A, Bt = sa[act, top], sb[act, top]
-        VA, VB = sva[act, :, top], svb[act, :, top]
+        b_, e_ = rr[row], ee[row]
         width = Bt - A
-        bnd = _pair_call(fam.bound, rr[act], ee[act], A, Bt, 2)
-        ub = np.min(np.maximum(VA, VB) + bnd * width[:, None] ** 2 / 8 - RTOL * scale[act], axis=1)
+        bnd = _pair_call(fam.bound, b_, e_, A, Bt, 2)
+        ub = np.min(np.maximum(VA, VB) + bnd * width[:, None] ** 2 / 8 - RTOL * scale[row], axis=1)
         crossing = VB.min(axis=1) >= 0
         excluded = (ub < 0) & ~crossing
-        small = width <= TTOL * np.maximum(Bt, h[act])
+        small = width <= TTOL * np.maximum(Bt, h[row])
         found = small & crossing
-        root[act[found]] = Bt[found]
+        np.minimum.at(root, row[found], Bt[found])
         # a single function rising through the interval with g' > sup|g''| width stays monotone:
-        # its root there is unique, so Newton can finish it (every interval to its left is cleared)
+        # its root there is unique, so Newton finishes it
         single = (VA[:, 0] == VA[:, 1]) & (VB[:, 0] == VB[:, 1]) & crossing & ~small
-        newton = np.zeros(len(act), bool)
+        newton = np.zeros(len(row), bool)
         if single.any():
             k = np.flatnonzero(single)
-            g1 = fam.point_values(rr[act[k]], 2 * ee[act[k]], A[k], 1)
+            g1 = fam.point_values(b_[k], 2 * e_[k], A[k], 1)
             k = k[g1 > bnd[k, 0] * width[k]]
             if len(k):
-                root[act[k]] = _newton_root(fam, rr[act[k]], 2 * ee[act[k]], A[k], Bt[k], h[act[k]])
+                np.minimum.at(root, row[k], _newton_root(fam, b_[k], 2 * e_[k], A[k], Bt[k], h[row[k]]))
                 newton[k] = True
         split = ~excluded & ~small & ~newton
-        if not split.any():
-            continue
-        s = act[split]
-        A, Bt, VA, VB = A[split], Bt[split], VA[split], VB[split]
+        row, A, Bt, VA, VB = row[split], A[split], Bt[split], VA[split], VB[split]
         mid = 0.5 * (A + Bt)
-        vm = _pair_call(fam.point_values, rr[s], ee[s], mid, 0)
-        p = sp[s]
-        sa[s, p], sb[s, p], sva[s, :, p], svb[s, :, p] = mid, Bt, vm, VB
-        sa[s, p + 1], sb[s, p + 1], sva[s, :, p + 1], svb[s, :, p + 1] = A, mid, VA, vm
-        sp[s] += 2
+        vm = _pair_call(fam.point_values, rr[row], ee[row], mid, 0)
+        row = np.concatenate((row, row))
+        A, Bt = np.concatenate((A, mid)), np.concatenate((mid, Bt))
+        VA, VB = np.concatenate((VA, vm)), np.concatenate((vm, VB))
     return root
 
 
@@ -339,18 +324,43 @@ def _group_scale(scale: NDArray, key: NDArray) -> NDArray:
 
 
 def _refine_1d(fam, best, best_t, scale, key, b, f, a, c, va, vc, bd) -> None:
-    """Split candidate intervals until none can hold a value above its group's best by the tolerance."""
+    """Split candidate intervals until none can hold a value above its group's best by the tolerance.
+
+    On a smooth family an interval also carries g' at its ends: g is at most the largest value of its
+    cubic Hermite interpolant plus sup|g''''| h^4 / 384, a bound that shrinks as h^4 (so a peak is
+    certain after a few splits, where the h^2 bound needs a dozen); the smaller bound is used.
+    """
+    hermite = getattr(fam, "smooth", False)
+    if hermite:
+        n = len(b)
+        da = fam.point_jet(np.concatenate((b, b)), np.concatenate((f, f)), np.concatenate((a, c)))[1]
+        da, dc = da[:n], da[n:]
+        b4 = fam.bound(b, f, a, c, 4)
     for _ in range(MAX_LEVELS):
         tol = PEAK_RTOL * scale[b, f]
-        ub = np.maximum(va, vc) + bd * (c - a) ** 2 / 8
+        w = c - a
+        ub = np.maximum(va, vc) + bd * w**2 / 8
+        if hermite:
+            hmax, at = hermite_max(va, vc, da, dc, w)
+            ub = np.minimum(ub, hmax + b4 * w**4 / 384)
         top = _group_best(best, key)[b, f]
         # (an overflowed bound cannot be refined: such a case reports what the grid found)
-        keep = (ub > top + tol) & (c - a > TTOL * np.maximum(c, fam.step[b])) & np.isfinite(ub)
+        keep = (ub > top + tol) & (w > TTOL * np.maximum(c, fam.step[b])) & np.isfinite(ub)
         if not keep.any():
             return
         b, f, a, c, va, vc, bd = (x[keep] for x in (b, f, a, c, va, vc, bd))
         m = 0.5 * (a + c)
-        vm = fam.point_values(b, f, m, 0)
+        if hermite:
+            # split where the interpolant peaks: the value there is within the h^4 term of the
+            # interval's maximum, so the group's best rises at once (kept off the ends: each split
+            # shrinks the interval)
+            m = a + np.clip(at[keep], 0.125, 0.875) * (c - a)
+            vm, dm = fam.point_jet(b, f, m)
+            da, dc, b4 = da[keep], dc[keep], b4[keep]
+            da, dc = np.concatenate((da, dm)), np.concatenate((dm, dc))
+            b4 = np.concatenate((b4, b4))
+        else:
+            vm = fam.point_values(b, f, m, 0)
         _scatter_best(best, b, f, vm, (best_t, m))
         b, f = np.concatenate((b, b)), np.concatenate((f, f))
         a, c, va, vc = (
@@ -360,6 +370,29 @@ def _refine_1d(fam, best, best_t, scale, key, b, f, a, c, va, vc, bd) -> None:
             np.concatenate((vm, vc)),
         )
         bd = np.concatenate((bd, bd))
+
+
+def hermite_max(va: NDArray, vc: NDArray, da: NDArray, dc: NDArray, h: NDArray) -> tuple[NDArray, NDArray]:
+    """The largest value on [0, h] of the cubic with values va, vc and slopes da, dc at its ends, and
+    where it is (as a fraction of h).
+
+    In s = t / h: H(s) = A s^3 + B s^2 + C s + va; its critical points are the roots of
+    3 A s^2 + 2 B s + C (the stable quadratic formula), evaluated where they fall inside [0, 1].
+    """
+    C = h * da
+    B = 3 * (vc - va) - h * (2 * da + dc)
+    A = 2 * (va - vc) + h * (da + dc)
+    out = np.maximum(va, vc)
+    where = np.where(vc > va, 1.0, 0.0)
+    with np.errstate(all="ignore"):
+        disc = B * B - 3 * A * C
+        q = -(B + np.copysign(np.sqrt(np.maximum(disc, 0.0)), B))
+        for s in (q / (3 * A), C / q, -C / (2 * B)):  # (the last: A = 0, a quadratic)
+            s = np.where((disc >= 0) & (s > 0) & (s < 1), s, 0.0)
+            v = ((A * s + B) * s + C) * s + va
+            higher = v > out
+            out, where = np.where(higher, v, out), np.where(higher, s, where)
+    return out, where
 
 
 def _scatter_best(best, b, f, v, *where) -> None:
