@@ -161,35 +161,36 @@ class ExpPolyFamily:
 
     def point_values(self, b: NDArray, f: NDArray, tau: NDArray, order: int = 0) -> NDArray:
         """g_{b f}^(order)(tau) for individual (case, function, time) triples, each (N,)."""
-        osc = np.einsum("nk,nk->n", self._real_weights()[b, f], self._exponentials(b, tau, order))
-        return osc + poly_values(self._derivative(order)[b, f], tau)
+        return self._points(b, f, tau, (order,))[0]
 
     def point_jet(self, b: NDArray, f: NDArray, tau: NDArray) -> tuple[NDArray, NDArray]:
         """g and g' of individual (case, function, time) triples, each (N,), from one exponential."""
+        return self._points(b, f, tau, (0, 1))
+
+    def _points(self, b: NDArray, f: NDArray, tau: NDArray, orders) -> tuple[NDArray, ...]:
         wc = self._real_weights()[b, f]
-        lam = self.lam[b]
-        e = np.exp(lam * tau[:, None])
-        g = np.einsum("nk,nk->n", wc, np.concatenate([e.real, e.imag], axis=1))
-        e *= lam
-        g1 = np.einsum("nk,nk->n", wc, np.concatenate([e.real, e.imag], axis=1))
-        return (
-            g + poly_values(self._derivative(0)[b, f], tau),
-            g1 + poly_values(self._derivative(1)[b, f], tau),
+        return tuple(
+            np.einsum("nk,nk->n", wc, e) + poly_values(self._derivative(k)[b, f], tau)
+            for k, e in zip(orders, self._exponentials(b, tau, orders))
         )
 
     def point_all(self, b: NDArray, tau: NDArray, order: int = 0) -> NDArray:
         """All F functions of cases b at times tau (each (N,)) -> (N, F), one exponential per point."""
-        osc = np.einsum("nfk,nk->nf", self._real_weights()[b], self._exponentials(b, tau, order))
+        e = self._exponentials(b, tau, (order,))[0]
+        osc = np.einsum("nfk,nk->nf", self._real_weights()[b], e)
         return osc + poly_values(self._derivative(order)[b], tau[:, None])
 
-    def _exponentials(self, b: NDArray, tau: NDArray, order: int) -> NDArray:
-        """[Re, Im] of lambda^order exp(lambda tau) at one time per point (N, 2 m): with the real
-        weights [Re w, -Im w], Re(w e) is one real product per point."""
+    def _exponentials(self, b: NDArray, tau: NDArray, orders) -> list[NDArray]:
+        """[Re, Im] of lambda^k exp(lambda tau) for each k of ``orders`` at one time per point
+        (N, 2 m), from one exponential: with the real weights [Re w, -Im w], Re(w e) is one real
+        product per point."""
         lam = self.lam[b]
         e = np.exp(lam * tau[:, None])
-        if order:
-            e *= lam**order
-        return np.concatenate([e.real, e.imag], axis=1)
+        out = []
+        for k in orders:
+            ek = e * lam**k if k else e
+            out.append(np.concatenate([ek.real, ek.imag], axis=1))
+        return out
 
     def _real_weights(self) -> NDArray:
         if "_wc" not in self.__dict__:

@@ -349,7 +349,6 @@ def _refine_1d(fam, best, best_t, scale, key, b, f, a, c, va, vc, bd) -> None:
         if not keep.any():
             return
         b, f, a, c, va, vc, bd = (x[keep] for x in (b, f, a, c, va, vc, bd))
-        m = 0.5 * (a + c)
         if hermite:
             # split where the interpolant peaks: the value there is within the h^4 term of the
             # interval's maximum, so the group's best rises at once (kept off the ends: each split
@@ -360,6 +359,7 @@ def _refine_1d(fam, best, best_t, scale, key, b, f, a, c, va, vc, bd) -> None:
             da, dc = np.concatenate((da, dm)), np.concatenate((dm, dc))
             b4 = np.concatenate((b4, b4))
         else:
+            m = 0.5 * (a + c)
             vm = fam.point_values(b, f, m, 0)
         _scatter_best(best, b, f, vm, (best_t, m))
         b, f = np.concatenate((b, b)), np.concatenate((f, f))
