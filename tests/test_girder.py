@@ -65,7 +65,7 @@ def test_field_derivatives_and_norms(paper):
     """The x-derivatives the peak search uses are those of the field (central differences), and its
     sup norms bound the field and its curvature on a fine grid."""
     modes = beam_modes(paper, 4)
-    field, (n0, n2, n4) = moment_field(modes, paper)
+    field, norms = moment_field(modes, paper)
     x = np.linspace(0.3, 19.2, 50)
     x = x[np.min(np.abs(x[:, None] - modes.carriage_positions[None, :]), axis=1) > 0.01]
     h = 1e-4
@@ -73,10 +73,14 @@ def test_field_derivatives_and_norms(paper):
     fp, fm = field(x + h)[0], field(x - h)[0]
     np.testing.assert_allclose(f1, (fp - fm) / (2 * h), rtol=1e-6, atol=1e-9 * np.abs(f0).max())
     np.testing.assert_allclose(f2, (fp - 2 * f0 + fm) / h**2, rtol=1e-4, atol=1e-5 * np.abs(f2).max())
-    g = np.linspace(0, paper.beam.span, 20001)
-    G0, G2 = field(g, (0, 2))
-    assert np.all(np.abs(G0).max(axis=0) <= n0 * (1 + 1e-12))
-    assert np.all(np.abs(G2).max(axis=0) <= n2 * (1 + 1e-12))
+    # every sup norm k = 0..4, of the moment field and of the deflection shapes, bounds a fine
+    # sample (with both one-sided values at the carriages, where the odd derivatives jump)
+    a = modes.carriage_positions
+    g = np.union1d(np.linspace(0, paper.beam.span, 20001), np.r_[a, a - 1e-9])
+    shapes, dnorms = field_shapes(modes)
+    for fn, bound in ((field, norms), (shapes, dnorms)):
+        for k, (G, n) in enumerate(zip(fn(g, (0, 1, 2, 3, 4)), bound)):
+            assert np.all(np.abs(G).max(axis=0) <= n * (1 + 1e-9) + 1e-300), k
 
 
 @settings(max_examples=200, deadline=None)

@@ -97,7 +97,7 @@ def test_field_maximum_is_never_below_a_dense_sample():
         x = np.asarray(x, float)
         return [np.sin(np.outer(x, k) + o * np.pi / 2) * k**o for o in orders]
 
-    norms = (np.ones(n), k**2, k**4)
+    norms = (np.ones(n), k, k**2, k**3, k**4)
     x = np.linspace(0, L, 17)
     val, xs, ts = maximize_field(fam, shapes, norms, x, [False])
     tx = np.linspace(0, 1, 4001)[None, :] * fam.duration[:, None]
@@ -191,3 +191,168 @@ def test_first_rise_of_a_pair_lingering_below_zero():
 
         exact = brentq(g, t[k - 1], t[k], xtol=1e-15, rtol=1e-15)
         assert roots[b] == pytest.approx(exact, rel=1e-12, abs=1e-14)
+
+
+def _kinked_field(rng, B=16, n=3, L=10.0, a=3.7):
+    """sum_j Y_j(x) Q_j(t) with n sine modes and a tent column (kink at x = a), as the moment field
+    has under a carriage; the tent dominates in half the cases, so their peaks sit on the kink."""
+    fam = random_family(rng, B, n + 1)
+    fam.w[: B // 2, n] *= 6.0
+    fam.p[: B // 2, n] *= 6.0
+    k = np.arange(1, n + 1) * np.pi / L
+
+    def shapes(x, orders=(0,)):
+        x = np.asarray(x, float)
+        out = []
+        for o in orders:
+            sines = np.sin(np.outer(x, k) + o * np.pi / 2) * k**o
+            tent = {
+                0: np.where(x <= a, x * (L - a) / L, a * (L - x) / L),
+                1: np.where(x < a, (L - a) / L, -a / L),
+            }
+            col = tent.get(o, np.zeros_like(x))
+            out.append(np.concatenate([sines, col[:, None]], axis=1))
+        return out
+
+    tent_norms = [a * (L - a) / L, max(a, L - a) / L, 0.0, 0.0, 0.0]
+    norms = tuple(np.r_[k**o, tent_norms[o]] for o in range(5))
+    return fam, shapes, norms, L, a
+
+
+def _field(fam, shapes, b, x, t):
+    return np.abs(np.einsum("nj,nj->n", shapes(x)[0], fam.point_all(b, t, 0)))
+
+
+def test_field_maximum_on_a_kink_is_never_below_a_dense_sample():
+    rng = np.random.default_rng(21)
+    fam, shapes, norms, L, a = _kinked_field(rng)
+    x = np.union1d(np.linspace(0, L, 17), [a])
+    val, xs, ts = maximize_field(fam, shapes, norms, x, [False], kinks=[a])
+    tx = np.linspace(0, 1, 4001)[None, :] * fam.duration[:, None]
+    xg = np.union1d(np.linspace(0, L, 801), [a])
+    dmax = np.abs(np.einsum("xn,bnt->bxt", shapes(xg)[0], fam.values(tx, 0))).max(axis=(1, 2))
+    assert np.all(val[:, 0] >= dmax - 1e-7 * dmax)
+    np.testing.assert_allclose(_field(fam, shapes, np.arange(16), xs[:, 0], ts[:, 0]), val[:, 0], rtol=1e-12)
+    assert np.sum(xs[:, 0] == a) >= 4  # the tent's cases peak on the kink
+
+
+def test_a_peak_box_holds_no_higher_value():
+    """peak_boxes at the maxima (and at arbitrary points): |f| sampled densely in each box, its
+    edges and corners, never exceeds the limit the box was built for."""
+    from hoistdyn.core.search import _newton_2d, peak_boxes
+
+    rng = np.random.default_rng(22)
+    fam, shapes, norms, L, a = _kinked_field(rng)
+    B = 16
+    x = np.union1d(np.linspace(0, L, 17), [a])
+    val, xs, ts = maximize_field(fam, shapes, norms, x, [False], kinks=[a])
+    b = np.arange(B)
+    limit = val[:, 0] * (1 + 1e-9)
+    knots = np.array([0.0, a, L])
+    at_peaks = peak_boxes(
+        fam, shapes, norms, None, np.zeros(B), knots, b, xs[:, 0], ts[:, 0], limit, fam.duration
+    )
+    assert np.isfinite(at_peaks[0]).sum() >= 14  # a box at (nearly) every peak: the test is not vacuous
+    # lower local maxima: Newton from the highest point of a dense sample of a late time window
+    tw = (0.6 + 0.3 * np.linspace(0, 1, 1501))[None, :] * fam.duration[:, None]
+    xw = np.union1d(np.linspace(0.5, L - 0.5, 101), [a])  # (a peak on the kink is found there)
+    Fw = np.abs(np.einsum("xn,bnt->bxt", shapes(xw)[0], fam.values(tw, 0))).reshape(B, -1)
+    ix, it = np.unravel_index(np.argmax(Fw, axis=1), (len(xw), tw.shape[1]))
+    x1, t1 = xw[ix], tw[b, it]
+    x1, t1, v1 = _newton_2d(
+        fam,
+        shapes,
+        None,
+        np.zeros(B),
+        b,
+        x1,
+        t1,
+        _field(fam, shapes, b, x1, t1),
+        (0.0, L),
+        fam.duration,
+        [a],
+        20,
+    )
+    # (each limit just above its own peak, so that a box reaching past the peak's hill would hold
+    # higher values)
+    lim1 = v1 * (1 + 1e-9)
+    elsewhere = peak_boxes(fam, shapes, norms, None, np.zeros(B), knots, b, x1, t1, lim1, fam.duration)
+    assert np.isfinite(elsewhere[0]).sum() >= 8
+    for box, lim in ((at_peaks, limit), (elsewhere, lim1)):
+        for i in np.flatnonzero(np.isfinite(box[0])):
+            x_lo, x_hi, t_lo, t_hi = (
+                box[0][i],
+                box[1][i],
+                max(box[2][i], 0.0),
+                min(box[3][i], fam.duration[i]),
+            )
+            u = np.r_[
+                rng.uniform(0, 1, 4000), 0, 0, 1, 1, np.linspace(0, 1, 200), np.zeros(100), np.ones(100)
+            ]
+            v = np.r_[
+                rng.uniform(0, 1, 4000),
+                0,
+                1,
+                0,
+                1,
+                rng.uniform(0, 1, 200),
+                np.linspace(0, 1, 100),
+                np.linspace(0, 1, 100),
+            ]
+            f = _field(fam, shapes, np.full(len(u), i), x_lo + u * (x_hi - x_lo), t_lo + v * (t_hi - t_lo))
+            assert f.max() <= lim[i] + 1e-13 * lim[i]
+
+
+def test_a_peak_box_stops_short_of_the_next_higher_ripple():
+    """f = sin(pi x / L) (cos(t - 2.5) + 0.02 cos(40 (t - 2.5))): a slow peak carrying a fast
+    ripple, whose crests are local maxima a little lower than their neighbours nearer t = 2.5 and
+    closer together (0.157 s) than the grid step. A box around a crest, for a limit just above its
+    value, must stop before the next higher crest (which its Taylor remainder terms make it do)."""
+    from hoistdyn.core.search import _newton_2d, peak_boxes
+
+    L, c = 10.0, 2.5
+    lam = np.array([[1j, 40j]])
+    w = np.array([[[np.exp(-1j * c), 0.02 * np.exp(-40j * c)]]])
+    fam = ExpPolyFamily(lam, w, np.zeros((1, 1, 1)), np.array([5.0]))
+    k = np.array([np.pi / L])
+
+    def shapes(x, orders=(0,)):
+        return [np.sin(np.outer(np.asarray(x, float), k) + o * np.pi / 2) * k**o for o in orders]
+
+    norms = tuple(k**o for o in range(5))
+    # the crests near the slow peak, from a dense sample along x = L / 2, then Newton
+    t = np.linspace(1.5, 3.5, 20001)
+    g = fam.values(t[None, :], 0)[0, 0]
+    crest = t[1:-1][(g[1:-1] > g[:-2]) & (g[1:-1] > g[2:])]
+    P = len(crest)
+    b = np.zeros(P, int)
+    xs, ts, val = _newton_2d(
+        fam,
+        shapes,
+        None,
+        np.zeros(P),
+        b,
+        np.full(P, L / 2),
+        crest,
+        np.zeros(P),
+        (0.0, L),
+        fam.duration,
+        None,
+        20,
+    )
+    assert P >= 10 and np.ptp(val) > 0
+    limit = val * (1 + 1e-12)
+    box = peak_boxes(
+        fam, shapes, norms, None, np.zeros(P), np.array([0.0, L]), b, xs, ts, limit, fam.duration
+    )
+    assert np.all(np.isfinite(box[0]))
+    rng = np.random.default_rng(3)
+    for i in range(P):
+        u, v = np.r_[rng.uniform(0, 1, 2000), 0.5, 0.5], np.r_[rng.uniform(0, 1, 2000), 0.0, 1.0]
+        x_in = box[0][i] + u * (box[1][i] - box[0][i])
+        t_in = np.clip(box[2][i] + v * (box[3][i] - box[2][i]), 0, 5)
+        f = _field(fam, shapes, np.zeros(len(u), int), x_in, t_in)
+        assert f.max() <= limit[i]
+        # and no higher crest lies inside
+        higher = ts[val > limit[i]]
+        assert not np.any((higher >= box[2][i]) & (higher <= box[3][i]))

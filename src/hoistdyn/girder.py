@@ -36,7 +36,8 @@ def point_load_moment(span: float, positions, loads, x: NDArray) -> tuple[NDArra
 def self_weight_moment(case: Case):
     """The moment of the girder's own weight and the carriages' weight, as the field searches take it.
 
-    Returns (M, M', M'', sup|M''|, sup|M''''|) with M'' = -q (q = rho A g) between the carriages.
+    Returns (M, M', M'', sup|M''|, sup|M''''|, sup|M'''|) with M'' = -q (q = rho A g) between the
+    carriages (so M''' = M'''' = 0 there).
     """
     L, q = case.beam.span, case.beam.mass_per_length * case.analysis.gravity
     pos = [c.position for c in case.carriage]
@@ -52,6 +53,7 @@ def self_weight_moment(case: Case):
         lambda x: moment(x)[1],
         lambda x: np.full(np.shape(x), -q),
         q,
+        0.0,
         0.0,
     )
 
@@ -111,7 +113,7 @@ def moment_field(modes: BeamModes, case: Case, field_shapes=None):
 
         field_shapes = deflection_field(modes)
     L, ei = modes.span, case.beam.bending_stiffness
-    shapes, (s0, s2, s4) = field_shapes
+    shapes, (s0, s1, s2, s3, s4) = field_shapes
     beta4 = (modes.beta / L) ** 4
     roped = list(case.roped_carriages)
     a = modes.carriage_positions[roped]
@@ -129,9 +131,11 @@ def moment_field(modes: BeamModes, case: Case, field_shapes=None):
             out.append(np.concatenate([m, g - m @ w.T], axis=-1))
         return out
 
-    m0, m2, m4 = ei * s2, ei * s4, ei * beta4 * s2  # sup |EI y_j''|, |EI y_j''''|, |EI y_j^(6)|
-    c2, c4 = np.abs(w) @ m2, np.abs(w) @ m4
+    # sup |EI y_j^(k+2)|, k = 0..4 (y^(k+4) = beta^4 y^(k) between the masses)
+    m0, m1, m2, m3, m4 = ei * s2, ei * s3, ei * s4, ei * beta4 * s1, ei * beta4 * s2
+    # the corrections' g' is a unit load's shear, at most 1; g'' = g''' = g'''' = 0 off the loads
+    c1, c2, c3, c4 = 1.0 + np.abs(w) @ m1, np.abs(w) @ m2, np.abs(w) @ m3, np.abs(w) @ m4
     grid = np.union1d(np.linspace(0, L, 2001), modes.carriage_positions)
     h = float(np.max(np.diff(grid)))
     c0 = np.abs(field(grid)[0][:, len(m0) :]).max(axis=0) + h**2 / 8 * c2
-    return field, (np.r_[m0, c0], np.r_[m2, c2], np.r_[m4, c4])
+    return field, tuple(np.r_[m, c] for m, c in ((m0, c0), (m1, c1), (m2, c2), (m3, c3), (m4, c4)))

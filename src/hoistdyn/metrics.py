@@ -57,7 +57,8 @@ def point_load_deflection(span: float, ei: float, positions, loads, x: NDArray) 
 def self_weight_deflection(case: Case):
     """Static deflection of the girder under its own weight and the carriages' weight.
 
-    Returns (w, w', w'', sup|w''|, |w^(4)|); the last is q / EI between the carriages.
+    Returns (w, w', w'', sup|w''|, |w^(4)|, sup|w'''|): |w^(4)| is q / EI between the carriages, and
+    |w'''| = |V| / EI is at most the whole load over EI.
 
     Closed forms: uniform load q = rho A g, w = -q x (L^3 - 2 L x^2 + x^3) / (24 EI); point loads as above.
     """
@@ -72,6 +73,7 @@ def self_weight_deflection(case: Case):
         lambda x: moment(x) / ei,
         s2,
         q / ei,
+        (q * case.beam.span + sum(c.mass for c in case.carriage) * case.analysis.gravity) / ei,
     )
 
 
@@ -192,6 +194,7 @@ def summary_columns(
     static = self_weight_deflection(cases[0])
     mshapes, mnorms = moment_field(modes, cases[0], (shapes, norms))
     x_lines = _field_x(modes)
+    knots = modes.carriage_positions  # where the fields' x-derivatives may jump
     released = run.release_time if run.release_time is not None else np.full(B, np.nan)
     first_slack = np.full((B, 2), np.nan)
     # every segment's read-outs in one family, so each search runs once over all of them
@@ -235,7 +238,7 @@ def summary_columns(
             kind.concat(fams), groups=np.where(np.concatenate(wanted), groups[:, None], -1)
         )
         fv_all, fx_all, ft_all = maximize_field(
-            kind.concat(qfams), shapes, norms, x_lines, [False, True], static, groups=groups
+            kind.concat(qfams), shapes, norms, x_lines, [False, True], static, groups=groups, kinks=knots
         )
         mv_all, mx_all, mt_all = maximize_field(
             kind.concat(mfams),
@@ -245,6 +248,7 @@ def summary_columns(
             [False, True],
             self_weight_moment(cases[0]),
             groups=groups,
+            kinks=knots,
         )
     for k, seg in enumerate(run.segments):
         rows, lift = seg.cases, seg.lifting
@@ -433,8 +437,10 @@ def column_row(cols: dict[str, NDArray], b: int) -> dict:
 def field_shapes(modes: BeamModes):
     """Physical mode shapes l_b Y_j(x / l_b) and x-derivatives, and their sup norms over the span.
 
-    sup |Y| and sup |Y''| come from a fine grid plus the interpolation margin h^2/8 sup|f''|, with
-    |Y''''| = beta^4 |Y| between the masses (eq. 4), solved together so the margins are rigorous.
+    Returns (shapes, norms), norms = sup |Y_j^(k)| for k = 0..4, (n,) each. Those of Y and Y'', and
+    of Y' and Y''', come from a fine grid plus the interpolation margin h^2/8 sup|f''|, with
+    Y^(k+4) = beta^4 Y^(k) between the masses (eq. 4), each pair solved together so the margins are
+    rigorous. Y''' jumps at a carriage: the grid holds both of its one-sided values there.
     """
     L = modes.span
 
@@ -442,12 +448,22 @@ def field_shapes(modes: BeamModes):
         parts = modes.shapes(np.asarray(x, float), tuple(orders))
         return [L * Y / L**k for Y, k in zip(parts, orders)]
 
-    grid = np.union1d(np.linspace(0, L, 2001), modes.carriage_positions)
-    Y, Y2 = shapes(grid, (0, 2))
+    a = modes.carriage_positions
+    eps = 1e-12 * L
+    grid = np.union1d(np.linspace(0, L, 2001), a)
+    Y, Y1, Y2, Y3 = shapes(grid, (0, 1, 2, 3))
+    # a carriage's own point gives the right-hand value of Y'''; just left of it, the left-hand one
+    # (off by at most eps sup|Y''''|, added below)
+    left = np.abs(shapes(np.clip(a - eps, 0, L), (3,))[0]).max(axis=0) if len(a) else 0.0
     h = float(np.max(np.diff(grid)))
-    a0, a2 = np.abs(Y).max(axis=0), np.abs(Y2).max(axis=0)
     beta4 = (modes.beta / L) ** 4
     c1, c2 = h**2 / 8, h**2 / 8 * beta4
-    s0 = (a0 + c1 * a2) / (1 - c1 * c2)
-    s2 = a2 + c2 * s0
-    return shapes, (s0, s2, beta4 * s0)
+
+    def pair(low, high):
+        """sup |g| and sup |g''| from their grid maxima, with g'''' = beta^4 g between the masses."""
+        s_low = (low + c1 * high) / (1 - c1 * c2)
+        return s_low, high + c2 * s_low
+
+    s0, s2 = pair(np.abs(Y).max(axis=0), np.abs(Y2).max(axis=0))
+    s1, s3 = pair(np.abs(Y1).max(axis=0), np.maximum(np.abs(Y3).max(axis=0), left))
+    return shapes, (s0, s1, s2, s3 + eps * beta4 * s0, beta4 * s0)

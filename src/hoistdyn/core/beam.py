@@ -290,9 +290,12 @@ class MassLoadedBeam:
                 continue
             grow = np.exp(-betas * Lk)[None, :] * np.exp(bs)  # exp(-beta (L - s)), never overflows
             dec = np.exp(-bs)
+            sin, cos = np.sin(bs), np.cos(bs)
+            # sin(bs + o pi / 2) and cos(bs + o pi / 2) cycle through +-sin, +-cos
+            turn = ((sin, cos), (cos, -sin), (-sin, -cos), (-cos, sin))
             for i, o in enumerate(orders):
-                ph = o * np.pi / 2
-                val = c[:, 0] * np.sin(bs + ph) + c[:, 1] * np.cos(bs + ph) + c[:, 2] * (-1.0) ** o * dec
+                s_o, c_o = turn[o % 4]
+                val = c[:, 0] * s_o + c[:, 1] * c_o + c[:, 2] * (-1.0) ** o * dec
                 out[i, sel] = (val + c[:, 3] * grow) * betas**o
         return [o.reshape(*xi.shape, len(betas)) for o in out]
 

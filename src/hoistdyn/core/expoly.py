@@ -176,9 +176,15 @@ class ExpPolyFamily:
 
     def point_all(self, b: NDArray, tau: NDArray, order: int = 0) -> NDArray:
         """All F functions of cases b at times tau (each (N,)) -> (N, F), one exponential per point."""
-        e = self._exponentials(b, tau, (order,))[0]
-        osc = np.einsum("nfk,nk->nf", self._real_weights()[b], e)
-        return osc + poly_values(self._derivative(order)[b], tau[:, None])
+        return self.point_all_orders(b, tau, (order,))[0]
+
+    def point_all_orders(self, b: NDArray, tau: NDArray, orders) -> list[NDArray]:
+        """:meth:`point_all` for each derivative order of ``orders``, from one exponential per point."""
+        wc = self._real_weights()[b]
+        return [
+            np.einsum("nfk,nk->nf", wc, e) + poly_values(self._derivative(k)[b], tau[:, None])
+            for k, e in zip(orders, self._exponentials(b, tau, orders))
+        ]
 
     def _exponentials(self, b: NDArray, tau: NDArray, orders) -> list[NDArray]:
         """[Re, Im] of lambda^k exp(lambda tau) for each k of ``orders`` at one time per point

@@ -443,13 +443,15 @@ def maximize_field(
     hi: NDArray | None = None,
     eps: float = 1e-2,
     groups: NDArray | None = None,
+    kinks: NDArray | None = None,
 ):
     """Global maxima over (x, tau) of ``|Y(x)^T Q(tau) + [s(x)]|``, e.g. the girder deflection.
 
     fam: the family of Q (F = n functions); shapes(x, orders) -> [Y^(k)(x) (len(x), n)] (x-derivatives
-    in physical units); norms: sup |Y_j|, |Y_j''|, |Y_j^(4)| over the span, (n,) each; x: the initial
+    in physical units); norms: sup |Y_j^(k)| over the span for k = 0..4, (n,) each; x: the initial
     lines (the ends of the domain and the carriages included); objectives: one bool per objective,
-    whether s(x) is added; static: (s(x), s', s'', sup|s''|, sup|s^(4)|) or None.
+    whether s(x) is added; static: (s(x), s', s'', sup|s''|, sup|s^(4)|, sup|s'''|) or None; kinks:
+    the x between which Y and s are smooth (the carriages; the domain's ends are added).
 
     On a rectangle |f| is at most its largest corner value plus the bilinear interpolant's error
     bound (hx^2 sup|f_xx| + ht^2 sup|f_tt|) / 8, with |f_tt| <= sum_j sup|Y_j| sup|Q_j''| over the
@@ -464,7 +466,7 @@ def maximize_field(
     no = len(objectives)
     with_s = np.asarray(objectives, bool)
     x = np.asarray(x, float)
-    Y0, Y2, Y4 = norms  # sup |Y_j|, |Y_j''|, |Y_j^(4)| (the last between carriages)
+    Y0, _, Y2, _, Y4 = norms  # sup |Y_j|, |Y_j''|, |Y_j^(4)| (the last between carriages)
     if hasattr(fam, "curvature_step"):
         fam = fam.with_step(fam.curvature_step(eps, weights=Y0))
     Yx, Yxx = shapes(x, (0, 2))  # (nx, n)
@@ -573,26 +575,90 @@ def maximize_field(
     scale = _group_scale(scale, key)
     if cands:
         c = [np.concatenate(part) for part in zip(*cands)]
+        local, boxes, wanted = None, None, None
+        if getattr(fam, "smooth", False):
+            knots = np.union1d([x[0], x[-1]], [] if kinks is None else kinks)
+
+            def local(b, o, xs, ts, val):
+                """Boxes around the maxima Newton reaches from (xs, ts) (the values it finds join best)."""
+                xs, ts, val = _newton_2d(
+                    fam, shapes, static, with_s[o], b, xs, ts, val, (x[0], x[-1]), hi, kinks, NEWTON_STEPS
+                )
+                _scatter_best(best, b, o, val, (best_x, xs), (best_t, ts))
+                limit = _group_best(best, key)[b, o] + PEAK_RTOL * scale[b, o]
+                return peak_boxes(fam, shapes, norms, static, with_s[o], knots, b, xs, ts, limit, hi)
+
+            b, o = np.nonzero(_group_top(best, key) & np.isfinite(best))
+            boxes = [np.full(best.shape, v) for v in (np.inf, -np.inf, np.inf, -np.inf)]
+            for table, v in zip(boxes, local(b, o, best_x[b, o], best_t[b, o], best[b, o])):
+                table[b, o] = v
+            polished = best.copy()
         _refine_2d(
-            shape_at, fam.point_all, best, best_x, best_t, scale, key, (x[-1] - x[0]) * 1e-13, fam.step, c
+            shape_at,
+            fam.point_all,
+            best,
+            best_x,
+            best_t,
+            scale,
+            key,
+            (x[-1] - x[0]) * 1e-13,
+            fam.step,
+            c,
+            boxes,
+            local,
         )
-    _polish_2d(fam, shapes, static, with_s, best, best_x, best_t, x[0], x[-1], hi, _group_top(best, key))
+        if boxes is not None:
+            wanted = best > polished  # (the peaks Newton reached are polished already)
+    top = _group_top(best, key) & (True if wanted is None else wanted)
+    _polish_2d(fam, shapes, static, with_s, best, best_x, best_t, x[0], x[-1], hi, top, kinks)
     best[key < 0] = -np.inf
     return best, best_x, best_t
 
 
-def _refine_2d(shape_at, q_at, best, best_x, best_t, scale, key, xtol, step, cands) -> None:
+def _refine_2d(
+    shape_at, q_at, best, best_x, best_t, scale, key, xtol, step, cands, boxes=None, local=None
+) -> None:
     """Split candidate rectangles (across the larger error term) until none can beat its group's best.
 
     A rectangle carries Y and s at its x edges and Q at its time edges, so an x split evaluates the
-    shapes at the new x alone and a time split the closed form at the new time alone.
+    shapes at the new x alone and a time split the closed form at the new time alone. With
+    ``boxes`` ((B, objectives) tables of :func:`peak_boxes` around each group's best value) and
+    ``local`` (such boxes around the maxima Newton reaches from given points), a rectangle also
+    carries a box in which nothing beats the group's best, and is dropped once inside it: first its
+    row's box, then, for the rectangles still alive and outside theirs after :data:`BOX_LEVEL`
+    splits (near another peak almost as high), one around the peak nearest them.
     """
     o, b, x0, x1, t0, t1, f00, f10, f01, f11, mxx, mtt, Y0, Y1, S0, S1, Q0, Q1, ws = cands
-    for _ in range(MAX_LEVELS):
+    box = None if boxes is None else [table[b, o] for table in boxes]
+    for level in range(MAX_LEVELS):
         ex, et = (x1 - x0) ** 2 * mxx / 8, (t1 - t0) ** 2 * mtt / 8
         ub = np.maximum(np.maximum(f00, f10), np.maximum(f01, f11)) + ex + et
         keep = (ub > _group_best(best, key)[b, o] + PEAK_RTOL * scale[b, o]) & np.isfinite(ub)
         keep &= (x1 - x0 > xtol) | (t1 - t0 > TTOL * np.maximum(t1, step[b]))
+        if box is not None:
+            keep &= ~_inside(x0, x1, t0, t1, box)
+            if level >= BOX_LEVEL and (level - BOX_LEVEL) % 2 == 0:
+                # per row, a box around the peak nearest the highest corner of the rectangles alive
+                # outside their box: those it holds are dropped, the others try again two levels on
+                k = np.flatnonzero(keep & ((x1 < box[0]) | (x0 > box[1]) | (t1 < box[2]) | (t0 > box[3])))
+                if len(k):
+                    corners = np.stack([f00[k], f10[k], f01[k], f11[k]])
+                    v = corners.max(axis=0)
+                    _, which = np.unique(b[k] * best.shape[1] + o[k], return_inverse=True)
+                    order = np.lexsort((-v, which))
+                    top = order[np.r_[True, which[order][1:] != which[order][:-1]]]  # one per row, in order
+                    c = np.argmax(
+                        corners[:, top], axis=0
+                    )  # 0: (x0, t0), 1: (x1, t0), 2: (x0, t1), 3: (x1, t1)
+                    j = k[top]
+                    new = local(
+                        b[j], o[j], np.where(c % 2 == 0, x0[j], x1[j]), np.where(c < 2, t0[j], t1[j]), v[top]
+                    )
+                    new = [z[which] for z in new]
+                    held = _inside(x0[k], x1[k], t0[k], t1[k], new)
+                    for z, nz in zip(box, new):
+                        z[k[held]] = nz[held]
+                    keep[k[held]] = False
         if not keep.any():
             return
         sx = ex >= et  # split in x (else in time)
@@ -619,6 +685,8 @@ def _refine_2d(shape_at, q_at, best, best_x, best_t, scale, key, xtol, step, can
         # children: x split left (x0, xm), right (xm, x1); time split low (t0, tm), high (tm, t1)
         p = np.concatenate((X, X, T, T))
         o, b, mxx, mtt, ws = o[p], b[p], mxx[p], mtt[p], ws[p]
+        if box is not None:
+            box = [z[p] for z in box]
         x0, x1 = np.concatenate((x0[X], xm, x0[T], x0[T])), np.concatenate((xm, x1[X], x1[T], x1[T]))
         t0, t1 = np.concatenate((t0[X], t0[X], t0[T], tm)), np.concatenate((t1[X], t1[X], tm, t1[T]))
         Y0, Y1 = np.concatenate((Y0[X], Ym, Y0[T], Y0[T])), np.concatenate((Ym, Y1[X], Y1[T], Y1[T]))
@@ -632,24 +700,59 @@ def _refine_2d(shape_at, q_at, best, best_x, best_t, scale, key, xtol, step, can
         )
 
 
-def _polish_2d(fam, shapes, static, with_s, best, best_x, best_t, x_lo, x_hi, hi, wanted) -> None:
+def _inside(x0, x1, t0, t1, box) -> NDArray:
+    """Rectangles [x0, x1] x [t0, t1] inside their boxes (x_lo, x_hi, t_lo, t_hi)."""
+    return (x0 >= box[0]) & (x1 <= box[1]) & (t0 >= box[2]) & (t1 <= box[3])
+
+
+def _polish_2d(
+    fam, shapes, static, with_s, best, best_x, best_t, x_lo, x_hi, hi, wanted, knots=None, steps=3
+) -> None:
     """2-D Newton on the gradient of |f| from each wanted maximum, kept where it does not lower it."""
     b, o = np.nonzero(wanted)
-    ws = with_s[o]
-    xs, ts, val = best_x[b, o], best_t[b, o], best[b, o]
-    for _ in range(3):
-        Y, Y1, Y2 = shapes(xs, (0, 1, 2))
-        Q = [fam.point_all(b, ts, k) for k in (0, 1, 2)]
-        f = np.einsum("nj,nj->n", Y, Q[0])
-        fx = np.einsum("nj,nj->n", Y1, Q[0])
-        fxx = np.einsum("nj,nj->n", Y2, Q[0])
-        ft = np.einsum("nj,nj->n", Y, Q[1])
-        ftt = np.einsum("nj,nj->n", Y, Q[2])
-        fxt = np.einsum("nj,nj->n", Y1, Q[1])
-        if static is not None:
-            f = f + np.where(ws, static[0](xs), 0.0)
-            fx = fx + np.where(ws, static[1](xs), 0.0)
-            fxx = fxx + np.where(ws, static[2](xs), 0.0)
+    xs, ts, val = _newton_2d(
+        fam,
+        shapes,
+        static,
+        with_s[o],
+        b,
+        best_x[b, o],
+        best_t[b, o],
+        best[b, o],
+        (x_lo, x_hi),
+        hi,
+        knots,
+        steps,
+    )
+    best[b, o] = val
+    best_x[b, o] = xs
+    best_t[b, o] = ts
+
+
+_JET = ((0, 0), (1, 0), (2, 0), (0, 1), (0, 2), (1, 1))  # (x order, t order) of f, f_x, f_xx, f_t, f_tt, f_xt
+
+
+def _field_jet(fam, shapes, static, ws, b, xs, ts, jet=True) -> list[NDArray]:
+    """f = Y(x)^T Q(t) + ws s(x) at points (each (N,)); with ``jet`` also f_x, f_xx, f_t, f_tt, f_xt."""
+    orders = (0, 1, 2) if jet else (0,)
+    Y = shapes(xs, orders)
+    Q = fam.point_all_orders(b, ts, orders)
+    out = [np.einsum("nj,nj->n", Y[i], Q[k]) for i, k in (_JET if jet else _JET[:1])]
+    if static is not None:
+        for k in orders:
+            out[k] = out[k] + ws * static[k](xs)
+    return out
+
+
+def _newton_2d(fam, shapes, static, ws, b, xs, ts, val, x_range, hi, knots, steps):
+    """Newton on the gradient of |f| from (xs, ts) with values val, each step kept where it does not
+    lower |f|: (xs, ts, val). A point on a knot (where f may have a kink in x, as the moment under a
+    carriage has) moves in time along it; one at an end of the time, in x along that edge."""
+    on_knot = np.isin(xs, knots) if knots is not None else np.zeros(len(xs), bool)
+    ws = np.asarray(ws, float)
+    capx = (x_range[1] - x_range[0]) / 64
+    for _ in range(steps):
+        f, fx, fxx, ft, ftt, fxt = _field_jet(fam, shapes, static, ws, b, xs, ts)
         sg = np.where(f >= 0, 1.0, -1.0)
         fx, fxx, ft, ftt, fxt = sg * fx, sg * fxx, sg * ft, sg * ftt, sg * fxt
         det = fxx * ftt - fxt**2
@@ -657,19 +760,112 @@ def _polish_2d(fam, shapes, static, with_s, best, best_x, best_t, x_lo, x_hi, hi
         safe = np.where(ok, det, 1.0)
         dx = np.where(ok, -(ftt * fx - fxt * ft) / safe, 0.0)
         dt = np.where(ok, -(fxx * ft - fxt * fx) / safe, 0.0)
-        # at an end of the time the maximum is on that edge: Newton in x along it
         edge_t = (ts <= 0) | (ts >= hi[b])
         dt = np.where(edge_t, 0.0, dt)
         dx = np.where(edge_t & (fxx < 0), -fx / np.where(fxx < 0, fxx, -1.0), dx)
-        capx = (x_hi - x_lo) / 64
-        xn = np.clip(xs + np.clip(dx, -capx, capx), x_lo, x_hi)
+        dt = np.where(on_knot & ~edge_t & (ftt < 0), -ft / np.where(ftt < 0, ftt, -1.0), dt)
+        dx = np.where(on_knot, 0.0, dx)
+        xn = np.clip(xs + np.clip(dx, -capx, capx), *x_range)
         tn = np.clip(ts + np.clip(dt, -fam.step[b], fam.step[b]), 0.0, hi[b])
-        vn = np.einsum("nj,nj->n", shapes(xn, (0,))[0], fam.point_all(b, tn, 0))
-        if static is not None:
-            vn = vn + np.where(ws, static[0](xn), 0.0)
-        vn = np.abs(vn)
+        vn = np.abs(_field_jet(fam, shapes, static, ws, b, xn, tn, jet=False)[0])
         better = vn >= val
         xs, ts, val = np.where(better, xn, xs), np.where(better, tn, ts), np.where(better, vn, val)
-    best[b, o] = val
-    best_x[b, o] = xs
-    best_t[b, o] = ts
+    return xs, ts, val
+
+
+#: Newton steps from a point before a box is built around the maximum it reaches
+NEWTON_STEPS = 4
+#: after this many splits, rectangles still alive away from their box get one around their own peak
+BOX_LEVEL = 4
+#: the box of a peak tries half-widths of its x piece and of the grid step over 2^0 .. 2^-(BOX_SCALES - 1)
+BOX_SCALES = 8
+
+
+def peak_boxes(fam, shapes, norms, static, ws, knots, b, x0, t0, limit, hi) -> list[NDArray]:
+    """Boxes around local maxima of |f| in which |f| cannot exceed ``limit`` (the group's best plus
+    the tolerance): the 2-D refinement drops every rectangle inside one, so it need not split the
+    neighbourhood of a peak down to the tolerance (its h^2 bounds need ~20 splits there).
+
+    On each side of the point p = (x0, t0) of row b (f0 = |f(p)|, sign s), up to the next knot, with
+    d = (dx, dt) = (rx u, rt v), |u|, |v| <= 1, Taylor's theorem gives
+        s f(p + d) <= f0 + g.d + d^T H d / 2 + R,   R <= sum_{a+b=3} C(3, a) M_ab |dx|^a |dt|^b / 6,
+    M_ab = sum_j sup|Y_j^(a)| sup|Q_j^(b)| (+ sup|s^(3)| for a = 3) over the box. As |u|^3, u^2 |v|
+    <= u^2 and |u| v^2, |v|^3 <= v^2, R <= alpha u^2 + gamma v^2, and a side is certain when
+      (A) [[H_xx rx^2 / 2 + alpha, H_xt rx rt / 2], [., H_tt rt^2 / 2 + gamma]] is negative
+          semidefinite and f0 + |g_x| rx + |g_t| rt <= limit (a smooth peak), or
+      (B) s f falls away from x0 on that side, |g_x| rx >= max(H_xx rx^2 / 2 + alpha, 0)
+          + |H_xt| rx rt, H_tt rt^2 / 2 + gamma <= 0 and f0 + |g_t| rt <= limit (a peak on a knot:
+          the moment under a carriage).
+    At a knot a side's derivatives are taken a hair (delta) inside it, and the sliver behind that
+    point is charged to the limit. The box also keeps f's sign (its variation bound is below f0),
+    so |f| = s f in it. Of a geometric ladder of (rx, rt), the largest box that passes is kept;
+    M_ab are bounded once, over the grid step on either side of t0.
+    Returns (x_lo, x_hi, t_lo, t_hi), each (P,); an empty box (inf, -inf, ...) where none passes.
+    """
+    P = len(b)
+    out = [np.full(P, np.inf), np.full(P, -np.inf), np.full(P, np.inf), np.full(P, -np.inf)]
+    if not P:
+        return out
+    N0, N1, N2, N3, _ = norms
+    n = len(N0)
+    ws = np.asarray(ws, float)
+    delta = 1e-9 * (knots[-1] - knots[0])
+    near = np.argmin(np.abs(x0[:, None] - knots[None, :]), axis=1)
+    at_knot = np.abs(x0 - knots[near]) <= 4 * delta
+    x0 = np.where(at_knot, knots[near], x0)
+    lo = np.searchsorted(knots, x0 - 4 * delta, side="right") - 1
+    up = np.searchsorted(knots, x0 + 4 * delta, side="left")
+    reach = np.stack(
+        [
+            np.where(lo >= 0, x0 - knots[np.maximum(lo, 0)], 0.0),
+            np.where(up < len(knots), knots[np.minimum(up, len(knots) - 1)] - x0, 0.0),
+        ],
+        axis=1,
+    )  # (P, 2): left, right
+    side = np.array([-1.0, 1.0])
+    dl = np.where(at_knot, delta, 0.0)[:, None] * np.ones(2)
+    xs = (x0[:, None] + side * dl).ravel()
+    jet = _field_jet(fam, shapes, static, np.repeat(ws, 2), np.repeat(b, 2), xs, np.repeat(t0, 2))
+    f, fx, fxx, ft, ftt, fxt = (z.reshape(P, 2) for z in jet)
+    sg = np.where(f >= 0, 1.0, -1.0)
+    f, fx, fxx, ft, ftt, fxt = (sg * z for z in (f, fx, fxx, ft, ftt, fxt))
+    room = limit[:, None] - f  # (P, 2)
+    T0 = fam.step[b]
+    tl, th = np.maximum(t0 - T0, 0.0), np.minimum(t0 + T0, hi[b])
+    bb, jj = np.repeat(b, n), np.tile(np.arange(n), P)
+    Qb = [fam.bound(bb, jj, np.repeat(tl, n), np.repeat(th, n), k).reshape(P, n) for k in range(4)]
+    M30 = Qb[0] @ N3 + ws * (static[5] if static is not None else 0.0)
+    M21, M12, M03 = Qb[1] @ N2, Qb[2] @ N1, Qb[3] @ N0
+    # the ladder: (P, side, x scale, t scale)
+    lad = 0.5 ** np.arange(BOX_SCALES)
+    rx = reach[:, :, None, None] * lad[None, None, :, None]
+    rt = T0[:, None, None, None] * lad[None, None, None, :]
+
+    def ps(z):
+        return z[:, :, None, None]
+
+    def pp(z):
+        return z[:, None, None, None]
+
+    a, c, e = ps(fxx) * rx**2, np.abs(ps(fxt)) * rx * rt, ps(ftt) * rt**2
+    alpha = (pp(M30) * rx**3 + 3 * pp(M21) * rx**2 * rt) / 6
+    gamma = (3 * pp(M12) * rx * rt**2 + pp(M03) * rt**3) / 6
+    A11, A22 = a / 2 + alpha, e / 2 + gamma
+    gx, gt = np.abs(ps(fx)), np.abs(ps(ft))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        smooth = (A11 <= 0) & (A22 <= 0) & (A11 * A22 >= c**2 / 4) & (gx * rx + gt * rt <= ps(room))
+        sliver = gx * ps(dl) + (np.abs(a) / 2 + alpha + c) * ps(dl) / rx
+        falls = ps(side * fx < 0) & (np.maximum(A11, 0) + c <= gx * rx) & (A22 <= 0)
+        falls &= gt * rt + sliver <= ps(room)
+    keeps_sign = gx * rx + gt * rt + (np.abs(a) + 2 * c + np.abs(e)) / 2 + alpha + gamma <= ps(f)
+    good = (smooth | falls) & keeps_sign & (rx > 2 * ps(dl)) & (ps(room) > 0)
+    R = np.where(good, rx, 0.0).max(axis=2)  # (P, side, t scale): the widest x half-width passing
+    area = R.sum(axis=1) * lad[None, :]
+    k = np.argmax(area, axis=1)
+    i = np.flatnonzero(area[np.arange(P), k] > 0)
+    k = k[i]
+    out[0][i] = x0[i] - R[i, 0, k]
+    out[1][i] = x0[i] + R[i, 1, k]
+    out[2][i] = t0[i] - T0[i] * lad[k]
+    out[3][i] = t0[i] + T0[i] * lad[k]
+    return out

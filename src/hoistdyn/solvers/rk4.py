@@ -335,6 +335,9 @@ class HermiteFamily:
             out[sel] = _evaluate(self.knots[i], self.coefs[i], tau[sel], order).T
         return out
 
+    def point_all_orders(self, b, tau, orders):
+        return [self.point_all(b, tau, k) for k in orders]
+
     def _piece_bound(self, i, f, lo, hi, order):
         k, c = self.knots[i], self.coefs[i]
         j = np.clip(np.searchsorted(k, 0.5 * (lo + hi), side="right") - 1, 0, c.shape[1] - 1)
