@@ -230,6 +230,30 @@ def test_invalid_combinations_become_error_rows(paper):
     assert np.isnan(df["phi2"][1]) and df["phi2"][0] > 1
 
 
+def test_the_crane_checks_of_a_sweep_row_are_its_own(paper):
+    """A sweep runs the crane's own checks (statics, unit slips) once per value of the paths they
+    read: each row still gets exactly the error or warnings a single case of it gets."""
+    from hoistdyn.plausibility import preflight
+
+    vary = {"beam.second_moment": [9e-3, 9e-5, 9e-7], "hoist.speed": [0.1, 0.2], "payload.mass": [4e3, 5e5]}
+    df = sweep(paper, vary)
+    assert len(df) == 12
+    for _, row in df.iterrows():
+        case = paper.replace(
+            beam={"second_moment": row["beam.second_moment"]},
+            hoist={"speed": row["hoist.speed"]},
+            payload={"mass": row["payload.mass"]},
+        )
+        try:
+            notes = preflight(case)
+        except hd.CaseError as exc:
+            assert row["error"] == str(exc).replace("invalid case:\n  ", "").replace("\n  ", "; ")
+            continue
+        assert pd.isna(row["error"])
+        assert all(n in row["warnings"] for n in notes)
+    assert df["error"].notna().sum() >= 2 and df["warnings"].str.contains("deflection").sum() >= 2
+
+
 @pytest.mark.parametrize(
     "path, message",
     [

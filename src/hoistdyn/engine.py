@@ -17,7 +17,7 @@ from itertools import product
 import numpy as np
 from numpy.typing import NDArray
 
-from .core.drive import Drive
+from .core.drive import Drive, PieceTable
 from .core.model import ELEMENTS, CraneModel, Functional, Regime, RegimeSystem
 
 #: Taylor orders used to settle ties
@@ -43,7 +43,15 @@ class Segment:
     system: RegimeSystem
     solution: object  # ClosedForm (exact) or the RK4 solution, batched like ``cases``
     lifting: NDArray  # (len(cases),) bool: after lift-off
-    ended_by: list = field(default_factory=list)  # per case: the elements whose events ended it
+    fired: NDArray | None = None  # (len(cases), events) bool: the events that ended it
+    event_names: tuple = ()
+
+    @property
+    def ended_by(self) -> list[list[str]]:
+        """Per case, the elements whose events ended the segment."""
+        if self.fired is None:
+            return [[] for _ in self.cases]
+        return [[n for n, f in zip(self.event_names, row) if f] for row in self.fired]
 
 
 @dataclass
@@ -136,19 +144,13 @@ def run(
     durations = np.asarray(durations, float)
     bounds = np.asarray(bounds, float)
 
+    pieces = PieceTable(list(drives), switch)
+
     def drive_coeffs(rows):
         """u / l_b over the coming segment as a quadratic in tau, and the next breakpoint (absolute)."""
-        D = np.zeros((len(rows), 3))
-        nxt = np.zeros(len(rows))
-        for k, b in enumerate(rows):
-            piece, nb = drives[b].piece_at(t[b], switch[b])
-            s = t[b] - piece.start
-            D[k] = (
-                piece.u0 + piece.v0 * s + 0.5 * piece.acceleration * s * s - offset[b],
-                piece.v0 + piece.acceleration * s,
-                0.5 * piece.acceleration,
-            )
-            nxt[k] = nb
+        start, u0, v0, a, nxt = pieces.at(rows, t[rows])
+        s = t[rows] - start
+        D = np.stack([u0 + v0 * s + 0.5 * a * s * s - offset[rows], v0 + a * s, 0.5 * a], axis=1)
         return D, nxt
 
     # settle the regime at t = 0 (ropes with no slack are tied: their stretch starts at 0)
@@ -163,7 +165,7 @@ def run(
         act = np.flatnonzero(~done)
         nrig = np.zeros(B, int)
         keys: dict[tuple, list[int]] = {}
-        for rg in {tuple(r) for r in reg[act]}:
+        for rg in {tuple(r) for r in reg[act].tolist()}:  # (tolist: Python bools, fast)
             sel = act[np.all(reg[act] == np.array(rg), axis=1)]
             sub = model[sel]
             nrig[sel] = sub.rigid_modes(Regime(*rg))
@@ -199,7 +201,7 @@ def run(
             t[rows], z[rows], zd[rows] = t_new, z1, zd1
             tol = 1e-12 * np.maximum(tau_e, 1e-3) + 1e-15
             fired = roots <= (tau_e + tol)[:, None]  # (R, E) elements switching now
-            seg.ended_by = [[n for n, f in zip(names, row) if f] for row in fired]
+            seg.fired, seg.event_names = fired, tuple(names)
             at_end = ~fired.any(axis=1) & (t_new >= limit - 1e-12 * np.maximum(limit, 1.0))
             # the payload lets part of itself go: not an end, a breakpoint with the lighter payload
             drop = at_end & lifted[rows] & (limit == release_at[rows])
@@ -270,6 +272,7 @@ def run(
                     sup_open[b] = t[b]
                 if drives[b].creeps_until_lift_off:
                     switch[b] = t[b]
+                    pieces.update(b, switch[b])
                 if model.formulation == "paper":  # eq. 27-28 restart the stretch at lift-off
                     offset[b] = drives[b].wound_in(np.array([t[b]]))[0]
     return Run(
@@ -368,7 +371,7 @@ def settle(
     best_score = np.full(R, np.inf)
 
     def score(cand, todo):
-        for c in {tuple(c) for c in cand[todo]}:
+        for c in {tuple(c) for c in cand[todo].tolist()}:
             sel = todo[np.all(cand[todo] == np.array(c), axis=1)]
             sys = model[rows[sel]].system(Regime(*c), D[sel], lifted[rows[sel]])
             viol = violations(sys, z[rows[sel]], zd[rows[sel]])
@@ -434,9 +437,7 @@ def first_signs(fn: Functional, series: NDArray, K: int, tau: NDArray) -> NDArra
         gs.append(terms[0].sum(2) + terms[1].sum(2) + terms[2].sum(2) + dk)
         mags.append(np.abs(terms[0]).sum(2) + np.abs(terms[1]).sum(2) + np.abs(terms[2]).sum(2) + np.abs(dk))
     g, mag = np.stack(gs, axis=2), np.stack(mags, axis=2)  # (R, F, K + 1)
-    weight = np.array([tau_k for tau_k in (tau[:, None] ** np.arange(K + 1)[None, :])]) / np.array(
-        [factorial(k) for k in range(K + 1)]
-    )
+    weight = tau[:, None] ** np.arange(K + 1)[None, :] / np.array([factorial(k) for k in range(K + 1)])
     contrib = np.abs(g) * weight[:, None, :]
     nonzero = (np.abs(g) > TIE_RTOL * mag + 1e-300) & (
         contrib > TIE_RTOL * contrib.max(axis=2, keepdims=True)

@@ -120,6 +120,16 @@ def preflight(case: Case, *, output: bool = False) -> list[str]:
 
     ``output``: the run stores time histories (``--out``), so their samples count as well.
     """
+    budget_checks(case, output=output)
+    return crane_checks(case)
+
+
+#: the sections :func:`crane_checks` reads (a sweep that varies none of them runs it once)
+CRANE_SECTIONS = ("beam", "carriage", "payload", "analysis")
+
+
+def budget_checks(case: Case, *, output: bool = False) -> None:
+    """Refuse (CaseError) a run that would exceed the budget: cycles, RK4 steps, stored samples."""
     est = work_estimate(case)
     a = case.analysis
     if not math.isfinite(est["cycles"]) or est["cycles"] > MAX_CYCLES:
@@ -151,6 +161,12 @@ def preflight(case: Case, *, output: bool = False) -> list[str]:
             f"{est['output_samples']:.3g} samples ({est['memory_bytes'] / 2**30:.3g} GiB; the budget is "
             f"{MAX_SAMPLES:.0e}); take a larger analysis.time_step or a shorter analysis.duration"
         )
+
+
+def crane_checks(case: Case) -> list[str]:
+    """Refuse (CaseError) a crane that means nothing and return the warnings on unit slips: its
+    statics, periods, masses and ropes. Reads only the sections :data:`CRANE_SECTIONS`."""
+    a = case.analysis
     out = []
     b = case.beam
     defl = _mid_span_static_deflection(case)

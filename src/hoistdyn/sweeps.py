@@ -104,9 +104,12 @@ def run_combinations(
     import warnings
 
     from .batch import summary_columns
-    from .plausibility import after_run, preflight
+    from .plausibility import CRANE_SECTIONS, after_run, budget_checks, crane_checks
 
     valid, cases, errors, notes = [], [], [], []
+    # the crane's own checks once per distinct value of the paths they read (a hoist sweep: once)
+    crane = [j for j, k in enumerate(keys) if k[0] in CRANE_SECTIONS]
+    checked: dict[tuple, list[str] | str] = {}
     for i, combo in enumerate(combos):
         data = dict(base)
         for k, v in zip(keys, combo):
@@ -114,7 +117,16 @@ def run_combinations(
         try:
             case = case_from_dict(data)
             # the budget and the meaningless inputs: an error row, not a hang
-            notes.append(preflight(case))
+            budget_checks(case)
+            key = tuple(combo[j] for j in crane)
+            if key not in checked:
+                try:
+                    checked[key] = crane_checks(case)
+                except CaseError as exc:
+                    checked[key] = str(exc)
+            if isinstance(checked[key], str):
+                raise CaseError(checked[key])
+            notes.append(checked[key])
             cases.append(case)
             valid.append(i)
             errors.append(None)  # None (NaN in a CSV read back): a good row in every output

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
+from numpy.typing import NDArray
 
 
 @dataclass(frozen=True)
@@ -152,3 +153,36 @@ def _merge(pieces: list[DrivePiece]) -> list[DrivePiece]:
         else:
             out.append(p)
     return out
+
+
+class PieceTable:
+    """The drive pieces of many cases side by side (start, u0, v0, acceleration: (B, P + 1) each,
+    padded with pieces that start at inf), so that the piece in force is found for all cases at once.
+    """
+
+    def __init__(self, drives: list[Drive], switches: list):
+        self.drives = drives
+        P = max(len(d.pieces(s)) for d, s in zip(drives, switches)) if drives else 1
+        self.start = np.full((len(drives), P + 1), np.inf)
+        self.coef = np.zeros((3, len(drives), P + 1))  # u0, v0, acceleration
+        for b, s in enumerate(switches):
+            self.update(b, s)
+
+    def update(self, b: int, switch: float | None) -> None:
+        """Case b's pieces for its creep end ``switch`` (grows the table if they are more)."""
+        ps = self.drives[b].pieces(switch)
+        if len(ps) >= self.start.shape[1]:
+            grow = len(ps) + 1 - self.start.shape[1]
+            self.start = np.pad(self.start, ((0, 0), (0, grow)), constant_values=np.inf)
+            self.coef = np.pad(self.coef, ((0, 0), (0, 0), (0, grow)))
+        self.start[b] = np.inf
+        self.start[b, : len(ps)] = [p.start for p in ps]
+        self.coef[:, b, : len(ps)] = np.array([(p.u0, p.v0, p.acceleration) for p in ps]).T
+
+    def at(self, rows: NDArray, t: NDArray) -> tuple[NDArray, NDArray, NDArray, NDArray, NDArray]:
+        """For cases ``rows`` at times t: the piece in force (its start, u0, v0, acceleration) and
+        the start of the next one (inf after the last), as :meth:`Drive.piece_at` gives them."""
+        start = self.start[rows]
+        k = np.maximum(np.sum(start <= t[:, None], axis=1) - 1, 0)
+        u0, v0, a = (c[rows, k] for c in self.coef)
+        return start[np.arange(len(rows)), k], u0, v0, a, start[np.arange(len(rows)), k + 1]

@@ -451,7 +451,8 @@ def maximize_field(
     in physical units); norms: sup |Y_j^(k)| over the span for k = 0..4, (n,) each; x: the initial
     lines (the ends of the domain and the carriages included); objectives: one bool per objective,
     whether s(x) is added; static: (s(x), s', s'', sup|s''|, sup|s^(4)|, sup|s'''|) or None; kinks:
-    the x between which Y and s are smooth (the carriages; the domain's ends are added).
+    the x between which Y and s are smooth (the carriages, each one of the lines x; the domain's
+    ends are added).
 
     On a rectangle |f| is at most its largest corner value plus the bilinear interpolant's error
     bound (hx^2 sup|f_xx| + ht^2 sup|f_tt|) / 8, with |f_tt| <= sum_j sup|Y_j| sup|Q_j''| over the
@@ -647,9 +648,8 @@ def _refine_2d(
                     _, which = np.unique(b[k] * best.shape[1] + o[k], return_inverse=True)
                     order = np.lexsort((-v, which))
                     top = order[np.r_[True, which[order][1:] != which[order][:-1]]]  # one per row, in order
-                    c = np.argmax(
-                        corners[:, top], axis=0
-                    )  # 0: (x0, t0), 1: (x1, t0), 2: (x0, t1), 3: (x1, t1)
+                    # the highest corner: 0 (x0, t0), 1 (x1, t0), 2 (x0, t1), 3 (x1, t1)
+                    c = np.argmax(corners[:, top], axis=0)
                     j = k[top]
                     new = local(
                         b[j], o[j], np.where(c % 2 == 0, x0[j], x1[j]), np.where(c < 2, t0[j], t1[j]), v[top]
