@@ -98,6 +98,10 @@ def test_the_work_estimate_of_the_paper_case():
     est = work_estimate(hd.paper_case())
     # bare-beam bound of mode 3 (9 x 6.9 Hz) plus the payload on its ropes; ~200 cycles in 3.2 s
     assert 60 < est["highest_frequency_hz"] < 120 and est["cycles"] < 1e3
+    # (a sweep hands this bound on to the engine, which would compute it again otherwise)
+    from hoistdyn.crane import lift_off_bound
+
+    assert est["lift_off_bound"] == lift_off_bound(hd.paper_case())
     assert preflight(hd.paper_case(), output=True) == []
 
 

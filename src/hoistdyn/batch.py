@@ -45,13 +45,15 @@ def groups(cases: Sequence[Case]) -> dict[tuple, list[int]]:
     return out
 
 
-def solve_group(cases: Sequence[Case], solver, modes: BeamModes | None = None) -> tuple[Run, BeamModes]:
-    """One engine run for cases of one group."""
+def solve_group(
+    cases: Sequence[Case], solver, modes: BeamModes | None = None, bounds: NDArray | None = None
+) -> tuple[Run, BeamModes]:
+    """One engine run for cases of one group (``bounds``: their :func:`lift_off_bound`, if known)."""
     modes = modes or _modes(cases[0])
     model = crane_model(cases, modes)
     drives = [drive(c) for c in cases]
     durations = np.array([c.analysis.duration for c in cases])
-    bounds = np.array([lift_off_bound(c) for c in cases])
+    bounds = np.array([lift_off_bound(c) for c in cases]) if bounds is None else np.asarray(bounds, float)
     if hasattr(solver, "prepare"):
         solver.prepare(model)
     return run(model, drives, durations, bounds, solver, _releases(cases, model)), modes
@@ -71,11 +73,12 @@ def _releases(cases: Sequence[Case], model) -> NDArray | None:
 
 
 def summary_columns(
-    cases: Sequence[Case], solver=None, quantities: str = "all"
+    cases: Sequence[Case], solver=None, quantities: str = "all", bounds: NDArray | None = None
 ) -> tuple[dict[str, NDArray], list]:
     """Summary quantities of ``cases`` as arrays in case order, and each case's error (or None).
 
     ``quantities``: "all", or "phi2" for the hoist load alone (:data:`hoistdyn.metrics.PHI2_KEYS`).
+    ``bounds``: each case's :func:`hoistdyn.crane.lift_off_bound`, when the caller has it already.
     """
     from .solvers.exact import ExactSolver
 
@@ -84,7 +87,7 @@ def summary_columns(
     errors: list = [None] * len(cases)
     for idx in groups(cases).values():
         group = [cases[i] for i in idx]
-        r, modes = solve_group(group, solver)
+        r, modes = solve_group(group, solver, bounds=None if bounds is None else np.asarray(bounds)[idx])
         parts.append((idx, _columns(r, group, modes, quantities)))
         for i, e in zip(idx, r.errors):
             errors[i] = e

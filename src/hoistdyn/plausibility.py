@@ -63,13 +63,15 @@ def highest_frequency_hz(case: Case) -> float:
 def work_estimate(case: Case) -> dict:
     """The effort of one run: highest frequency, time to lift-off (bound), cycles, output samples."""
     f = highest_frequency_hz(case)
-    t1 = lift_off_bound(case) / 10  # the bound is ten times the statics' winding time, plus periods
+    bound = lift_off_bound(case)
+    t1 = bound / 10  # the bound is ten times the statics' winding time, plus periods
     span = t1 + case.analysis.duration
     steps = span / case.analysis.time_step
     samples = steps * VALUES_PER_INSTANT
     return {
         "highest_frequency_hz": f,
         "lift_off_time_estimate": t1,
+        "lift_off_bound": bound,
         "cycles": f * span,
         "steps": steps,
         "output_samples": samples,
@@ -128,8 +130,9 @@ def preflight(case: Case, *, output: bool = False) -> list[str]:
 CRANE_SECTIONS = ("beam", "carriage", "payload", "analysis")
 
 
-def budget_checks(case: Case, *, output: bool = False) -> None:
-    """Refuse (CaseError) a run that would exceed the budget: cycles, RK4 steps, stored samples."""
+def budget_checks(case: Case, *, output: bool = False) -> dict:
+    """Refuse (CaseError) a run that would exceed the budget: cycles, RK4 steps, stored samples.
+    Returns the :func:`work_estimate` it checked."""
     est = work_estimate(case)
     a = case.analysis
     if not math.isfinite(est["cycles"]) or est["cycles"] > MAX_CYCLES:
@@ -161,6 +164,7 @@ def budget_checks(case: Case, *, output: bool = False) -> None:
             f"{est['output_samples']:.3g} samples ({est['memory_bytes'] / 2**30:.3g} GiB; the budget is "
             f"{MAX_SAMPLES:.0e}); take a larger analysis.time_step or a shorter analysis.duration"
         )
+    return est
 
 
 def crane_checks(case: Case) -> list[str]:

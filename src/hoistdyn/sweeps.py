@@ -106,7 +106,7 @@ def run_combinations(
     from .batch import summary_columns
     from .plausibility import CRANE_SECTIONS, after_run, budget_checks, crane_checks
 
-    valid, cases, errors, notes = [], [], [], []
+    valid, cases, errors, notes, bounds = [], [], [], [], []
     # the crane's own checks once per distinct value of the paths they read (a hoist sweep: once)
     crane = [j for j, k in enumerate(keys) if k[0] in CRANE_SECTIONS]
     checked: dict[tuple, list[str] | str] = {}
@@ -117,7 +117,7 @@ def run_combinations(
         try:
             case = case_from_dict(data)
             # the budget and the meaningless inputs: an error row, not a hang
-            budget_checks(case)
+            est = budget_checks(case)
             key = tuple(combo[j] for j in crane)
             if key not in checked:
                 try:
@@ -127,6 +127,7 @@ def run_combinations(
             if isinstance(checked[key], str):
                 raise CaseError(checked[key])
             notes.append(checked[key])
+            bounds.append(est["lift_off_bound"])
             cases.append(case)
             valid.append(i)
             errors.append(None)  # None (NaN in a CSV read back): a good row in every output
@@ -135,7 +136,7 @@ def run_combinations(
     table = {p: [c[j] for c in combos] for j, p in enumerate(paths)}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the eq. 30 check is a column here (rope_length_change)
-        cols, failed = summary_columns(cases, quantities=quantities) if cases else ({}, [])
+        cols, failed = summary_columns(cases, quantities=quantities, bounds=bounds) if cases else ({}, [])
     for i, msg in zip(valid, failed):
         if msg is not None:
             errors[i] = msg
