@@ -8,6 +8,8 @@ parts: the situations in which a coarse grid without bounds would miss a crossin
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from hoistdyn.core.expoly import ExpPolyFamily
 from hoistdyn.core.search import first_rise, hermite_max, maximize, maximize_field
@@ -356,3 +358,64 @@ def test_a_peak_box_stops_short_of_the_next_higher_ripple():
         # and no higher crest lies inside
         higher = ts[val > limit[i]]
         assert not np.any((higher >= box[2][i]) & (higher <= box[3][i]))
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), a=st.floats(0.5, 9.5), damped=st.booleans())
+def test_field_maxima_with_peak_boxes_are_never_below_a_dense_sample(seed, a, damped):
+    """Random fields with a kink anywhere (as a carriage line), damped or not: the (x, t) search,
+    which drops whatever lies in its peak boxes, never reports less than a dense sample finds, and
+    reports a value the field takes where it says."""
+    rng = np.random.default_rng(seed)
+    fam, shapes, norms, L, a = _kinked_field(rng, B=6, a=a)
+    if not damped:
+        fam = ExpPolyFamily(1j * fam.lam.imag, fam.w, fam.p, fam.duration)
+    x = np.union1d(np.linspace(0, L, 17), [a])
+    val, xs, ts = maximize_field(fam, shapes, norms, x, [False], kinks=[a])
+    tx = np.linspace(0, 1, 2001)[None, :] * fam.duration[:, None]
+    xg = np.union1d(np.linspace(0, L, 401), [a])
+    dmax = np.abs(np.einsum("xn,bnt->bxt", shapes(xg)[0], fam.values(tx, 0))).max(axis=(1, 2))
+    assert np.all(val[:, 0] >= dmax * (1 - 1e-9))
+    np.testing.assert_allclose(_field(fam, shapes, np.arange(6), xs[:, 0], ts[:, 0]), val[:, 0], rtol=1e-12)
+
+
+def test_a_peak_box_stops_short_of_the_next_higher_ripple_along_the_span():
+    """The same along x: f = sin(pi x / L) + 0.08 sin(12 pi x / L), constant in time, whose crests
+    are local maxima a little lower than their neighbours nearer mid-span: a crest's box must stop
+    before the next higher one (its x remainder terms alone make it do so)."""
+    from hoistdyn.core.search import peak_boxes
+
+    L = 10.0
+    k = np.array([np.pi / L, 12 * np.pi / L])
+    amp = np.array([1.0, 0.08])
+    fam = ExpPolyFamily(
+        np.zeros((1, 0), complex), np.zeros((1, 2, 0), complex), amp[None, :, None], np.array([5.0])
+    )
+
+    def shapes(x, orders=(0,)):
+        return [np.sin(np.outer(np.asarray(x, float), k) + o * np.pi / 2) * k**o for o in orders]
+
+    def g(x, o=0):
+        return shapes(x, (o,))[0] @ amp
+
+    norms = tuple(k**o for o in range(5))
+    x = np.linspace(0.5, L - 0.5, 20001)
+    v = g(x)
+    xs = x[1:-1][(v[1:-1] > v[:-2]) & (v[1:-1] > v[2:])]
+    for _ in range(5):  # Newton on g' = 0
+        xs = xs - g(xs, 1) / g(xs, 2)
+    P = len(xs)
+    val = g(xs)
+    assert P >= 4 and np.ptp(val) > 0
+    limit = val * (1 + 1e-12)
+    b = np.zeros(P, int)
+    box = peak_boxes(
+        fam, shapes, norms, None, np.zeros(P), np.array([0.0, L]), b, xs, np.full(P, 2.5), limit, fam.duration
+    )
+    assert np.all(np.isfinite(box[0]))
+    rng = np.random.default_rng(4)
+    for i in range(P):
+        u = np.r_[rng.uniform(0, 1, 4000), 0.0, 1.0]
+        assert g(box[0][i] + u * (box[1][i] - box[0][i])).max() <= limit[i]
+        higher = xs[val > limit[i]]
+        assert not np.any((higher >= box[0][i]) & (higher <= box[1][i]))
