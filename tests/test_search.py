@@ -88,18 +88,21 @@ def test_first_root_is_never_after_a_dense_sign_change(seed):
         assert np.all(v[bi, ei, before] < 0)
 
 
+def sine_modes(k):
+    """Shapes sin(k_j x) with their x-derivatives, and their sup norms k_j^o over the span (o = 0..4)."""
+
+    def shapes(x, orders=(0,)):
+        return [np.sin(np.outer(np.asarray(x, float), k) + o * np.pi / 2) * k**o for o in orders]
+
+    return shapes, tuple(k**o for o in range(5))
+
+
 def test_field_maximum_is_never_below_a_dense_sample():
     """|sum_j Y_j(x) Q_j(t)| over a span with sine modes, against a dense (x, t) grid."""
     rng = np.random.default_rng(7)
     n, L = 4, 10.0
     fam = random_family(rng, 12, n)
-    k = np.arange(1, n + 1) * np.pi / L
-
-    def shapes(x, orders=(0,)):
-        x = np.asarray(x, float)
-        return [np.sin(np.outer(x, k) + o * np.pi / 2) * k**o for o in orders]
-
-    norms = (np.ones(n), k, k**2, k**3, k**4)
+    shapes, norms = sine_modes(np.arange(1, n + 1) * np.pi / L)
     x = np.linspace(0, L, 17)
     val, xs, ts = maximize_field(fam, shapes, norms, x, [False])
     tx = np.linspace(0, 1, 4001)[None, :] * fam.duration[:, None]
@@ -201,23 +204,22 @@ def _kinked_field(rng, B=16, n=3, L=10.0, a=3.7):
     fam = random_family(rng, B, n + 1)
     fam.w[: B // 2, n] *= 6.0
     fam.p[: B // 2, n] *= 6.0
-    k = np.arange(1, n + 1) * np.pi / L
+    sines, sine_norms = sine_modes(np.arange(1, n + 1) * np.pi / L)
 
     def shapes(x, orders=(0,)):
         x = np.asarray(x, float)
         out = []
-        for o in orders:
-            sines = np.sin(np.outer(x, k) + o * np.pi / 2) * k**o
+        for o, sine in zip(orders, sines(x, orders)):
             tent = {
                 0: np.where(x <= a, x * (L - a) / L, a * (L - x) / L),
                 1: np.where(x < a, (L - a) / L, -a / L),
             }
             col = tent.get(o, np.zeros_like(x))
-            out.append(np.concatenate([sines, col[:, None]], axis=1))
+            out.append(np.concatenate([sine, col[:, None]], axis=1))
         return out
 
     tent_norms = [a * (L - a) / L, max(a, L - a) / L, 0.0, 0.0, 0.0]
-    norms = tuple(np.r_[k**o, tent_norms[o]] for o in range(5))
+    norms = tuple(np.r_[sine_norms[o], tent_norms[o]] for o in range(5))
     return fam, shapes, norms, L, a
 
 
@@ -316,12 +318,7 @@ def test_a_peak_box_stops_short_of_the_next_higher_ripple():
     lam = np.array([[1j, 40j]])
     w = np.array([[[np.exp(-1j * c), 0.02 * np.exp(-40j * c)]]])
     fam = ExpPolyFamily(lam, w, np.zeros((1, 1, 1)), np.array([5.0]))
-    k = np.array([np.pi / L])
-
-    def shapes(x, orders=(0,)):
-        return [np.sin(np.outer(np.asarray(x, float), k) + o * np.pi / 2) * k**o for o in orders]
-
-    norms = tuple(k**o for o in range(5))
+    shapes, norms = sine_modes(np.array([np.pi / L]))
     # the crests near the slow peak, from a dense sample along x = L / 2, then Newton
     t = np.linspace(1.5, 3.5, 20001)
     g = fam.values(t[None, :], 0)[0, 0]
@@ -392,13 +389,11 @@ def test_a_peak_box_stops_short_of_the_next_higher_ripple_along_the_span():
         np.zeros((1, 0), complex), np.zeros((1, 2, 0), complex), amp[None, :, None], np.array([5.0])
     )
 
-    def shapes(x, orders=(0,)):
-        return [np.sin(np.outer(np.asarray(x, float), k) + o * np.pi / 2) * k**o for o in orders]
+    shapes, norms = sine_modes(k)
 
     def g(x, o=0):
         return shapes(x, (o,))[0] @ amp
 
-    norms = tuple(k**o for o in range(5))
     x = np.linspace(0.5, L - 0.5, 20001)
     v = g(x)
     xs = x[1:-1][(v[1:-1] > v[:-2]) & (v[1:-1] > v[2:])]

@@ -162,9 +162,8 @@ class PieceTable:
 
     def __init__(self, drives: list[Drive], switches: list):
         self.drives = drives
-        P = max(len(d.pieces(s)) for d, s in zip(drives, switches)) if drives else 1
-        self.start = np.full((len(drives), P + 1), np.inf)
-        self.coef = np.zeros((3, len(drives), P + 1))  # u0, v0, acceleration
+        self.start = np.full((len(drives), 1), np.inf)  # (update widens it to the most pieces + 1)
+        self.coef = np.zeros((3, len(drives), 1))  # u0, v0, acceleration
         for b, s in enumerate(switches):
             self.update(b, s)
 

@@ -307,14 +307,20 @@ def _group_best(best: NDArray, key: NDArray) -> NDArray:
     return _group_max(best, key, np.inf)
 
 
+def _largest_by_key(keys: NDArray, values: NDArray) -> NDArray:
+    """Index of the largest of ``values`` for each distinct key, in the keys' ascending order
+    (among equal values the last in order)."""
+    order = np.lexsort((values, keys))  # by key, then value: each key's largest last
+    k = keys[order]
+    return order[np.append(k[1:] != k[:-1], True)]
+
+
 def _group_top(best: NDArray, key: NDArray) -> NDArray:
     """(B, F) True at one row of each group holding the group's best value (the one to polish)."""
     b, f = np.nonzero(key >= 0)
-    order = np.lexsort((best[b, f], key[b, f]))  # by group, then value: each group's best last
-    k = key[b, f][order]
-    last = np.append(k[1:] != k[:-1], True)
+    i = _largest_by_key(key[b, f], best[b, f])
     out = np.zeros(key.shape, bool)
-    out[b[order[last]], f[order[last]]] = True
+    out[b[i], f[i]] = True
     return out
 
 
@@ -590,7 +596,7 @@ def maximize_field(
                 return peak_boxes(fam, shapes, norms, static, with_s[o], knots, b, xs, ts, limit, hi)
 
             b, o = np.nonzero(_group_top(best, key) & np.isfinite(best))
-            boxes = [np.full(best.shape, v) for v in (np.inf, -np.inf, np.inf, -np.inf)]
+            boxes = _no_boxes(best.shape)
             for table, v in zip(boxes, local(b, o, best_x[b, o], best_t[b, o], best[b, o])):
                 table[b, o] = v
             polished = best.copy()
@@ -646,8 +652,7 @@ def _refine_2d(
                     corners = np.stack([f00[k], f10[k], f01[k], f11[k]])
                     v = corners.max(axis=0)
                     _, which = np.unique(b[k] * best.shape[1] + o[k], return_inverse=True)
-                    order = np.lexsort((-v, which))
-                    top = order[np.r_[True, which[order][1:] != which[order][:-1]]]  # one per row, in order
+                    top = _largest_by_key(which, v)  # one per row, in the order of ``which``
                     # the highest corner: 0 (x0, t0), 1 (x1, t0), 2 (x0, t1), 3 (x1, t1)
                     c = np.argmax(corners[:, top], axis=0)
                     j = k[top]
@@ -698,6 +703,11 @@ def _refine_2d(
             np.concatenate((f01[X], fb_x, fa_t, f01[T])),
             np.concatenate((fb_x, f11[X], fb_t, f11[T])),
         )
+
+
+def _no_boxes(shape) -> list[NDArray]:
+    """Empty boxes (x_lo, x_hi, t_lo, t_hi) = (inf, -inf, inf, -inf): no rectangle lies inside one."""
+    return [np.full(shape, v) for v in (np.inf, -np.inf, np.inf, -np.inf)]
 
 
 def _inside(x0, x1, t0, t1, box) -> NDArray:
@@ -803,7 +813,7 @@ def peak_boxes(fam, shapes, norms, static, ws, knots, b, x0, t0, limit, hi) -> l
     Returns (x_lo, x_hi, t_lo, t_hi), each (P,); an empty box (inf, -inf, ...) where none passes.
     """
     P = len(b)
-    out = [np.full(P, np.inf), np.full(P, -np.inf), np.full(P, np.inf), np.full(P, -np.inf)]
+    out = _no_boxes(P)
     if not P:
         return out
     N0, N1, N2, N3, _ = norms
