@@ -115,6 +115,29 @@ def test_field_maximum_is_never_below_a_dense_sample():
     np.testing.assert_allclose(again, val[:, 0], rtol=1e-12)
 
 
+def test_a_field_maximum_lies_where_its_gradient_vanishes():
+    """The reported (x, t) of a smooth interior peak is converged on the gradient, not only on the
+    value: within sqrt(eps) of the peak the value cannot tell points apart, so a polish that keeps
+    a step only if |f| rises stops at a random point there (positions then differ ~1e-8 between a
+    batch and a single run). |f_x| L and |f_t| / max|lambda| must be below 1e-10 |f|."""
+    rng = np.random.default_rng(17)
+    n, L, B = 4, 10.0, 40
+    fam = random_family(rng, B, n)
+    shapes, norms = sine_modes(np.arange(1, n + 1) * np.pi / L)
+    x = np.linspace(0, L, 17)
+    val, xs, ts = maximize_field(fam, shapes, norms, x, [False])
+    xs, ts, v = xs[:, 0], ts[:, 0], val[:, 0]
+    b = np.arange(B)
+    inner = (xs > 1e-6 * L) & (xs < L - 1e-6 * L) & (ts > 1e-6) & (ts < fam.duration * (1 - 1e-6))
+    assert inner.sum() >= B // 2
+    Y0, Y1 = shapes(xs, (0, 1))
+    fx = np.einsum("nj,nj->n", Y1, fam.point_all(b, ts, 0))
+    ft = np.einsum("nj,nj->n", Y0, fam.point_all(b, ts, 1))
+    rate = np.abs(fam.lam).max(axis=1)
+    assert np.all(np.abs(fx[inner]) * L <= 1e-10 * v[inner])
+    assert np.all(np.abs(ft[inner]) / rate[inner] <= 1e-10 * v[inner])
+
+
 def test_a_group_certifies_its_own_maximum_and_skips_the_rows_not_wanted():
     """Rows of one group are the regimes of one case: the group's maximum must equal the largest of
     the rows searched alone (each row's own maximum certified), a row marked -1 gives -inf, and the

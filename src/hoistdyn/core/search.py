@@ -582,7 +582,7 @@ def maximize_field(
     scale = _group_scale(scale, key)
     if cands:
         c = [np.concatenate(part) for part in zip(*cands)]
-        local, boxes, wanted = None, None, None
+        local, boxes = None, None
         if getattr(fam, "smooth", False):
             knots = np.union1d([x[0], x[-1]], [] if kinks is None else kinks)
 
@@ -599,7 +599,6 @@ def maximize_field(
             boxes = _no_boxes(best.shape)
             for table, v in zip(boxes, local(b, o, best_x[b, o], best_t[b, o], best[b, o])):
                 table[b, o] = v
-            polished = best.copy()
         _refine_2d(
             shape_at,
             fam.point_all,
@@ -614,9 +613,8 @@ def maximize_field(
             boxes,
             local,
         )
-        if boxes is not None:
-            wanted = best > polished  # (the peaks Newton reached are polished already)
-    top = _group_top(best, key) & (True if wanted is None else wanted)
+    # every group's best, polished where it now lies (a position converges only on the gradient)
+    top = _group_top(best, key)
     _polish_2d(fam, shapes, static, with_s, best, best_x, best_t, x[0], x[-1], hi, top, kinks)
     best[key < 0] = -np.inf
     return best, best_x, best_t
@@ -742,27 +740,36 @@ def _polish_2d(
 _JET = ((0, 0), (1, 0), (2, 0), (0, 1), (0, 2), (1, 1))  # (x order, t order) of f, f_x, f_xx, f_t, f_tt, f_xt
 
 
-def _field_jet(fam, shapes, static, ws, b, xs, ts, jet=True) -> list[NDArray]:
-    """f = Y(x)^T Q(t) + ws s(x) at points (each (N,)); with ``jet`` also f_x, f_xx, f_t, f_tt, f_xt."""
+def _field_jet(fam, shapes, static, ws, b, xs, ts, jet=True, size=False) -> list[NDArray]:
+    """f = Y(x)^T Q(t) + ws s(x) at points (each (N,)); with ``jet`` also f_x, f_xx, f_t, f_tt, f_xt;
+    with ``size`` (no jet) f and sum |Y_j Q_j| + |ws s|, the scale of f's roundoff."""
     orders = (0, 1, 2) if jet else (0,)
     Y = shapes(xs, orders)
     Q = fam.point_all_orders(b, ts, orders)
     out = [np.einsum("nj,nj->n", Y[i], Q[k]) for i, k in (_JET if jet else _JET[:1])]
+    if size:
+        out.append(np.einsum("nj,nj->n", np.abs(Y[0]), np.abs(Q[0])))
     if static is not None:
         for k in orders:
-            out[k] = out[k] + ws * static[k](xs)
+            sk = ws * static[k](xs)
+            out[k] = out[k] + sk
+            if size:
+                out[-1] = out[-1] + np.abs(sk)
     return out
 
 
 def _newton_2d(fam, shapes, static, ws, b, xs, ts, val, x_range, hi, knots, steps):
-    """Newton on the gradient of |f| from (xs, ts) with values val, each step kept where it does not
-    lower |f|: (xs, ts, val). A point on a knot (where f may have a kink in x, as the moment under a
-    carriage has) moves in time along it; one at an end of the time, in x along that edge."""
+    """Newton on the gradient of |f| from (xs, ts), each step kept unless it lowers |f| by more than
+    the roundoff of its sum: (xs, ts, |f|). Near the peak a step gains less than that roundoff, so a
+    strict test would stop at a random point sqrt(eps) wide; this one converges on the gradient.
+    A point on a knot (where f may have a kink in x, as the moment under a carriage has) moves in time
+    along it; one at an end of the time, in x along that edge."""
     on_knot = np.isin(xs, knots) if knots is not None else np.zeros(len(xs), bool)
     ws = np.asarray(ws, float)
     capx = (x_range[1] - x_range[0]) / 64
     for _ in range(steps):
         f, fx, fxx, ft, ftt, fxt = _field_jet(fam, shapes, static, ws, b, xs, ts)
+        val = np.abs(f)  # (on the path the trial points take: the test compares like with like)
         sg = np.where(f >= 0, 1.0, -1.0)
         fx, fxx, ft, ftt, fxt = sg * fx, sg * fxx, sg * ft, sg * ftt, sg * fxt
         det = fxx * ftt - fxt**2
@@ -777,8 +784,9 @@ def _newton_2d(fam, shapes, static, ws, b, xs, ts, val, x_range, hi, knots, step
         dx = np.where(on_knot, 0.0, dx)
         xn = np.clip(xs + np.clip(dx, -capx, capx), *x_range)
         tn = np.clip(ts + np.clip(dt, -fam.step[b], fam.step[b]), 0.0, hi[b])
-        vn = np.abs(_field_jet(fam, shapes, static, ws, b, xn, tn, jet=False)[0])
-        better = vn >= val
+        vn, size = _field_jet(fam, shapes, static, ws, b, xn, tn, jet=False, size=True)
+        vn = np.abs(vn)
+        better = vn >= val - 8 * np.finfo(float).eps * size
         xs, ts, val = np.where(better, xn, xs), np.where(better, tn, ts), np.where(better, vn, val)
     return xs, ts, val
 
