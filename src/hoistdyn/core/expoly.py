@@ -15,6 +15,8 @@ from math import factorial
 import numpy as np
 from numpy.typing import NDArray
 
+from . import kernels
+
 #: grid points per shortest period for scans (the bounds make the searches exact; this sets the cost)
 GRID_PER_PERIOD = 8
 
@@ -65,7 +67,7 @@ class ExpPolyFamily:
         # trim the polynomial to its highest non-zero power (most read-outs are at most linear)
         nonzero = np.flatnonzero(np.any(p != 0, axis=(0, 1)))
         p = p[:, :, : (nonzero[-1] + 1 if len(nonzero) else 1)]
-        self.lam, self.w, self.p = lam, w, p
+        self.lam, self.w, self.p = (np.ascontiguousarray(a) for a in (lam, w, p))
         self.duration = np.asarray(duration, float)
         wmax = np.abs(lam).max(axis=1) if lam.shape[1] else np.zeros(len(lam))
         # a slowly varying function (only polynomial parts) still gets a finite grid
@@ -112,6 +114,17 @@ class ExpPolyFamily:
         out.duration, out.step = self.duration[rows], self.step[rows]
         return out
 
+    def flatten(self) -> ExpPolyFamily:
+        """Each (case, function) pair as a case of its own, B F cases of one function: a search then
+        scans each function on its own grid, not on the one its fastest sibling needs."""
+        B, F = self.shape
+        out = ExpPolyFamily.__new__(ExpPolyFamily)
+        out.lam = np.repeat(self.lam, F, axis=0)
+        out.w = self.w.reshape(B * F, 1, -1)
+        out.p = self.p.reshape(B * F, 1, -1)
+        out.duration, out.step = np.repeat(self.duration, F), np.repeat(self.step, F)
+        return out
+
     @staticmethod
     def concat(families: list[ExpPolyFamily]) -> ExpPolyFamily:
         """Families of the same functions stacked over cases (the exponent and power counts padded)."""
@@ -141,23 +154,13 @@ class ExpPolyFamily:
         return osc + poly_values(poly_derivative(self.p, order)[:, :, None, :], tau[:, None, :])
 
     def grid_values(self, start: NDArray, h: NDArray, count: int) -> NDArray:
-        """g at tau = start + j h, j = 0 .. count - 1 (B, F, count), by a cumulative complex product.
+        """g at tau = start + j h, j = 0 .. count - 1 (B, F, count), the exponentials advanced by one
+        complex product per step.
 
         Rounding grows as j eps (count <= a few thousand: ~1e-13); the searches only use these
         values to bracket and prune, and every accepted point is evaluated directly.
         """
-        B, m = self.lam.shape
-        rot = np.empty((B, count, m), complex)
-        rot[:, 0] = np.exp(self.lam * start[:, None])
-        if count > 1:
-            rot[:, 1:] = np.exp(self.lam * h[:, None])[:, None, :]
-            rot = np.cumprod(rot, axis=1)
-        tau = start[:, None] + h[:, None] * np.arange(count)[None, :]
-        # Re(w e) = [Re w, -Im w] . [Re e, Im e]: one real batched product
-        ec = np.concatenate([rot.real, rot.imag], axis=2)
-        out = np.matmul(self._real_weights(), np.swapaxes(ec, 1, 2))
-        out += poly_values(self.p[:, :, None, :], tau[:, None, :])
-        return out
+        return kernels.grid(self.lam, *self._parts(), self.p, start, h, count)
 
     def point_values(self, b: NDArray, f: NDArray, tau: NDArray, order: int = 0) -> NDArray:
         """g_{b f}^(order)(tau) for individual (case, function, time) triples, each (N,)."""
@@ -167,41 +170,23 @@ class ExpPolyFamily:
         """g and g' of individual (case, function, time) triples, each (N,), from one exponential."""
         return self._points(b, f, tau, (0, 1))
 
-    def _points(self, b: NDArray, f: NDArray, tau: NDArray, orders) -> tuple[NDArray, ...]:
-        wc = self._real_weights()[b, f]
-        return tuple(
-            np.einsum("nk,nk->n", wc, e) + poly_values(self._derivative(k)[b, f], tau)
-            for k, e in zip(orders, self._exponentials(b, tau, orders))
-        )
+    def _points(self, b: NDArray, f: NDArray, tau: NDArray, orders) -> NDArray:
+        return kernels.points(self.lam, self.w, self.p, b, f, tau, orders)
 
     def point_all(self, b: NDArray, tau: NDArray, order: int = 0) -> NDArray:
         """All F functions of cases b at times tau (each (N,)) -> (N, F), one exponential per point."""
         return self.point_all_orders(b, tau, (order,))[0]
 
-    def point_all_orders(self, b: NDArray, tau: NDArray, orders) -> list[NDArray]:
-        """:meth:`point_all` for each derivative order of ``orders``, from one exponential per point."""
-        wc = self._real_weights()[b]
-        return [
-            np.einsum("nfk,nk->nf", wc, e) + poly_values(self._derivative(k)[b], tau[:, None])
-            for k, e in zip(orders, self._exponentials(b, tau, orders))
-        ]
+    def point_all_orders(self, b: NDArray, tau: NDArray, orders) -> NDArray:
+        """:meth:`point_all` for each derivative order of ``orders`` (len(orders), N, F), from one
+        exponential per point."""
+        return kernels.points_all(self.lam, self.w, self.p, b, tau, orders)
 
-    def _exponentials(self, b: NDArray, tau: NDArray, orders) -> list[NDArray]:
-        """[Re, Im] of lambda^k exp(lambda tau) for each k of ``orders`` at one time per point
-        (N, 2 m), from one exponential: with the real weights [Re w, -Im w], Re(w e) is one real
-        product per point."""
-        lam = self.lam[b]
-        e = np.exp(lam * tau[:, None])
-        out = []
-        for k in orders:
-            ek = e * lam**k if k else e
-            out.append(np.concatenate([ek.real, ek.imag], axis=1))
-        return out
-
-    def _real_weights(self) -> NDArray:
-        if "_wc" not in self.__dict__:
-            self._wc = np.concatenate([self.w.real, -self.w.imag], axis=2)
-        return self._wc
+    def _parts(self) -> tuple[NDArray, NDArray]:
+        """Re w, Im w (each contiguous), for the grid kernel."""
+        if "_wri" not in self.__dict__:
+            self._wri = (np.ascontiguousarray(self.w.real), np.ascontiguousarray(self.w.imag))
+        return self._wri
 
     def bound(self, b: NDArray, f: NDArray, lo: NDArray, hi: NDArray, order: int) -> NDArray:
         """An upper bound of |g^(order)| on [lo, hi] for individual (case, function) pairs (N,)."""

@@ -41,22 +41,22 @@ class ClosedForm:
 
     def family(self, fn: Functional, duration: NDArray | None = None) -> ExpPolyFamily:
         """The closed form of the read-outs ``fn``: g = E0 z + E1 z' + E2 z'' + D(tau)."""
+        F = fn.E0.shape[1]
+        E = np.concatenate((fn.E0, fn.E1, fn.E2), axis=1)  # (B, 3F, nz)
+        # real products (batched BLAS), not a complex einsum: E is real
+        X = (E @ self.Psi.real) + 1j * (E @ self.Psi.imag)  # (B, 3F, m)
         lam = self.lam[:, None, :]
-        Pz = [poly_derivative(self.poly, k) for k in range(3)]
-        p = sum(np.einsum("bfi,bik->bfk", E, Pk) for E, Pk in zip((fn.E0, fn.E1, fn.E2), Pz))
+        w = (X[:, :F] + lam * X[:, F : 2 * F] + lam**2 * X[:, 2 * F :]) * self.amp[:, None, :]
+        Pz = np.concatenate([poly_derivative(self.poly, k) for k in range(3)], axis=1)  # (B, 3 nz, P)
+        p = np.concatenate((fn.E0, fn.E1, fn.E2), axis=2) @ Pz
         p[:, :, :3] += fn.D
-        w = (
-            np.einsum("bfi,bim->bfm", fn.E0, self.Psi)
-            + lam * np.einsum("bfi,bim->bfm", fn.E1, self.Psi)
-            + lam**2 * np.einsum("bfi,bim->bfm", fn.E2, self.Psi)
-        ) * self.amp[:, None, :]
         return ExpPolyFamily(self.lam, w, p, self.duration if duration is None else duration)
 
     def state(self, tau: NDArray, order: int = 0) -> NDArray:
         """z^(order) at one time per case, tau (B,) -> (B, nz)."""
         tau = np.asarray(tau, float)
-        e = np.exp(self.lam * tau[:, None]) * self.lam**order * self.amp
-        return np.einsum("bim,bm->bi", self.Psi, e).real + poly_values(
+        e = (np.exp(self.lam * tau[:, None]) * self.lam**order * self.amp)[:, :, None]
+        return (self.Psi.real @ e.real - self.Psi.imag @ e.imag)[:, :, 0] + poly_values(
             poly_derivative(self.poly, order), tau[:, None]
         )
 

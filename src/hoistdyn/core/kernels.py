@@ -1,0 +1,135 @@
+"""Compiled evaluation of exponential polynomials: g(tau) = p(tau) + Re sum_j w_j exp(lambda_j tau).
+
+The searches call these kernels on thousands of points at a time. In NumPy each call built several
+temporaries (the exponentials, their real and imaginary parts, the products) and, on small arrays,
+held the interpreter lock throughout; compiled with Numba's ``nogil`` they run in one pass per point
+and release the lock, so the threads of a sweep run side by side. Shapes as in
+:class:`hoistdyn.core.expoly.ExpPolyFamily`: lam (B, m) complex, w (B, F, m) complex,
+p (B, F, P) real with ascending powers.
+"""
+
+from __future__ import annotations
+
+import cmath
+
+import numpy as np
+from numba import njit
+
+_JIT = {"nogil": True, "cache": True, "fastmath": False}
+
+
+@njit(**_JIT)
+def _poly(p, b, f, t, k):
+    """k-th derivative of the polynomial p[b, f] at t (Horner on the derivative's coefficients)."""
+    acc = 0.0
+    for i in range(p.shape[2] - 1, k - 1, -1):
+        c = p[b, f, i]
+        for d in range(k):  # i! / (i - k)!
+            c *= i - d
+        acc = acc * t + c
+    return acc
+
+
+@njit(**_JIT)
+def _points(lam, w, p, b, f, tau, orders):
+    """g_{b f}^(k)(tau) for each (case, function, time) triple and each order k: (len(orders), N)."""
+    K, N, m = len(orders), len(b), lam.shape[1]
+    out = np.empty((K, N))
+    for n in range(N):
+        bn, fn, t = b[n], f[n], tau[n]
+        for q in range(K):
+            out[q, n] = _poly(p, bn, fn, t, orders[q])
+        for j in range(m):
+            lj = lam[bn, j]
+            e = w[bn, fn, j] * cmath.exp(lj * t)
+            for q in range(K):
+                ek = e
+                for _ in range(orders[q]):
+                    ek *= lj
+                out[q, n] += ek.real
+    return out
+
+
+@njit(**_JIT)
+def _points_all(lam, w, p, b, tau, orders):
+    """All F functions of case b[n] at tau[n], each order k: (len(orders), N, F), one exponential
+    per exponent and point."""
+    K, N, m, F = len(orders), len(b), lam.shape[1], w.shape[1]
+    out = np.empty((K, N, F))
+    for n in range(N):
+        bn, t = b[n], tau[n]
+        for q in range(K):
+            for fn in range(F):
+                out[q, n, fn] = _poly(p, bn, fn, t, orders[q])
+        for j in range(m):
+            lj = lam[bn, j]
+            e = cmath.exp(lj * t)
+            for q in range(K):
+                ek = e
+                for _ in range(orders[q]):
+                    ek *= lj
+                for fn in range(F):
+                    out[q, n, fn] += (w[bn, fn, j] * ek).real
+    return out
+
+
+@njit(**_JIT)
+def _grid(lam, wr, wi, p, start, h, count):
+    """g at tau = start_b + i h_b, i = 0 .. count - 1: (B, F, count), from the real and imaginary
+    parts of w. The exponentials advance by one complex product per step (rounding grows as i eps:
+    ~1e-13 for a few thousand points); the loops over the grid are innermost, where they vectorise."""
+    B, F, m = wr.shape
+    P = p.shape[2]
+    out = np.empty((B, F, count))
+    er, ei, t = np.empty((m, count)), np.empty((m, count)), np.empty(count)
+    for r in range(B):
+        for j in range(m):
+            e, z = cmath.exp(lam[r, j] * start[r]), cmath.exp(lam[r, j] * h[r])
+            a, b, zr, zi = e.real, e.imag, z.real, z.imag
+            for i in range(count):
+                er[j, i], ei[j, i] = a, b
+                a, b = a * zr - b * zi, a * zi + b * zr
+        for i in range(count):
+            t[i] = start[r] + h[r] * i
+        for fn in range(F):
+            o = out[r, fn]
+            o[:] = p[r, fn, P - 1]
+            for k in range(P - 2, -1, -1):  # Horner
+                c = p[r, fn, k]
+                for i in range(count):
+                    o[i] = o[i] * t[i] + c
+            for j in range(m):
+                x, y = wr[r, fn, j], wi[r, fn, j]
+                for i in range(count):
+                    o[i] += x * er[j, i] - y * ei[j, i]
+    return out
+
+
+# The wrappers give each kernel one argument type (int64 indices, float64 times, contiguous), so
+# Numba compiles, and caches, a single version of each.
+
+
+def _index(a) -> np.ndarray:
+    return np.ascontiguousarray(a, np.int64)
+
+
+def _real(a) -> np.ndarray:
+    return np.ascontiguousarray(a, np.float64)
+
+
+def points(lam, w, p, b, f, tau, orders) -> np.ndarray:
+    """g_{b f}^(k)(tau) for (case, function, time) triples (broadcast together) and each order k of
+    ``orders``: (len(orders), *shape)."""
+    b, f, tau = np.broadcast_arrays(b, f, tau)
+    out = _points(lam, w, p, _index(b.ravel()), _index(f.ravel()), _real(tau.ravel()), _index(orders))
+    return out.reshape(len(orders), *b.shape)
+
+
+def points_all(lam, w, p, b, tau, orders) -> np.ndarray:
+    """All F functions of cases b at times tau (each (N,)) for each order: (len(orders), N, F)."""
+    return _points_all(lam, w, p, _index(b), _real(tau), _index(orders))
+
+
+def grid(lam, wr, wi, p, start, h, count: int) -> np.ndarray:
+    """g at tau = start_b + i h_b, i = 0 .. count - 1: (B, F, count)."""
+    return _grid(lam, wr, wi, p, _real(start), _real(h), int(count))

@@ -1,0 +1,97 @@
+"""The compiled exponential-polynomial kernels against the closed form written out here in NumPy.
+
+g(tau) = p(tau) + Re sum_j w_j exp(lambda_j tau): its k-th derivative is p^(k)(tau) +
+Re sum_j w_j lambda_j^k exp(lambda_j tau). The reference below evaluates that directly, one
+exponential per term, with NumPy's polynomial class for p^(k); the kernels advance exponentials by
+products and run Horner on the derivative's coefficients. Agreement is to roundoff: 1e-12 of the
+function's size for points, 1e-11 on grids of 3,000 steps (the products' rounding grows as i eps).
+"""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from hoistdyn.core import kernels
+from hoistdyn.core.expoly import ExpPolyFamily
+
+
+def _family(rng, B, F, m, P, damped):
+    lam = -rng.uniform(0.0, 5.0, (B, m)) * damped + 1j * rng.uniform(0.5, 800.0, (B, m))
+    w = rng.normal(size=(B, F, m)) + 1j * rng.normal(size=(B, F, m))
+    p = rng.normal(size=(B, F, P))
+    return lam, w, p
+
+
+def _reference(lam, w, p, b, f, tau, k):
+    osc = (w[b, f] * lam[b] ** k * np.exp(lam[b] * tau[:, None])).real.sum(axis=1)
+    poly = np.array([np.polynomial.Polynomial(p[bi, fi]).deriv(k)(t) for bi, fi, t in zip(b, f, tau)])
+    return osc + poly
+
+
+def _size(lam, w, p, b, f, k):
+    """|g^(k)|'s scale on [0, 1]: sum |w| |lambda|^k + sum |p^(k) coefficients|."""
+    return (np.abs(w[b, f]) * np.abs(lam[b]) ** k).sum(axis=1) + np.abs(p[b, f]).sum(axis=1) * 24
+
+
+@pytest.mark.parametrize("damped", [False, True])
+@pytest.mark.parametrize("P", [1, 3, 5])
+def test_points_equal_the_closed_form_for_every_order(damped, P):
+    rng = np.random.default_rng(10 * P + damped)
+    lam, w, p = _family(rng, 7, 4, 9, P, damped)
+    N = 400
+    b, f, tau = rng.integers(0, 7, N), rng.integers(0, 4, N), rng.uniform(0.0, 1.0, N)
+    orders = (0, 1, 2, 3, 4)
+    got = kernels.points(lam, w, p, b, f, tau, orders)
+    every = kernels.points_all(lam, w, p, b, tau, orders)
+    for q, k in enumerate(orders):
+        ref = _reference(lam, w, p, b, f, tau, k)
+        tol = 1e-12 * _size(lam, w, p, b, f, k)
+        assert np.all(np.abs(got[q] - ref) <= tol)
+        assert np.all(np.abs(every[q][np.arange(N), f] - ref) <= tol)
+
+
+@pytest.mark.parametrize("damped", [False, True])
+def test_grid_equals_the_closed_form(damped):
+    rng = np.random.default_rng(3 + damped)
+    B, F, count = 5, 3, 3001
+    lam, w, p = _family(rng, B, F, 8, 3, damped)
+    start, h = rng.uniform(0.0, 0.5, B), np.full(B, 1.0 / (count - 1)) * rng.uniform(0.2, 0.5, B)
+    got = kernels.grid(lam, w.real.copy(), w.imag.copy(), p, start, h, count)
+    tau = start[:, None] + h[:, None] * np.arange(count)
+    for bi in range(B):
+        for fi in range(F):
+            n = np.full(count, bi), np.full(count, fi)
+            ref = _reference(lam, w, p, *n, tau[bi], 0)
+            assert np.all(np.abs(got[bi, fi] - ref) <= 1e-11 * _size(lam, w, p, *n, 0))
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    B=st.integers(1, 6),
+    F=st.integers(1, 5),
+    m=st.integers(0, 10),
+    P=st.integers(1, 5),
+    N=st.integers(0, 30),
+    seed=st.integers(0, 2**31),
+)
+def test_a_family_gives_the_same_values_at_points_on_grids_and_over_the_whole_family(B, F, m, P, N, seed):
+    """Views, sub-families and index arrays of any integer type give what the closed form gives
+    (the kernels copy to one layout and type; a wrong stride or dtype would read other numbers)."""
+    rng = np.random.default_rng(seed)
+    lam, w, p = _family(rng, B, F, m, P, True)
+    fam = ExpPolyFamily(lam, w, p, np.ones(B)).subset(np.arange(B)[::-1])
+    lam, w, p = lam[::-1], w[::-1], p[::-1]
+    b = rng.integers(0, B, N).astype(np.int32)
+    f = rng.integers(0, F, N).astype(np.uint8)
+    tau = rng.uniform(0.0, 1.0, 2 * N)[::2]  # a strided view
+    for k in range(3):
+        ref = _reference(lam, w, p, b, f, tau, k)
+        tol = 1e-12 * _size(lam, w, p, b, f, k) + 1e-300
+        assert np.all(np.abs(fam.point_values(b, f, tau, k) - ref) <= tol)
+        assert np.all(np.abs(fam.point_all(b, tau, k)[np.arange(N), f] - ref) <= tol)
+    grid = fam.grid_values(np.zeros(B), np.full(B, 0.25), 5)
+    for i, t in enumerate(np.arange(5) * 0.25):
+        bb, ff = np.repeat(np.arange(B), F), np.tile(np.arange(F), B)
+        ref = _reference(lam, w, p, bb, ff, np.full(B * F, t), 0)
+        assert np.all(np.abs(grid[:, :, i].ravel() - ref) <= 1e-12 * _size(lam, w, p, bb, ff, 0) + 1e-300)
