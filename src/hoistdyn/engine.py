@@ -430,13 +430,17 @@ def first_signs(fn: Functional, series: NDArray, K: int, tau: NDArray) -> NDArra
     from math import factorial
 
     R, F = fn.E0.shape[:2]
-    gs, mags = [], []
-    for k in range(K + 1):
-        terms = [np.einsum("rfi,ri->rfi", E, series[:, k + d]) for d, E in enumerate((fn.E0, fn.E1, fn.E2))]
-        dk = fn.D[:, :, k] * factorial(k) if k < 3 else np.zeros((R, F))
-        gs.append(terms[0].sum(2) + terms[1].sum(2) + terms[2].sum(2) + dk)
-        mags.append(np.abs(terms[0]).sum(2) + np.abs(terms[1]).sum(2) + np.abs(terms[2]).sum(2) + np.abs(dk))
-    g, mag = np.stack(gs, axis=2), np.stack(mags, axis=2)  # (R, F, K + 1)
+    # g^(k) = sum_d E_d z^(k + d) + k! D_k and its terms' magnitude sum_d |E_d| |z^(k + d)| + |k! D_k|,
+    # every order at once: (R, F, nz) @ (R, nz, K + 1) per d
+    g = np.zeros((R, F, K + 1))
+    mag = np.zeros((R, F, K + 1))
+    for d, E in enumerate((fn.E0, fn.E1, fn.E2)):
+        zk = np.swapaxes(series[:, d : d + K + 1], 1, 2)
+        g += E @ zk
+        mag += np.abs(E) @ np.abs(zk)
+    dk = fn.D[:, :, : min(3, K + 1)] * np.array([1.0, 1.0, 2.0])[: min(3, K + 1)]
+    g[:, :, : dk.shape[2]] += dk
+    mag[:, :, : dk.shape[2]] += np.abs(dk)
     weight = tau[:, None] ** np.arange(K + 1)[None, :] / np.array([factorial(k) for k in range(K + 1)])
     contrib = np.abs(g) * weight[:, None, :]
     nonzero = (np.abs(g) > TIE_RTOL * mag + 1e-300) & (

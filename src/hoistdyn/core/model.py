@@ -363,7 +363,7 @@ class RegimeSystem:
         T = self.T
         Tt = np.swapaxes(T, 1, 2)
         Mr = Tt @ (self.mass[:, :, None] * T)
-        return np.linalg.solve(Mr, np.einsum("bji,bj->bi", T, self.mass * z)[..., None])[..., 0]
+        return np.linalg.solve(Mr, Tt @ (self.mass * z)[..., None])[..., 0]
 
     def taylor(self, z: NDArray, zd: NDArray, order: int, tau: NDArray | float = 0.0) -> NDArray:
         """z^(k)(tau), k = 0 .. order, (B, order + 1, nz), from the equations of motion at a state there."""
@@ -379,9 +379,9 @@ class RegimeSystem:
         ]
         for k in range(order - 1):
             load = fk[k] if k < 3 else 0.0
-            rhs = load - np.einsum("bij,bj->bi", Kr, r[k]) - np.einsum("bij,bj->bi", Cr, r[k + 1])
-            r.append(np.einsum("bij,bj->bi", Minv, rhs))
-        return np.einsum("bij,bkj->bki", self.T, np.stack(r, axis=1))
+            rhs = load - (Kr @ r[k][..., None] + Cr @ r[k + 1][..., None])[..., 0]
+            r.append((Minv @ rhs[..., None])[..., 0])
+        return np.stack(r, axis=1) @ np.swapaxes(self.T, 1, 2)
 
     # -- read-outs ------------------------------------------------------------------------------
     def rope_force(self) -> Functional:
