@@ -114,17 +114,6 @@ class ExpPolyFamily:
         out.duration, out.step = self.duration[rows], self.step[rows]
         return out
 
-    def flatten(self) -> ExpPolyFamily:
-        """Each (case, function) pair as a case of its own, B F cases of one function: a search then
-        scans each function on its own grid, not on the one its fastest sibling needs."""
-        B, F = self.shape
-        out = ExpPolyFamily.__new__(ExpPolyFamily)
-        out.lam = np.repeat(self.lam, F, axis=0)
-        out.w = self.w.reshape(B * F, 1, -1)
-        out.p = self.p.reshape(B * F, 1, -1)
-        out.duration, out.step = np.repeat(self.duration, F), np.repeat(self.step, F)
-        return out
-
     @staticmethod
     def concat(families: list[ExpPolyFamily]) -> ExpPolyFamily:
         """Families of the same functions stacked over cases (the exponent and power counts padded)."""
@@ -143,15 +132,12 @@ class ExpPolyFamily:
         """Some of the functions (an index array on the F axis)."""
         return ExpPolyFamily(self.lam, self.w[:, functions], self.p[:, functions], self.duration)
 
-    def _lam_k(self, k: int) -> NDArray:
-        return self.lam**k
-
     def values(self, tau: NDArray, order: int = 0) -> NDArray:
         """g^(order) at per-case times tau (B, k) -> (B, F, k)."""
         tau = np.asarray(tau, float)
-        e = np.exp(self.lam[:, None, :] * tau[:, :, None]) * self._lam_k(order)[:, None, :]  # (B, k, m)
-        osc = np.einsum("bkm,bfm->bfk", e.real, self.w.real) - np.einsum("bkm,bfm->bfk", e.imag, self.w.imag)
-        return osc + poly_values(poly_derivative(self.p, order)[:, :, None, :], tau[:, None, :])
+        B, k = tau.shape
+        out = self.point_all(np.repeat(np.arange(B), k), tau.reshape(-1), order)  # (B k, F)
+        return np.swapaxes(out.reshape(B, k, -1), 1, 2)
 
     def grid_values(self, start: NDArray, h: NDArray, count: int) -> NDArray:
         """g at tau = start + j h, j = 0 .. count - 1 (B, F, count), the exponentials advanced by one

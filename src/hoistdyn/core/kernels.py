@@ -3,7 +3,7 @@
 The searches call these kernels on thousands of points at a time. In NumPy each call built several
 temporaries (the exponentials, their real and imaginary parts, the products) and, on small arrays,
 held the interpreter lock throughout; compiled with Numba's ``nogil`` they run in one pass per point
-and release the lock, so the threads of a sweep run side by side. Shapes as in
+and release the lock while they run. Shapes as in
 :class:`hoistdyn.core.expoly.ExpPolyFamily`: lam (B, m) complex, w (B, F, m) complex,
 p (B, F, P) real with ascending powers.
 """
