@@ -57,7 +57,7 @@ def test_grid_equals_the_closed_form(damped):
     B, F, count = 5, 3, 3001
     lam, w, p = _family(rng, B, F, 8, 3, damped)
     start, h = rng.uniform(0.0, 0.5, B), np.full(B, 1.0 / (count - 1)) * rng.uniform(0.2, 0.5, B)
-    got = kernels.grid(lam, w.real.copy(), w.imag.copy(), p, start, h, count)
+    got = kernels.grid(lam, w, p, start, h, count)
     tau = start[:, None] + h[:, None] * np.arange(count)
     for bi in range(B):
         for fi in range(F):

@@ -146,7 +146,7 @@ class ExpPolyFamily:
         Rounding grows as j eps (count <= a few thousand: ~1e-13); the searches only use these
         values to bracket and prune, and every accepted point is evaluated directly.
         """
-        return kernels.grid(self.lam, *self._parts(), self.p, start, h, count)
+        return kernels.grid(self.lam, self.w, self.p, start, h, count)
 
     def point_values(self, b: NDArray, f: NDArray, tau: NDArray, order: int = 0) -> NDArray:
         """g_{b f}^(order)(tau) for individual (case, function, time) triples, each (N,)."""
@@ -167,12 +167,6 @@ class ExpPolyFamily:
         """:meth:`point_all` for each derivative order of ``orders`` (len(orders), N, F), from one
         exponential per point."""
         return kernels.points_all(self.lam, self.w, self.p, b, tau, orders)
-
-    def _parts(self) -> tuple[NDArray, NDArray]:
-        """Re w, Im w (each contiguous), for the grid kernel."""
-        if "_wri" not in self.__dict__:
-            self._wri = (np.ascontiguousarray(self.w.real), np.ascontiguousarray(self.w.imag))
-        return self._wri
 
     def bound(self, b: NDArray, f: NDArray, lo: NDArray, hi: NDArray, order: int) -> NDArray:
         """An upper bound of |g^(order)| on [lo, hi] for individual (case, function) pairs (N,)."""

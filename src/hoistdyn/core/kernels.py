@@ -32,35 +32,17 @@ def _poly(p, b, f, t, k):
 
 @njit(**_JIT)
 def _points(lam, w, p, b, f, tau, orders):
-    """g_{b f}^(k)(tau) for each (case, function, time) triple and each order k: (len(orders), N)."""
-    K, N, m = len(orders), len(b), lam.shape[1]
-    out = np.empty((K, N))
-    for n in range(N):
-        bn, fn, t = b[n], f[n], tau[n]
-        for q in range(K):
-            out[q, n] = _poly(p, bn, fn, t, orders[q])
-        for j in range(m):
-            lj = lam[bn, j]
-            e = w[bn, fn, j] * cmath.exp(lj * t)
-            for q in range(K):
-                ek = e
-                for _ in range(orders[q]):
-                    ek *= lj
-                out[q, n] += ek.real
-    return out
-
-
-@njit(**_JIT)
-def _points_all(lam, w, p, b, tau, orders):
-    """All F functions of case b[n] at tau[n], each order k: (len(orders), N, F), one exponential
-    per exponent and point."""
+    """g_{b f}^(k)(tau) for each point n and order k: (len(orders), N, G). With f (N,), G = 1 and the
+    function is f[n]; with f empty, G = F and every function of case b[n], from one exponential per
+    exponent and point."""
     K, N, m, F = len(orders), len(b), lam.shape[1], w.shape[1]
-    out = np.empty((K, N, F))
+    G = 1 if len(f) else F
+    out = np.empty((K, N, G))
     for n in range(N):
-        bn, t = b[n], tau[n]
+        bn, t, f0 = b[n], tau[n], f[n] if len(f) else 0
         for q in range(K):
-            for fn in range(F):
-                out[q, n, fn] = _poly(p, bn, fn, t, orders[q])
+            for g in range(G):
+                out[q, n, g] = _poly(p, bn, f0 + g, t, orders[q])
         for j in range(m):
             lj = lam[bn, j]
             e = cmath.exp(lj * t)
@@ -68,17 +50,17 @@ def _points_all(lam, w, p, b, tau, orders):
                 ek = e
                 for _ in range(orders[q]):
                     ek *= lj
-                for fn in range(F):
-                    out[q, n, fn] += (w[bn, fn, j] * ek).real
+                for g in range(G):
+                    out[q, n, g] += (w[bn, f0 + g, j] * ek).real
     return out
 
 
 @njit(**_JIT)
-def _grid(lam, wr, wi, p, start, h, count):
-    """g at tau = start_b + i h_b, i = 0 .. count - 1: (B, F, count), from the real and imaginary
-    parts of w. The exponentials advance by one complex product per step (rounding grows as i eps:
-    ~1e-13 for a few thousand points); the loops over the grid are innermost, where they vectorise."""
-    B, F, m = wr.shape
+def _grid(lam, w, p, start, h, count):
+    """g at tau = start_b + i h_b, i = 0 .. count - 1: (B, F, count). The exponentials advance by
+    one complex product per step (rounding grows as i eps: ~1e-13 for a few thousand points); the
+    loops over the grid are innermost, where they vectorise."""
+    B, F, m = w.shape
     P = p.shape[2]
     out = np.empty((B, F, count))
     er, ei, t = np.empty((m, count)), np.empty((m, count)), np.empty(count)
@@ -99,7 +81,7 @@ def _grid(lam, wr, wi, p, start, h, count):
                 for i in range(count):
                     o[i] = o[i] * t[i] + c
             for j in range(m):
-                x, y = wr[r, fn, j], wi[r, fn, j]
+                x, y = w[r, fn, j].real, w[r, fn, j].imag
                 for i in range(count):
                     o[i] += x * er[j, i] - y * ei[j, i]
     return out
@@ -127,9 +109,9 @@ def points(lam, w, p, b, f, tau, orders) -> np.ndarray:
 
 def points_all(lam, w, p, b, tau, orders) -> np.ndarray:
     """All F functions of cases b at times tau (each (N,)) for each order: (len(orders), N, F)."""
-    return _points_all(lam, w, p, _index(b), _real(tau), _index(orders))
+    return _points(lam, w, p, _index(b), _index(()), _real(tau), _index(orders))
 
 
-def grid(lam, wr, wi, p, start, h, count: int) -> np.ndarray:
+def grid(lam, w, p, start, h, count: int) -> np.ndarray:
     """g at tau = start_b + i h_b, i = 0 .. count - 1: (B, F, count)."""
-    return _grid(lam, wr, wi, p, _real(start), _real(h), int(count))
+    return _grid(lam, w, p, _real(start), _real(h), int(count))

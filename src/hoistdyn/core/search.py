@@ -586,10 +586,10 @@ def maximize_field(
         if getattr(fam, "smooth", False):
             knots = np.union1d([x[0], x[-1]], [] if kinks is None else kinks)
 
-            def local(b, o, xs, ts, val):
+            def local(b, o, xs, ts):
                 """Boxes around the maxima Newton reaches from (xs, ts) (the values it finds join best)."""
                 xs, ts, val = _newton_2d(
-                    fam, shapes, static, with_s[o], b, xs, ts, val, (x[0], x[-1]), hi, kinks, NEWTON_STEPS
+                    fam, shapes, static, with_s[o], b, xs, ts, (x[0], x[-1]), hi, kinks, NEWTON_STEPS
                 )
                 _scatter_best(best, b, o, val, (best_x, xs), (best_t, ts))
                 limit = _group_best(best, key)[b, o] + PEAK_RTOL * scale[b, o]
@@ -597,7 +597,7 @@ def maximize_field(
 
             b, o = np.nonzero(_group_top(best, key) & np.isfinite(best))
             boxes = _no_boxes(best.shape)
-            for table, v in zip(boxes, local(b, o, best_x[b, o], best_t[b, o], best[b, o])):
+            for table, v in zip(boxes, local(b, o, best_x[b, o], best_t[b, o])):
                 table[b, o] = v
         _refine_2d(
             shape_at,
@@ -654,9 +654,7 @@ def _refine_2d(
                     # the highest corner: 0 (x0, t0), 1 (x1, t0), 2 (x0, t1), 3 (x1, t1)
                     c = np.argmax(corners[:, top], axis=0)
                     j = k[top]
-                    new = local(
-                        b[j], o[j], np.where(c % 2 == 0, x0[j], x1[j]), np.where(c < 2, t0[j], t1[j]), v[top]
-                    )
+                    new = local(b[j], o[j], np.where(c % 2 == 0, x0[j], x1[j]), np.where(c < 2, t0[j], t1[j]))
                     new = [z[which] for z in new]
                     held = _inside(x0[k], x1[k], t0[k], t1[k], new)
                     for z, nz in zip(box, new):
@@ -716,7 +714,7 @@ def _inside(x0, x1, t0, t1, box) -> NDArray:
 def _polish_2d(
     fam, shapes, static, with_s, best, best_x, best_t, x_lo, x_hi, hi, wanted, knots=None, steps=3
 ) -> None:
-    """2-D Newton on the gradient of |f| from each wanted maximum, kept where it does not lower it."""
+    """2-D Newton on the gradient of |f| from each wanted maximum (see :func:`_newton_2d`)."""
     b, o = np.nonzero(wanted)
     xs, ts, val = _newton_2d(
         fam,
@@ -726,7 +724,6 @@ def _polish_2d(
         b,
         best_x[b, o],
         best_t[b, o],
-        best[b, o],
         (x_lo, x_hi),
         hi,
         knots,
@@ -758,12 +755,12 @@ def _field_jet(fam, shapes, static, ws, b, xs, ts, jet=True, size=False) -> list
     return out
 
 
-def _newton_2d(fam, shapes, static, ws, b, xs, ts, val, x_range, hi, knots, steps):
-    """Newton on the gradient of |f| from (xs, ts), each step kept unless it lowers |f| by more than
-    the roundoff of its sum: (xs, ts, |f|). Near the peak a step gains less than that roundoff, so a
-    strict test would stop at a random point sqrt(eps) wide; this one converges on the gradient.
-    A point on a knot (where f may have a kink in x, as the moment under a carriage has) moves in time
-    along it; one at an end of the time, in x along that edge."""
+def _newton_2d(fam, shapes, static, ws, b, xs, ts, x_range, hi, knots, steps):
+    """Newton on the gradient of |f| from (xs, ts), ``steps`` >= 1 steps, each kept unless it
+    lowers |f| by more than the roundoff of its sum: (xs, ts, |f|). Near the peak a step gains less
+    than that roundoff, so a strict test would stop at a random point sqrt(eps) wide; this one
+    converges on the gradient. A point on a knot (where f may have a kink in x, as the moment under
+    a carriage has) moves in time along it; one at an end of the time, in x along that edge."""
     on_knot = np.isin(xs, knots) if knots is not None else np.zeros(len(xs), bool)
     ws = np.asarray(ws, float)
     capx = (x_range[1] - x_range[0]) / 64
