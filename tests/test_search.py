@@ -12,7 +12,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hoistdyn.core.expoly import ExpPolyFamily
-from hoistdyn.core.search import first_rise, hermite_max, maximize, maximize_field
+from hoistdyn.core.rise import first_rise, start_after_ties
+from hoistdyn.core.search import hermite_max, maximize, maximize_field
 
 
 def random_family(rng, B, F, m=6, damped=True):
@@ -185,6 +186,54 @@ def test_hermite_maximum_is_the_cubics_largest_value():
     k = np.rint(at * 100_000).astype(int)
     np.testing.assert_allclose(H[k, np.arange(n)], top, rtol=0, atol=1e-8 * scale.max())
     assert np.all((at >= 0) & (at <= 1))
+
+
+def test_first_rise_of_a_case_does_not_depend_on_its_batch():
+    """The event search runs case by case on grids of each case's own step: a case's roots are the
+    same, to the last bit, alone or among 40 others (a single run and a sweep row must agree)."""
+    rng = np.random.default_rng(11)
+    fam = random_family(rng, 40, 3)
+    t, v = dense(fam, 20_001)
+    fam.p[:, :, 0] -= np.quantile(v, 0.97, axis=2) + np.maximum(v[:, :, 0] - np.quantile(v, 0.97, axis=2), 0)
+    fam.p[:, :, 0] -= 1e-6
+    ev = ExpPolyFamily(fam.lam, fam.w[:, [0, 1, 2, 2]], fam.p[:, [0, 1, 2, 2]], fam.duration)
+    lo = np.zeros((40, 2))
+    together = first_rise(ev, lo, fam.duration)
+    assert np.isfinite(together).any()
+    for b in range(40):
+        alone = first_rise(ev.subset([b]), lo[[b]], fam.duration[[b]])
+        np.testing.assert_array_equal(alone[0], together[b])
+
+
+@pytest.mark.parametrize("damped", [False, True])
+def test_a_tied_event_starts_its_search_where_it_is_certainly_negative(damped):
+    """Event functions that are 0 at tau = 0 (an element has just switched), some with g'(0) = 0 as
+    well: the search may start at tau_s only if min(g_2e, g_2e+1) < 0 on all of (0, tau_s], checked
+    on a dense sample; and tau_s > 0 wherever the first non-zero derivative of either is negative (one negative component makes the minimum negative)."""
+    rng = np.random.default_rng(12)
+    B, F = 30, 4
+    fam = random_family(rng, B, F, damped=damped)
+    b, f = np.repeat(np.arange(B), F), np.tile(np.arange(F), B)
+    zero = np.zeros(B * F)
+    fam.p[:, :, 0] -= fam.point_values(b, f, zero, 0).reshape(B, F)  # g(0) = 0
+    flat = rng.uniform(size=(B, F)) < 0.5
+    fam.p[:, :, 1] -= np.where(flat, fam.point_values(b, f, zero, 1).reshape(B, F), 0.0)  # and g'(0) = 0
+    start = start_after_ties(fam)  # (B, 2)
+    one, pair = np.zeros(2, int), np.arange(2)
+    for r in range(B):
+        sub = fam.subset([r])
+        for e in range(2):
+            fs = 2 * e + pair
+            first = np.where(
+                flat[r, fs], sub.point_values(one, fs, one * 0.0, 2), sub.point_values(one, fs, one * 0.0, 1)
+            )
+            if np.any(first < -1e-6 * np.abs(sub.w[0, fs]).sum()):
+                assert start[r, e] > 0
+            if start[r, e] > 0:
+                t = np.linspace(0.0, 1.0, 2001)[1:] * start[r, e]
+                v = sub.values(t[None, :], 0)[0, fs]
+                assert np.all(v.min(axis=0) < 0)
+    assert np.count_nonzero(start) > 10
 
 
 def test_first_rise_of_a_pair_lingering_below_zero():

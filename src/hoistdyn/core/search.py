@@ -1,4 +1,5 @@
-"""Guaranteed searches on families of smooth functions of time: first rise through zero, global maxima.
+"""Guaranteed searches on families of smooth functions of time: global maxima, of functions and of
+fields (the first rise through zero, the engine's event search, is :mod:`hoistdyn.core.rise`).
 
 A *family* (:class:`hoistdyn.core.expoly.ExpPolyFamily`, or the RK4 solver's piecewise cubics) holds
 F functions of B cases on [0, duration] and gives values on a grid, at points, and an upper bound
@@ -23,7 +24,6 @@ PEAK_RTOL = 1e-9
 #: grids on which the interval bound is this fraction of a function's size: coarser grids cost less
 #: to scan and leave more intervals to split (the results do not depend on them)
 PEAK_EPS = 2e-2
-EVENT_EPS = 2e-2
 #: relative time tolerance of a located root
 TTOL = 1e-15
 MAX_LEVELS = 200
@@ -68,157 +68,6 @@ def _values_at(fam, rows: NDArray, tau: NDArray) -> NDArray:
     b = np.repeat(rows, F)
     f = np.tile(np.arange(F), len(rows))
     return fam.point_values(b, f, np.repeat(tau, F), 0).reshape(len(rows), F)
-
-
-def first_rise(fam, lo: NDArray, hi: NDArray) -> NDArray:
-    """First tau in (lo, hi] where ``min(g_2e, g_2e+1)`` reaches 0, for the E events of each case.
-
-    ``fam`` has F = 2 E functions (an event of one function lists it twice); each event function is
-    negative at its ``lo`` (B, E). Returns (B, E) times: the first event of each case is exact, and
-    so is any other that occurs within the same grid window; later ones (which end no regime) are
-    left at inf, as are events that do not occur by ``hi`` (B,).
-    """
-    B, F = fam.shape
-    E = F // 2
-    out = np.full((B, E), np.inf)
-    if E == 0:
-        return out
-    if hasattr(fam, "curvature_step"):
-        fam = fam.with_step(fam.curvature_step(EVENT_EPS))
-    W_max = window_size(B, F, fam.lam.shape[1] if hasattr(fam, "lam") else 4)
-    W = min(32, W_max)  # windows grow: most regimes end early
-    h = fam.step
-    k0 = np.floor(np.min(lo, axis=1) / h).astype(float)
-    todo = (lo < hi[:, None]) & np.isfinite(hi)[:, None]
-    scale = np.zeros((B, F))
-    while True:
-        rows = np.flatnonzero(todo.any(axis=1) & (k0 * h < hi) & ~np.isfinite(out).any(axis=1))
-        if not len(rows):
-            break
-        sub = fam.subset(rows)
-        tau, V, valid, _ = _window(sub, k0[rows], W, hi[rows])
-        scale[rows] = np.maximum(scale[rows], np.abs(V).max(axis=2))
-        lo_r = lo[rows]
-        hw = tau[:, 1:] - tau[:, :-1]
-        gb = sub.grid_bound(tau, 2)
-        # a flagged interval has both functions' max(g_a, g_b) + bound h^2 / 8 >= RTOL scale (or both
-        # ends >= 0): first the (case, event) rows with such intervals by the window's largest bound
-        # term, then the exact test on those rows alone
-        floor = np.minimum(0.0, RTOL * scale[rows] - _largest_bound(gb) * hw.max(axis=1)[:, None] ** 2 / 8)
-        above = V >= floor[:, :, None]
-        near = above[:, :, :-1] | above[:, :, 1:]
-        near = near[:, 0::2] & near[:, 1::2]  # (R, E, W)
-        b_all = tau[:, None, 1:]
-        # the interval holding lo starts at lo: always tested
-        inside = (tau[:, None, :-1] < lo_r[:, :, None]) & (b_all > lo_r[:, :, None])
-        ok = valid[:, None, :] & (b_all > lo_r[:, :, None]) & todo[rows][:, :, None]
-        rr, ee = np.nonzero(((near | inside) & ok).any(axis=2))
-        if len(rr):
-            a_t = tau[rr, :-1].copy()  # (K, W)
-            b_t = tau[rr, 1:]
-            Va = np.stack([V[rr, 2 * ee, :-1], V[rr, 2 * ee + 1, :-1]], axis=1)  # (K, 2, W)
-            Vb = np.stack([V[rr, 2 * ee, 1:], V[rr, 2 * ee + 1, 1:]], axis=1)
-            lo_k = lo_r[rr, ee]
-            k, j = np.nonzero(inside[rr, ee] & ok[rr, ee])
-            if len(k):
-                a_t[k, j] = lo_k[k]
-                for c in (0, 1):
-                    Va[k, c, j] = sub.point_values(rr[k], 2 * ee[k] + c, lo_k[k], 0)
-            bnd = np.stack([gb[rr, 2 * ee], gb[rr, 2 * ee + 1]], axis=1)
-            sc = np.stack([scale[rows[rr], 2 * ee], scale[rows[rr], 2 * ee + 1]], axis=1)  # (K, 2)
-            ub = np.min(
-                np.maximum(Va, Vb) + bnd * (b_t - a_t)[:, None, :] ** 2 / 8 - RTOL * sc[:, :, None], axis=1
-            )
-            cross = Vb.min(axis=1) >= 0
-            flagged = ok[rr, ee] & (cross | (ub >= 0))
-            f = flagged.any(axis=1)
-            rr, ee, flagged, a_t, b_t, Va, Vb, sc = (x[f] for x in (rr, ee, flagged, a_t, b_t, Va, Vb, sc))
-        if len(rr):
-            roots = _resolve(sub, rr, ee, flagged, a_t, b_t, Va, Vb, sc, h[rows][rr])
-            hit = np.isfinite(roots)
-            out[rows[rr[hit]], ee[hit]] = roots[hit]
-            todo[rows[rr[hit]], ee[hit]] = False
-        k0[rows] += W
-        W = min(2 * W, W_max)
-    return out
-
-
-def _resolve(fam, rr, ee, flagged, a, b, Va, Vb, scale, h) -> NDArray:
-    """The first root of each row in its flagged intervals, or inf: all intervals of all rows split
-    side by side (one level per pass), so a row with many intervals near zero costs no more passes.
-
-    rr, ee (R,): case and event; flagged, a, b (R, W); Va, Vb (R, 2, W); scale (R, 2). An interval
-    is dropped once it starts at or after its row's earliest root found so far, or where both
-    functions are already >= 0 at its start (the rise is then in the interval to its left).
-    """
-    R = len(rr)
-    row, j = np.nonzero(flagged)
-    A, Bt = a[row, j], b[row, j]
-    VA, VB = Va[row, :, j], Vb[row, :, j]
-    root = np.full(R, np.inf)
-    for _ in range(MAX_LEVELS):
-        live = (A < root[row]) & (VA.min(axis=1) < 0)
-        row, A, Bt, VA, VB = row[live], A[live], Bt[live], VA[live], VB[live]
-        if not len(row):
-            break
-        b_, e_ = rr[row], ee[row]
-        width = Bt - A
-        bnd = _pair_call(fam.bound, b_, e_, A, Bt, 2)
-        ub = np.min(np.maximum(VA, VB) + bnd * width[:, None] ** 2 / 8 - RTOL * scale[row], axis=1)
-        crossing = VB.min(axis=1) >= 0
-        excluded = (ub < 0) & ~crossing
-        small = width <= TTOL * np.maximum(Bt, h[row])
-        found = small & crossing
-        np.minimum.at(root, row[found], Bt[found])
-        # a single function rising through the interval with g' > sup|g''| width stays monotone:
-        # its root there is unique, so Newton finishes it
-        single = (VA[:, 0] == VA[:, 1]) & (VB[:, 0] == VB[:, 1]) & crossing & ~small
-        newton = np.zeros(len(row), bool)
-        if single.any():
-            k = np.flatnonzero(single)
-            g1 = fam.point_values(b_[k], 2 * e_[k], A[k], 1)
-            k = k[g1 > bnd[k, 0] * width[k]]
-            if len(k):
-                np.minimum.at(root, row[k], _newton_root(fam, b_[k], 2 * e_[k], A[k], Bt[k], h[row[k]]))
-                newton[k] = True
-        split = ~excluded & ~small & ~newton
-        row, A, Bt, VA, VB = row[split], A[split], Bt[split], VA[split], VB[split]
-        mid = 0.5 * (A + Bt)
-        vm = _pair_call(fam.point_values, rr[row], ee[row], mid, 0)
-        row = np.concatenate((row, row))
-        A, Bt = np.concatenate((A, mid)), np.concatenate((mid, Bt))
-        VA, VB = np.concatenate((VA, vm)), np.concatenate((vm, VB))
-    return root
-
-
-def _pair_call(method, b, e, *args):
-    """``method`` on both functions 2e and 2e + 1 of each event in one call, as (N, 2)."""
-    n = len(b)
-    both = [np.concatenate([a, a]) if isinstance(a, np.ndarray) else a for a in args]
-    return method(np.concatenate([b, b]), np.concatenate([2 * e, 2 * e + 1]), *both).reshape(2, n).T
-
-
-def _newton_root(fam, b, f, lo, hi, h) -> NDArray:
-    """The root of a function increasing on [lo, hi] (g(lo) < 0 <= g(hi)): Newton kept in the bracket."""
-    x = hi.copy()
-    todo = np.ones(len(x), bool)
-    for _ in range(60):
-        k = np.flatnonzero(todo)
-        if not len(k):
-            break
-        g0 = fam.point_values(b[k], f[k], x[k], 0)
-        g1 = fam.point_values(b[k], f[k], x[k], 1)
-        lo[k] = np.where(g0 < 0, x[k], lo[k])
-        hi[k] = np.where(g0 < 0, hi[k], x[k])
-        step = g0 / np.where(g1 > 0, g1, np.inf)
-        # (quadratic convergence: a step below 1e-14 means the next would be at roundoff)
-        conv = (np.abs(step) <= 1e-14 * np.maximum(x[k], h[k])) | (g0 == 0)
-        conv |= hi[k] - lo[k] <= TTOL * np.maximum(hi[k], h[k])
-        nx = x[k] - step
-        nx = np.where((nx > lo[k]) & (nx < hi[k]), nx, 0.5 * (lo[k] + hi[k]))
-        x[k] = np.where(conv, x[k], nx)
-        todo[k[conv]] = False
-    return x
 
 
 def maximize(

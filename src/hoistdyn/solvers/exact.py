@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 
 from ..core.expoly import ExpPolyFamily, poly_derivative, poly_values
 from ..core.model import Functional, RegimeSystem
-from ..core.search import first_rise
+from ..core.rise import first_rise, start_after_ties
 
 P = 5  # polynomial coefficients: rigid-body motion under a quadratic load reaches tau^4
 
@@ -177,39 +177,3 @@ class ExactSolver:
     @staticmethod
     def state(sol: ClosedForm, tau) -> tuple[NDArray, NDArray]:
         return sol.state(tau, 0), sol.state(tau, 1)
-
-
-def start_after_ties(fam: ExpPolyFamily, rtol: float = 1e-9, orders: int = 4) -> NDArray:
-    """Where each event ``min(g_2e, g_2e+1)`` may start its search (B, E).
-
-    An event function that is 0 at tau = 0 (its element has just switched) and leaves zero
-    downwards is certainly negative on (0, tau_s] with tau_s from its first non-zero derivative
-    g^(k)(0) < 0 and the bound M of |g^(k+1)|: tau_s = (k + 1) |g^(k)(0)| / (2 M). One negative
-    component is enough for the minimum.
-    """
-    B, F = fam.shape
-    h = fam.step
-    b = np.repeat(np.arange(B), F)
-    f = np.tile(np.arange(F), B)
-    zero = np.zeros(B * F)
-    half = 0.5 * h[b]
-    scale = fam.bound(b, f, zero, h[b], 0) + 1e-300
-    g0 = fam.point_values(b, f, zero, 0)
-    neg = g0 < -rtol * scale
-    start = np.zeros(B * F)
-    found = neg.copy()
-    tied = np.abs(g0) <= rtol * scale
-    for k in range(1, orders + 1):
-        gk = fam.point_values(b, f, zero, k)
-        mk = fam.bound(b, f, zero, h[b], k)
-        nz = tied & ~found & (np.abs(gk) > rtol * mk)
-        M = fam.bound(b, f, zero, half, k + 1)
-        num = (k + 1) * np.abs(gk)
-        ts = np.where(num >= 2 * M * half, half, num / np.where(M > 0, 2 * M, 1.0))
-        dec = nz & (gk < 0)
-        start[dec] = ts[dec]
-        found |= nz
-    start = start.reshape(B, F)
-    neg = neg.reshape(B, F)
-    pair_neg = neg[:, 0::2] | neg[:, 1::2]
-    return np.where(pair_neg, 0.0, np.maximum(start[:, 0::2], start[:, 1::2]))
