@@ -11,8 +11,10 @@ One case at a time, in time order: grid windows from lo (32 intervals, doubling 
 regimes end early), each event's intervals scanned left to right, and the first interval the bound
 cannot clear split depth first, left half first, so the first root found is the earliest. A case
 stops at the window in which any of its events occurs: that event is exact, and so is any other in
-the same window; later ones (which end no regime) are left at inf. Compiled with Numba's
-``nogil``, a batch's search runs outside the interpreter lock.
+the same window; later ones (which end no regime) are left at inf. :func:`start_after_ties` gives
+``lo`` for an event that is 0 at the start of its regime (its element has just switched). Compiled
+with Numba's ``nogil``, a batch's search runs outside the interpreter lock, and a case's roots do
+not depend on the other cases of its batch.
 """
 
 from __future__ import annotations
@@ -35,7 +37,7 @@ WINDOW_START, WINDOW_MAX = 32, 4096
 NEWTON_ITERATIONS = 60
 
 
-@njit(**_JIT)
+@njit(inline="always", **_JIT)
 def _pair(lam, w, p, r, f0, f1, t):
     """g_f0(t) and g_f1(t) of case r from one exponential per exponent."""
     a, b = _poly(p, r, f0, t, 0), _poly(p, r, f1, t, 0)
@@ -46,7 +48,7 @@ def _pair(lam, w, p, r, f0, f1, t):
     return a, b
 
 
-@njit(**_JIT)
+@njit(inline="always", **_JIT)
 def _jet(lam, w, p, r, f, t):
     """g_f(t) and g_f'(t) of case r."""
     g, d = _poly(p, r, f, t, 0), _poly(p, r, f, t, 1)
@@ -57,7 +59,7 @@ def _jet(lam, w, p, r, f, t):
     return g, d
 
 
-@njit(**_JIT)
+@njit(inline="always", **_JIT)
 def _poly_bound(p, r, f, lo, hi, k):
     """sup |p^(k)| on [lo, hi] <= sum_i |p^(k + i)(lo)| (hi - lo)^i / i!."""
     out, c = 0.0, 1.0
@@ -67,7 +69,7 @@ def _poly_bound(p, r, f, lo, hi, k):
     return out
 
 
-@njit(**_JIT)
+@njit(inline="always", **_JIT)
 def _curvature(lam, p, a2, r, f, lo, hi):
     """An upper bound of |g_f''| on [lo, hi] (a2[f, j] = |w_fj| |lambda_j|^2; a growing damped term
     taken at its larger end)."""
@@ -78,7 +80,7 @@ def _curvature(lam, p, a2, r, f, lo, hi):
     return out
 
 
-@njit(**_JIT)
+@njit(inline="always", **_JIT)
 def _value(lam, w, p, r, f, t, k):
     """g_f^(k)(t) of case r."""
     out = _poly(p, r, f, t, k)
@@ -91,7 +93,7 @@ def _value(lam, w, p, r, f, t, k):
     return out
 
 
-@njit(**_JIT)
+@njit(inline="always", **_JIT)
 def _bound(lam, w, p, r, f, lo, hi, k):
     """An upper bound of |g_f^(k)| on [lo, hi]."""
     out = _poly_bound(p, r, f, lo, hi, k)
@@ -162,18 +164,25 @@ def _newton(lam, w, p, r, f, lo, hi, h, ttol):
     return x
 
 
+@njit(inline="always", **_JIT)
+def _push(stack, n, a, b, va0, va1, vb0, vb1, depth):
+    row = stack[n]
+    row[0], row[1], row[2], row[3], row[4], row[5], row[6] = a, b, va0, va1, vb0, vb1, depth
+
+
 @njit(**_JIT)
-def _resolve(lam, w, p, a2, r, f0, a, b, va, vb, s, tol, levels):
+def _resolve(lam, w, p, a2, r, f0, a, b, va0, va1, vb0, vb1, stack, scale, h, rtol, ttol):
     """The first root of min(g_f0, g_f0+1) in [a, b] (values at the ends given), or inf: split depth
-    first, left half first, at most ``levels`` times."""
+    first, left half first, at most len(stack) - 1 times (``stack``: (levels + 1, 7) scratch)."""
     f1 = f0 + 1
-    (s0, s1), (h, rtol, ttol) = s, tol
-    stack = np.empty((levels + 1, 7))
-    stack[0] = (a, b, va[0], va[1], vb[0], vb[1], 0.0)
+    levels = stack.shape[0] - 1
+    s0, s1 = scale[f0], scale[f1]
+    _push(stack, 0, a, b, va0, va1, vb0, vb1, 0.0)
     n = 1
     while n:
         n -= 1
-        A, Bt, va0, va1, vb0, vb1, depth = stack[n]
+        row = stack[n]
+        A, Bt, va0, va1, vb0, vb1, depth = row[0], row[1], row[2], row[3], row[4], row[5], row[6]
         if depth >= levels or not min(va0, va1) < 0:  # both >= 0 at its start: the rise is to the left
             continue
         width = Bt - A
@@ -195,8 +204,8 @@ def _resolve(lam, w, p, a2, r, f0, a, b, va, vb, s, tol, levels):
             return _newton(lam, w, p, r, f0, A, Bt, h, ttol)
         mid = 0.5 * (A + Bt)
         c0, c1 = _pair(lam, w, p, r, f0, f1, mid)
-        stack[n] = (mid, Bt, c0, c1, vb0, vb1, depth + 1)
-        stack[n + 1] = (A, mid, va0, va1, c0, c1, depth + 1)
+        _push(stack, n, mid, Bt, c0, c1, vb0, vb1, depth + 1)
+        _push(stack, n + 1, A, mid, va0, va1, c0, c1, depth + 1)
         n += 2
     return np.inf
 
@@ -234,6 +243,7 @@ def _first_rise(lam, w, p, step, lo, hi, rtol, ttol, levels, w0, w1):
     a2 = np.empty((F, m))
     grow = np.empty((m, w1))
     todo = np.empty(E, np.bool_)
+    stack = np.empty((levels + 1, 7))
     for r in range(B):
         if not math.isfinite(hi[r]):
             continue
@@ -250,9 +260,12 @@ def _first_rise(lam, w, p, step, lo, hi, rtol, ttol, levels, w0, w1):
             for f in range(F):
                 a2[f, j] = abs(w[r, f, j]) * (lj.real**2 + lj.imag**2)
         h = step[r]
-        tol = (h, rtol, ttol)
-        k0 = math.floor(lo[r].min() / h)
-        scale[:] = 0.0
+        first = np.inf
+        for e in range(E):
+            first = min(first, lo[r, e])
+        k0 = math.floor(first / h)
+        for f in range(F):
+            scale[f] = 0.0
         W = w0
         found = False
         while k0 * h < hi[r] and not found:
@@ -286,7 +299,10 @@ def _first_rise(lam, w, p, step, lo, hi, rtol, ttol, levels, w0, w1):
                         for i in range(last):
                             gb[f, i] += a2[f, j] * grow[j, i]
                 else:
-                    gb[f, :last] = c + a2[f].sum()
+                    for j in range(m):
+                        c += a2[f, j]
+                    for i in range(last):
+                        gb[f, i] = c
             for e in range(E):
                 if not todo[e]:
                     continue
@@ -308,19 +324,7 @@ def _first_rise(lam, w, p, step, lo, hi, rtol, ttol, levels, w0, w1):
                     if ub < 0 and min(vb0, vb1) < 0:
                         continue
                     root = _resolve(
-                        lam,
-                        w,
-                        p,
-                        a2,
-                        r,
-                        f0,
-                        a,
-                        b,
-                        (va0, va1),
-                        (vb0, vb1),
-                        (scale[f0], scale[f0 + 1]),
-                        tol,
-                        levels,
+                        lam, w, p, a2, r, f0, a, b, va0, va1, vb0, vb1, stack, scale, h, rtol, ttol
                     )
                     if root < np.inf:
                         out[r, e] = root
