@@ -95,3 +95,30 @@ def test_a_family_gives_the_same_values_at_points_on_grids_and_over_the_whole_fa
         bb, ff = np.repeat(np.arange(B), F), np.tile(np.arange(F), B)
         ref = _reference(lam, w, p, bb, ff, np.full(B * F, t), 0)
         assert np.all(np.abs(grid[:, :, i].ravel() - ref) <= 1e-12 * _size(lam, w, p, bb, ff, 0) + 1e-300)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    R=st.integers(1, 6),
+    F=st.integers(1, 4),
+    W=st.integers(1, 40),
+    ties=st.booleans(),
+    nans=st.booleans(),
+    seed=st.integers(0, 2**32 - 1),
+)
+def test_window_extremes_equal_numpy_over_the_points_up_to_each_end(R, F, W, ties, nans, seed):
+    """The scan windows' one-pass reduction: argmax (first of equals, first NaN), max and min over
+    the points 0 .. last of each row, as NumPy gives them on the masked window."""
+    rng = np.random.default_rng(seed)
+    V = rng.normal(size=(R, F, W))
+    if ties:
+        V = np.round(V)  # many equal values: the first must win
+    if nans:
+        V[rng.uniform(size=V.shape) < 0.05] = np.nan
+    last = rng.integers(0, W, R)
+    j, hi, lo = kernels.extremes(V, last)
+    for r in range(R):
+        part = V[r, :, : last[r] + 1]
+        np.testing.assert_array_equal(j[r], np.argmax(part, axis=1))
+        np.testing.assert_array_equal(hi[r], np.max(part, axis=1))
+        np.testing.assert_array_equal(lo[r], np.min(part, axis=1))

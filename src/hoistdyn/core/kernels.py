@@ -1,4 +1,5 @@
-"""Compiled evaluation of exponential polynomials: g(tau) = p(tau) + Re sum_j w_j exp(lambda_j tau).
+"""Compiled evaluation of exponential polynomials: g(tau) = p(tau) + Re sum_j w_j exp(lambda_j tau),
+and the one-pass reductions of the peak searches' scan windows.
 
 The searches call these kernels on thousands of points at a time. In NumPy each call built several
 temporaries (the exponentials, their real and imaginary parts, the products) and, on small arrays,
@@ -87,6 +88,32 @@ def _grid(lam, w, p, start, h, count):
     return out
 
 
+@njit(**_JIT)
+def _extremes(V, last):
+    """Per row r and function f, over the points 0 .. last[r] of V (R, F, W): the index of the
+    largest value (the first of equals; the first NaN, as np.argmax), the largest and the least
+    value (NaN if any is)."""
+    R, F, _ = V.shape
+    j = np.zeros((R, F), np.int64)
+    hi, lo = np.empty((R, F)), np.empty((R, F))
+    for r in range(R):
+        for f in range(F):
+            row = V[r, f]
+            k, top, low = 0, row[0], row[0]
+            if top == top:  # (NaN != NaN)
+                for i in range(1, last[r] + 1):
+                    x = row[i]
+                    if x != x:
+                        k, top, low = i, x, x
+                        break
+                    if x > top:
+                        k, top = i, x
+                    if x < low:
+                        low = x
+            j[r, f], hi[r, f], lo[r, f] = k, top, low
+    return j, hi, lo
+
+
 # The wrappers give each kernel one argument type (int64 indices, float64 times, contiguous), so
 # Numba compiles, and caches, a single version of each.
 
@@ -110,6 +137,11 @@ def points(lam, w, p, b, f, tau, orders) -> np.ndarray:
 def points_all(lam, w, p, b, tau, orders) -> np.ndarray:
     """All F functions of cases b at times tau (each (N,)) for each order: (len(orders), N, F)."""
     return _points(lam, w, p, _index(b), _index(()), _real(tau), _index(orders))
+
+
+def extremes(V, last) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(argmax, max, min) over the last axis of V (R, F, W), points 0 .. last[r] of each row r."""
+    return _extremes(_real(V), _index(last))
 
 
 def grid(lam, w, p, start, h, count: int) -> np.ndarray:

@@ -17,6 +17,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from . import kernels
+
 #: values within RTOL of the function's scale are treated as equal (roundoff of the grid values)
 RTOL = 1e-11
 #: a maximum is certain to PEAK_RTOL of the function's scale (then Newton polishes its time and value)
@@ -101,14 +103,11 @@ def maximize(
         sub = fam.subset(rows)
         Wn = _needed(k0[rows], h[rows], hi[rows], W)
         tau, V, valid, first = _window(sub, k0[rows], Wn, hi[rows])
-        pts = np.arange(Wn + 1)[None, :] <= np.minimum(first, Wn)[:, None]
-        Vm = V if pts.all() else np.where(pts[:, None, :], V, -np.inf)
-        j = np.argmax(Vm, axis=2)
-        v = np.take_along_axis(Vm, j[:, :, None], axis=2)[:, :, 0]
+        # the largest and least value over the points up to the end (one pass, compiled)
+        j, v, vmin = kernels.extremes(V, np.minimum(first, Wn))
         better = v > best[rows]
         best[rows] = np.where(better, v, best[rows])
         best_t[rows] = np.where(better, tau[np.arange(len(rows))[:, None], j], best_t[rows])
-        vmin = np.min(V if pts.all() else np.where(pts[:, None, :], V, np.inf), axis=2)
         scale[rows] = np.maximum(scale[rows], np.maximum(np.abs(v), np.abs(vmin)))
         bnd = sub.grid_bound(tau, 2)
         hw = tau[:, 1:] - tau[:, :-1]
