@@ -57,34 +57,43 @@ def _points(lam, w, p, b, f, tau, orders):
 
 
 @njit(**_JIT)
-def _grid(lam, w, p, start, h, count):
-    """g at tau = start_b + i h_b, i = 0 .. count - 1: (B, F, count). The exponentials advance by
-    one complex product per step (rounding grows as i eps: ~1e-13 for a few thousand points); the
-    loops over the grid are innermost, where they vectorise."""
-    B, F, m = w.shape
+def _grid_row(lam, w, p, r, start, h, count, out, er, ei, t):
+    """g of every function of case r at t_i = start + i h, i = 0 .. count - 1, into out[:, :count]
+    (and t_i into t; er, ei: (m, >= count) scratch). The exponentials advance by one complex product
+    per step (rounding grows as i eps: ~1e-13 for a few thousand points); the loops over the grid
+    are innermost, where they vectorise."""
+    F, m = w.shape[1], w.shape[2]
     P = p.shape[2]
+    for j in range(m):
+        e, z = cmath.exp(lam[r, j] * start), cmath.exp(lam[r, j] * h)
+        a, b, zr, zi = e.real, e.imag, z.real, z.imag
+        for i in range(count):
+            er[j, i], ei[j, i] = a, b
+            a, b = a * zr - b * zi, a * zi + b * zr
+    for i in range(count):
+        t[i] = start + h * i
+    for fn in range(F):
+        o = out[fn]
+        for i in range(count):
+            o[i] = p[r, fn, P - 1]
+        for k in range(P - 2, -1, -1):  # Horner
+            c = p[r, fn, k]
+            for i in range(count):
+                o[i] = o[i] * t[i] + c
+        for j in range(m):
+            x, y = w[r, fn, j].real, w[r, fn, j].imag
+            for i in range(count):
+                o[i] += x * er[j, i] - y * ei[j, i]
+
+
+@njit(**_JIT)
+def _grid(lam, w, p, start, h, count):
+    """g at tau = start_b + i h_b, i = 0 .. count - 1: (B, F, count), row by row (:func:`_grid_row`)."""
+    B, F, m = w.shape
     out = np.empty((B, F, count))
     er, ei, t = np.empty((m, count)), np.empty((m, count)), np.empty(count)
     for r in range(B):
-        for j in range(m):
-            e, z = cmath.exp(lam[r, j] * start[r]), cmath.exp(lam[r, j] * h[r])
-            a, b, zr, zi = e.real, e.imag, z.real, z.imag
-            for i in range(count):
-                er[j, i], ei[j, i] = a, b
-                a, b = a * zr - b * zi, a * zi + b * zr
-        for i in range(count):
-            t[i] = start[r] + h[r] * i
-        for fn in range(F):
-            o = out[r, fn]
-            o[:] = p[r, fn, P - 1]
-            for k in range(P - 2, -1, -1):  # Horner
-                c = p[r, fn, k]
-                for i in range(count):
-                    o[i] = o[i] * t[i] + c
-            for j in range(m):
-                x, y = w[r, fn, j].real, w[r, fn, j].imag
-                for i in range(count):
-                    o[i] += x * er[j, i] - y * ei[j, i]
+        _grid_row(lam, w, p, r, start[r], h[r], count, out[r], er, ei, t)
     return out
 
 

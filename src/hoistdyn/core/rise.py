@@ -26,7 +26,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-from .kernels import _JIT, _poly, _real
+from .kernels import _JIT, _grid_row, _poly, _real
 from .search import MAX_LEVELS, RTOL, TTOL
 
 #: grids on which the interval bound is this fraction of a function's size (the roots do not depend on it)
@@ -211,26 +211,6 @@ def _resolve(lam, w, p, a2, r, f0, a, b, va0, va1, vb0, vb1, stack, scale, h, rt
 
 
 @njit(**_JIT)
-def _window(lam, w, p, r, start, h, count, V):
-    """g of every function of case r at start + i h, i = 0 .. count - 1, into V (F, >= count); the
-    exponentials advance by one complex product per step (rounding ~ i eps)."""
-    F, P = w.shape[1], p.shape[2]
-    for f in range(F):
-        for i in range(count):
-            t = start + h * i
-            acc = p[r, f, P - 1]
-            for k in range(P - 2, -1, -1):
-                acc = acc * t + p[r, f, k]
-            V[f, i] = acc
-    for j in range(lam.shape[1]):
-        e, z = cmath.exp(lam[r, j] * start), cmath.exp(lam[r, j] * h)
-        for i in range(count):
-            for f in range(F):
-                V[f, i] += (w[r, f, j] * e).real
-            e *= z
-
-
-@njit(**_JIT)
 def _first_rise(lam, w, p, step, lo, hi, rtol, ttol, levels, w0, w1):
     B, F = w.shape[0], w.shape[1]
     E = F // 2
@@ -242,6 +222,7 @@ def _first_rise(lam, w, p, step, lo, hi, rtol, ttol, levels, w0, w1):
     m = lam.shape[1]
     a2 = np.empty((F, m))
     grow = np.empty((m, w1))
+    er, ei = np.empty((m, w1 + 1)), np.empty((m, w1 + 1))  # the grid's exponentials (scratch)
     todo = np.empty(E, np.bool_)
     stack = np.empty((levels + 1, 7))
     for r in range(B):
@@ -271,10 +252,9 @@ def _first_rise(lam, w, p, step, lo, hi, rtol, ttol, levels, w0, w1):
         while k0 * h < hi[r] and not found:
             n = int(min(W, max(1, math.ceil((hi[r] - k0 * h) / h - 1e-9))))
             start = k0 * h
-            _window(lam, w, p, r, start, h, n + 1, V)
+            _grid_row(lam, w, p, r, start, h, n + 1, V, er, ei, tau)
             last = n  # the interval that holds hi ends exactly at hi
             for i in range(n + 1):
-                tau[i] = start + h * i
                 if tau[i] >= hi[r]:
                     tau[i] = hi[r]
                     for f in range(0, F, 2):
