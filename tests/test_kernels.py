@@ -122,3 +122,82 @@ def test_window_extremes_equal_numpy_over_the_points_up_to_each_end(R, F, W, tie
         np.testing.assert_array_equal(j[r], np.argmax(part, axis=1))
         np.testing.assert_array_equal(hi[r], np.max(part, axis=1))
         np.testing.assert_array_equal(lo[r], np.min(part, axis=1))
+
+
+def _field_window_reference(Y, Yxx, S, Sxx, Q, last, tol, gxx, Mtt, x4, xtt, hx, ht2):
+    """The field search's scan window in NumPy, as ``maximize_field`` screened it before the kernels:
+    the column maxima over the x lines, then the time intervals, x intervals and f_xx bounds."""
+    no, R, T = S.shape[0], Q.shape[0], Q.shape[2]
+    base = np.einsum("xn,bnt->bxt", Y, Q)
+    pts = np.arange(T)[None, :] <= last[:, None]
+    valid = np.arange(T - 1)[None, :] < last[:, None]
+    cols, its, ixs, cands = [], [], [], []
+    hx2max = float(np.max(hx)) ** 2 if len(hx) else 0.0
+    for o in range(no):
+        A = np.abs(base + S[o][None, :, None])
+        col = np.where(pts, A.max(axis=1), 0.0)
+        it = np.argmax(col, axis=1)
+        cols.append(col)
+        its.append(it)
+        ixs.append(np.argmax(A[np.arange(R), :, it], axis=1))
+        screen = np.maximum(col[:, :-1], col[:, 1:]) + (hx2max * gxx[o] + ht2 * Mtt) / 8
+        r, j = np.nonzero(valid & (screen > tol[o][:, None]))
+        corner = np.maximum(A[r, :, j], A[r, :, j + 1])
+        corner = np.maximum(corner[:, :-1], corner[:, 1:])
+        rough = corner + (hx[None, :] ** 2 * gxx[o, r, j][:, None] + (ht2[r, j] * Mtt[r, j])[:, None]) / 8
+        k, i = np.nonzero(rough > tol[o, r][:, None])
+        r, j, corner = r[k], j[k], corner[k, i]
+        cxx = np.zeros(len(r))
+        for di, dj in ((0, 0), (1, 0), (0, 1), (1, 1)):
+            cxx = np.maximum(
+                cxx, np.abs(np.einsum("kn,kn->k", Yxx[i + di], Q[r, :, j + dj]) + Sxx[o, i + di])
+            )
+        h2x, h2t = hx[i] ** 2, ht2[r, j]
+        mxx = np.minimum(cxx + (h2x * x4[o, r, j] + h2t * xtt[r, j]) / 8, gxx[o, r, j])
+        keep = corner + (h2x * mxx + h2t * Mtt[r, j]) / 8 > tol[o, r]
+        r, j, i, mxx = r[keep], j[keep], i[keep], mxx[keep]
+        corners = [A[r, i, j], A[r, i + 1, j], A[r, i, j + 1], A[r, i + 1, j + 1]]
+        cands.append((np.full(len(r), o), r, j, i, *corners, mxx))
+    return np.stack(cols), np.stack(its), np.stack(ixs), [np.concatenate(c) for c in zip(*cands)]
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    R=st.integers(1, 5),
+    n=st.integers(1, 6),
+    nx=st.integers(2, 12),
+    W=st.integers(1, 30),
+    no=st.integers(1, 3),
+    ties=st.booleans(),
+    loose=st.floats(0.0, 1.0),
+    seed=st.integers(0, 2**32 - 1),
+)
+def test_field_window_kernels_equal_the_numpy_screening(R, n, nx, W, no, ties, loose, seed):
+    """The field search's compiled scan window: column maxima, where the largest is (first of
+    equals) and the rectangles kept, with their corners and f_xx bounds, in order, as the NumPy
+    screening gives them (the tolerances spread from none to every rectangle kept)."""
+    rng = np.random.default_rng(seed)
+    Y, Yxx = rng.normal(size=(nx, n)), rng.normal(size=(nx, n))
+    Q = rng.normal(size=(R, n, W + 1))
+    if ties:  # equal column maxima and corners: the first must win
+        Y, Q = np.round(Y), np.round(Q)
+    S, Sxx = rng.normal(size=(no, nx)) * (rng.uniform(size=(no, 1)) < 0.5), rng.normal(size=(no, nx))
+    last = rng.integers(0, W + 1, R)
+    gxx, x4 = rng.uniform(0.0, 2.0, (no, R, W)), rng.uniform(0.0, 2.0, (no, R, W))
+    Mtt, xtt, ht2 = (
+        rng.uniform(0.0, 2.0, (R, W)),
+        rng.uniform(0.0, 2.0, (R, W)),
+        rng.uniform(0.0, 0.3, (R, W)),
+    )
+    hx = rng.uniform(0.1, 1.0, nx - 1)
+    size = np.abs(Y).sum(axis=1).max() * np.abs(Q).max() + np.abs(S).max()
+    tol = rng.uniform(0.0, 2.0, (no, R)) * size * (1 - loose)
+    args = (Y, Yxx, S, Sxx, Q)
+    col, it, ix = kernels.field_columns(Y, S, Q, last)
+    ints, reals = kernels.field_candidates(*args, col, last, tol, gxx, Mtt, x4, xtt, hx, ht2)
+    ref_col, ref_it, ref_ix, ref = _field_window_reference(*args, last, tol, gxx, Mtt, x4, xtt, hx, ht2)
+    np.testing.assert_allclose(col, ref_col, rtol=1e-14, atol=1e-14 * size)
+    np.testing.assert_array_equal(it, ref_it)  # (rounded data sum exactly: its ties are real)
+    np.testing.assert_array_equal(ix, ref_ix)
+    np.testing.assert_array_equal(ints, np.stack(ref[:4], axis=1).reshape(-1, 4))
+    np.testing.assert_allclose(reals, np.stack(ref[4:], axis=1).reshape(-1, 5), rtol=1e-14, atol=1e-14 * size)

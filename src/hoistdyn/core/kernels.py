@@ -123,6 +123,131 @@ def _extremes(V, last):
     return j, hi, lo
 
 
+@njit(inline="always", **_JIT)
+def _top(a, b):
+    """max(a, b), NaN if either is (as np.maximum)."""
+    if a != a or b != b:
+        return a + b
+    return a if a >= b else b
+
+
+@njit(**_JIT)
+def _abs_field(Y, s, Q, r, t, i):
+    """|Y_i . Q[r, :, t] + s_i|: the field at x line i and grid point t of row r."""
+    acc = 0.0
+    for k in range(Y.shape[1]):
+        acc += Y[i, k] * Q[r, k, t]
+    return abs(acc + s[i])
+
+
+@njit(**_JIT)
+def _field_columns(Y, S, Q, last):
+    """Per objective o and row r: col[o, r, t] = max over the x lines of |f| at grid point t (0
+    past last[r]; NaN if any value is), the grid point of the largest (the first of equals or the
+    first NaN) and its x line (the first of equals). f = Y Q[r] + S[o] (Y (nx, n), S (no, nx),
+    Q (R, n, W+1)); Y Q is formed once for all objectives."""
+    no, nx = S.shape
+    R, n, T = Q.shape
+    col = np.zeros((no, R, T))
+    it = np.zeros((no, R), np.int64)
+    ix = np.zeros((no, R), np.int64)
+    base = np.empty(nx)
+    for r in range(R):
+        for t in range(last[r] + 1):
+            for i in range(nx):
+                acc = 0.0
+                for k in range(n):
+                    acc += Y[i, k] * Q[r, k, t]
+                base[i] = acc
+            for o in range(no):
+                s = S[o]
+                m = abs(base[0] + s[0])
+                if m == m:
+                    for i in range(1, nx):
+                        a = abs(base[i] + s[i])
+                        if a != a:
+                            m = a
+                            break
+                        if a > m:
+                            m = a
+                col[o, r, t] = m
+                top = col[o, r, it[o, r]]
+                if top == top and (m != m or m > top):
+                    it[o, r] = t
+        for o in range(no):
+            s, k = S[o], it[o, r]
+            j, top = 0, _abs_field(Y, s, Q, r, k, 0)
+            if top == top:
+                for i in range(1, nx):
+                    a = _abs_field(Y, s, Q, r, k, i)
+                    if a != a or a > top:
+                        j, top = i, a
+                        if a != a:
+                            break
+            ix[o, r] = j
+    return col, it, ix
+
+
+@njit(**_JIT)
+def _field_candidates(Y, Yxx, S, Sxx, Q, col, last, tol, gxx, Mtt, x4, xtt, hx, ht2):
+    """The rectangles [x_i, x_i+1] x [t_j, t_j+1] of a scan window that may hold |f| above tol[o, r]
+    (see :func:`hoistdyn.core.search.maximize_field`): (o, r, j, i, the four corner values |f| at
+    (i, j), (i+1, j), (i, j+1), (i+1, j+1), and the bound of |f_xx| on the rectangle), in the order
+    o, r, j, i. Each rectangle is screened by ever finer bounds: the column maxima with the global
+    bound of f_xx (gxx[o, r, j]), the corners with it, then |f_xx| from its own corner values
+    plus its bilinear error (x4[o, r, j] bounds |f_xxxx|, xtt[r, j] |f_xxtt|)."""
+    no, nx = S.shape
+    R = Q.shape[0]
+    n = Y.shape[1]
+    hx2max = 0.0
+    for i in range(nx - 1):
+        hx2max = max(hx2max, hx[i] * hx[i])
+    cap = 64
+    ints = np.empty((cap, 4), np.int64)
+    reals = np.empty((cap, 5))
+    K = 0
+    lo = np.empty(nx)
+    hi = np.empty(nx)
+    for o in range(no):
+        s, sxx = S[o], Sxx[o]
+        for r in range(R):
+            th = tol[o, r]
+            for j in range(last[r]):
+                h2t = ht2[r, j]
+                screen = _top(col[o, r, j], col[o, r, j + 1]) + (hx2max * gxx[o, r, j] + h2t * Mtt[r, j]) / 8
+                if not screen > th:
+                    continue
+                for i in range(nx):
+                    lo[i] = _abs_field(Y, s, Q, r, j, i)
+                    hi[i] = _abs_field(Y, s, Q, r, j + 1, i)
+                for i in range(nx - 1):
+                    corner = _top(_top(lo[i], hi[i]), _top(lo[i + 1], hi[i + 1]))
+                    h2x = hx[i] * hx[i]
+                    if not corner + (h2x * gxx[o, r, j] + h2t * Mtt[r, j]) / 8 > th:
+                        continue
+                    cxx = 0.0
+                    for di in range(2):
+                        for dj in range(2):
+                            acc = 0.0
+                            for k in range(n):
+                                acc += Yxx[i + di, k] * Q[r, k, j + dj]
+                            cxx = _top(cxx, abs(acc + sxx[i + di]))
+                    mxx = -_top(-(cxx + (h2x * x4[o, r, j] + h2t * xtt[r, j]) / 8), -gxx[o, r, j])
+                    if not corner + (h2x * mxx + h2t * Mtt[r, j]) / 8 > th:
+                        continue
+                    if K == cap:
+                        cap *= 2
+                        grown_i, grown_r = np.empty((cap, 4), np.int64), np.empty((cap, 5))
+                        grown_i[:K], grown_r[:K] = ints[:K], reals[:K]
+                        ints, reals = grown_i, grown_r
+                    ints[K, 0], ints[K, 1], ints[K, 2], ints[K, 3] = o, r, j, i
+                    reals[K, 0], reals[K, 1] = lo[i], lo[i + 1]
+                    reals[K, 2], reals[K, 3] = hi[i], hi[i + 1]
+                    reals[K, 4] = mxx
+                    K += 1
+    return ints[:K], reals[:K]
+
+
 # The wrappers give each kernel one argument type (int64 indices, float64 times, contiguous), so
 # Numba compiles, and caches, a single version of each.
 
@@ -151,6 +276,21 @@ def points_all(lam, w, p, b, tau, orders) -> np.ndarray:
 def extremes(V, last) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(argmax, max, min) over the last axis of V (R, F, W), points 0 .. last[r] of each row r."""
     return _extremes(_real(V), _index(last))
+
+
+def field_columns(Y, S, Q, last) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Column maxima of a field's scan window over its x lines: (col, it, ix), see
+    :func:`_field_columns`."""
+    return _field_columns(_real(Y), _real(S), _real(Q), _index(last))
+
+
+def field_candidates(Y, Yxx, S, Sxx, Q, col, last, tol, gxx, Mtt, x4, xtt, hx, ht2):
+    """The rectangles of a field's scan window that may hold its maximum: (ints (K, 4) = o, r, j, i;
+    reals (K, 5) = corners (i, j), (i+1, j), (i, j+1), (i+1, j+1), bound of |f_xx|)."""
+    args = (Y, Yxx, S, Sxx, Q, col)
+    return _field_candidates(
+        *(_real(a) for a in args), _index(last), *(_real(a) for a in (tol, gxx, Mtt, x4, xtt, hx, ht2))
+    )
 
 
 def grid(lam, w, p, start, h, count: int) -> np.ndarray:

@@ -9,7 +9,9 @@ larger value, so the searches scan a grid, keep only the intervals the bound can
 those until the answer is certain to the tolerance: no root is skipped, no peak missed, however
 coarse the grid (the grid only sets the cost).
 
-Everything is vectorised over cases and functions; every loop is over refinement levels.
+Everything is vectorised over cases and functions; every loop is over refinement levels. The scan
+windows are reduced by compiled one-pass kernels (:mod:`hoistdyn.core.kernels`): each window's
+extremes, and the field's column maxima and the rectangles that may hold its peak.
 """
 
 from __future__ import annotations
@@ -327,6 +329,8 @@ def maximize_field(
     Yx, Yxx = shapes(x, (0, 2))  # (nx, n)
     sx = static[0](x) if static is not None else np.zeros(len(x))
     sxx = static[2](x) if static is not None else np.zeros(len(x))
+    ws = with_s.astype(float)  # (no,): whether each objective adds s(x)
+    S, Sxx = ws[:, None] * sx, ws[:, None] * sxx  # (no, nx)
     s2 = static[3] if static is not None else 0.0
     s4 = static[4] if static is not None else 0.0
     W = window_size(B, n * max(len(x), 1), fam.lam.shape[1] if hasattr(fam, "lam") else 4)
@@ -345,80 +349,48 @@ def maximize_field(
         R = len(rows)
         sub = fam.subset(rows)
         Wn = _needed(k0[rows], h[rows], hi[rows], W)
-        tau, Q, valid, first = _window(sub, k0[rows], Wn, hi[rows])
-        base = np.einsum("xn,bnt->bxt", Yx, Q)  # (R, nx, W+1)
+        tau, Q, _, first = _window(sub, k0[rows], Wn, hi[rows])
         Qa, Q2 = sub.grid_bound(tau, 0), sub.grid_bound(tau, 2)
         Mtt = np.einsum("n,bnw->bw", Y0, Q2)
-        ht2 = (tau[:, 1:] - tau[:, :-1])[:, None, :] ** 2
+        ht2 = (tau[:, 1:] - tau[:, :-1]) ** 2
         glob = np.einsum("n,bnw->bw", Y2, Qa)
-        pts = np.arange(Wn + 1)[None, :] <= np.minimum(first, Wn)[:, None]
-        hx2max = float(np.max(hx)) ** 2 if len(hx) else 0.0
-        for o in range(no):
-            ws = 1.0 if with_s[o] else 0.0
-            A = np.abs(base + sx[None, :, None]) if with_s[o] else np.abs(base)
-            # the largest |f| over the x lines at each instant: first the time intervals whose
-            # rectangles may hold a peak at all, then the x intervals of those alone
-            col = A.max(axis=1) * pts  # |f| >= 0: points past the end count as 0
-            it = np.argmax(col, axis=1)
-            val = col[np.arange(R), it]
-            ix = np.argmax(A[np.arange(R), :, it], axis=1)
-            better = val > best[rows, o]
-            best[rows, o] = np.where(better, val, best[rows, o])
-            best_x[rows, o] = np.where(better, x[ix], best_x[rows, o])
-            best_t[rows, o] = np.where(better, tau[np.arange(R), it], best_t[rows, o])
-            scale[rows, o] = np.maximum(scale[rows, o], val)
-            top = _group_best(best, key)[rows, o]
-            tol = top + PEAK_RTOL * scale[rows, o]
-            # the global bound of f_xx first; where even that clears a rectangle, nothing more is needed
-            gxx = glob + ws * s2  # (R, W)
-            screen = np.maximum(col[:, :-1], col[:, 1:]) + (hx2max * gxx + ht2[:, 0] * Mtt) / 8
-            r, j = np.nonzero(valid & (screen > tol[:, None]))
-            if not len(r):
-                continue
-            corner = np.maximum(A[r, :, j], A[r, :, j + 1])  # (K, nx)
-            corner = np.maximum(corner[:, :-1], corner[:, 1:])
-            rough = corner + (hx[None, :] ** 2 * gxx[r, j][:, None] + (ht2[r, 0, j] * Mtt[r, j])[:, None]) / 8
-            k, i = np.nonzero(rough > tol[r][:, None])
-            if not len(k):
-                continue
-            r, j, corner = r[k], j[k], corner[k, i]
-            # |f_xx| on the rectangle: its largest corner value plus the bilinear error of f_xx itself
-            # (|f_xxxx| <= sum |Y_j^(4)| |Q_j| + |s^(4)|, |f_xxtt| <= sum |Y_j''| |Q_j''|)
-            cxx = np.zeros(len(r))
-            for di, dj in ((0, 0), (1, 0), (0, 1), (1, 1)):
-                fx = np.einsum("kn,kn->k", Yxx[i + di], Q[r, :, j + dj]) + ws * sxx[i + di]
-                cxx = np.maximum(cxx, np.abs(fx))
-            x4 = np.einsum("n,kn->k", Y4, Qa[r, :, j]) + ws * s4
-            xtt = np.einsum("n,kn->k", Y2, Q2[r, :, j])
-            h2x, h2t = hx[i] ** 2, ht2[r, 0, j]
-            mxx = np.minimum(cxx + (h2x * x4 + h2t * xtt) / 8, gxx[r, j])
-            ub = corner + (h2x * mxx + h2t * Mtt[r, j]) / 8
-            keep = ub > tol[r]
-            r, i, j, mxx = r[keep], i[keep], j[keep], mxx[keep]
-            if len(r):
-                cands.append(
-                    (
-                        np.full(len(r), o),
-                        rows[r],
-                        x[i],
-                        x[i + 1],
-                        tau[r, j],
-                        tau[r, j + 1],
-                        A[r, i, j],
-                        A[r, i + 1, j],
-                        A[r, i, j + 1],
-                        A[r, i + 1, j + 1],
-                        mxx,
-                        Mtt[r, j],
-                        Yx[i],
-                        Yx[i + 1],
-                        ws * sx[i],
-                        ws * sx[i + 1],
-                        Q[r, :, j],
-                        Q[r, :, j + 1],
-                        np.full(len(r), ws),
-                    )
+        last = np.minimum(first, Wn)
+        # the largest |f| over the x lines at each instant (compiled, one pass over the window)
+        col, it, ix = kernels.field_columns(Yx, S, Q, last)
+        val = np.take_along_axis(col, it[:, :, None], axis=2)[:, :, 0].T  # (R, no)
+        better = val > best[rows]
+        best[rows] = np.where(better, val, best[rows])
+        best_x[rows] = np.where(better, x[ix.T], best_x[rows])
+        best_t[rows] = np.where(better, tau[np.arange(R)[:, None], it.T], best_t[rows])
+        scale[rows] = np.maximum(scale[rows], val)
+        tol = (_group_best(best, key)[rows] + PEAK_RTOL * scale[rows]).T  # (no, R)
+        # then the rectangles that may hold a peak: the time intervals first, with the global bound
+        # of f_xx (gxx), then the x intervals of those alone, with ever finer bounds of f_xx
+        gxx = glob[None] + (ws * s2)[:, None, None]
+        x4 = np.einsum("n,bnw->bw", Y4, Qa)[None] + (ws * s4)[:, None, None]
+        xtt = np.einsum("n,bnw->bw", Y2, Q2)
+        ints, reals = kernels.field_candidates(Yx, Yxx, S, Sxx, Q, col, last, tol, gxx, Mtt, x4, xtt, hx, ht2)
+        if len(ints):
+            o, r, j, i = ints.T
+            cands.append(
+                (
+                    o,
+                    rows[r],
+                    x[i],
+                    x[i + 1],
+                    tau[r, j],
+                    tau[r, j + 1],
+                    *reals.T,
+                    Mtt[r, j],
+                    Yx[i],
+                    Yx[i + 1],
+                    S[o, i],
+                    S[o, i + 1],
+                    Q[r, :, j],
+                    Q[r, :, j + 1],
+                    ws[o],
                 )
+            )
         k0[rows] += Wn
 
     def shape_at(xs):
