@@ -162,3 +162,29 @@ def test_beam_modes_api(paper):
     )
     np.testing.assert_allclose(m.shape(np.array([2.0, 5.7])), m.at_carriages, atol=1e-14)
     assert m.shape(np.linspace(0, 19.5, 11)).shape == (11, 4)
+
+
+@pytest.mark.parametrize(
+    "xi, M",
+    [
+        ([0.1, 0.2922], [0.12, 0.08]),  # the paper's carriages
+        ([0.02, 0.5], [0.5, 1.0]),  # a short segment at a support: the Krylov basis
+        ([0.3, 0.33, 0.9], [0.2, 0.2, 2.0]),  # a short segment between masses
+        ([], []),
+    ],
+)
+def test_all_modes_at_once_equal_each_mode_alone(xi, M):
+    """The compiled evaluation of every mode and order at once equals the NumPy basis of each mode
+    alone (orders 0..3, at the masses, inside the segments and clamped outside [0, 1]), and its
+    4th derivative is beta^4 Y between the masses (eq. 4)."""
+    beam = MassLoadedBeam.from_arrays(xi, M)
+    roots = beam.roots(8)
+    coeffs = np.stack([beam.shape_coefficients(b) for b in roots])
+    s = np.concatenate([[-0.1, 0.0, 1.0, 1.1], xi, np.linspace(0.0, 1.0, 97)])
+    got = beam.evaluate_modes(roots, coeffs, s.reshape(-1, 1), (0, 1, 2, 3, 4))
+    for j, (b, c) in enumerate(zip(roots, coeffs)):
+        ref = beam.evaluate(b, c, np.clip(s, 0, 1), (0, 1, 2, 3))
+        for o in range(4):
+            scale = b**o * np.abs(ref[0]).max() + 1e-300
+            np.testing.assert_allclose(got[o][:, 0, j], ref[o], rtol=0, atol=1e-13 * scale)
+        np.testing.assert_allclose(got[4][:, 0, j], b**4 * ref[0], rtol=0, atol=1e-12 * b**4)

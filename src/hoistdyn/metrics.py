@@ -65,11 +65,12 @@ def self_weight_deflection(case: Case):
     ei = case.beam.bending_stiffness
     q = case.beam.mass_per_length * case.analysis.gravity
     moment = self_weight_moment(case)[0]
+    loads = _static_loads(case)  # (once: the searches call these on a few points at a time, often)
     # w'' = M / EI >= 0 (every load is downward): its sup is the largest moment, exactly
     s2 = static_design_moment(case) / ei
     return (
-        lambda x: self_weight_slope(case, x)[0],
-        lambda x: self_weight_slope(case, x)[1],
+        lambda x: _static_slope(*loads, x)[0],
+        lambda x: _static_slope(*loads, x)[1],
         lambda x: moment(x) / ei,
         s2,
         q / ei,
@@ -80,15 +81,22 @@ def self_weight_deflection(case: Case):
 def self_weight_slope(case: Case, x: NDArray, hanging: bool = False) -> tuple[NDArray, NDArray]:
     """w and w' [m, -] at x of the girder under its own weight and the carriages' (closed forms);
     ``hanging``: with the hanging payload's rope forces as well."""
-    L, ei = case.beam.span, case.beam.bending_stiffness
+    return _static_slope(*_static_loads(case, hanging), x)
+
+
+def _static_loads(case: Case, hanging: bool = False):
+    """(span, EI, q, load positions, loads) of :func:`self_weight_slope`."""
     g = case.analysis.gravity
-    q = case.beam.mass_per_length * g
-    x = np.asarray(x, float)
     pos = [c.position for c in case.carriage]
     loads = [c.mass * g for c in case.carriage]
     if hanging:
         pos += [case.carriage[i].position for i in case.roped_carriages]
         loads += list(hanging_rope_forces(case))
+    return case.beam.span, case.beam.bending_stiffness, case.beam.mass_per_length * g, pos, loads
+
+
+def _static_slope(L, ei, q, pos, loads, x) -> tuple[NDArray, NDArray]:
+    x = np.asarray(x, float)
     w, w1 = point_load_deflection(L, ei, pos, loads, x)
     w = w - q * x * (L**3 - 2 * L * x**2 + x**3) / (24 * ei)
     w1 = w1 - q * (L**3 - 6 * L * x**2 + 4 * x**3) / (24 * ei)

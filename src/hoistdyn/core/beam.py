@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
+from numba import njit
 from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import brentq
 
@@ -56,6 +57,48 @@ def _basis_derivatives(beta: float, s: NDArray, length: float) -> NDArray:
     dec = (-1.0) ** k * np.exp(-bs)
     grow = np.exp(-beta * (length - s)) * np.ones_like(k, dtype=float)
     return np.stack([sin_k, cos_k, dec, grow], axis=1)
+
+
+@njit(nogil=True, cache=True)
+def _modes_at(nodes, betas, coeffs, xi, orders):
+    """Y_j^(o)(xi_p) for each order o, point p and mode j: (len(orders), len(xi), len(betas)).
+
+    xi is clamped to [0, 1]; each point takes its segment's basis (:func:`_basis_derivatives`:
+    the Krylov functions on a segment shorter than :data:`SHORT_SEGMENT`, the bounded basis on a
+    longer one, whose o-th derivatives cycle through +-sin, +-cos and carry (-1)^o on exp(-beta s)).
+    """
+    K, N, n = len(orders), len(xi), len(betas)
+    out = np.empty((K, N, n))
+    last = len(nodes) - 2
+    for p in range(N):
+        x = min(max(xi[p], 0.0), 1.0)
+        k = min(max(np.searchsorted(nodes, x, side="right") - 1, 0), last)
+        s, Lk = x - nodes[k], nodes[k + 1] - nodes[k]
+        for j in range(n):
+            b = betas[j]
+            bs = b * s
+            c = coeffs[j, k]
+            sn, cs = np.sin(bs), np.cos(bs)
+            if Lk < SHORT_SEGMENT:  # S, T, U, V (eq. 8); d/dx: S -> V, T -> S, U -> T, V -> U
+                ch, sh = np.cosh(bs), np.sinh(bs)
+                f = ((ch + cs) / 2, (sh + sn) / 2, (ch - cs) / 2, (sh - sn) / 2)
+                for q in range(K):
+                    o = orders[q]
+                    acc = 0.0
+                    for i in range(4):
+                        acc += f[(i - o) % 4] * c[i]
+                    out[q, p, j] = acc * b**o
+                continue
+            grow = np.exp(-b * Lk) * np.exp(bs)  # exp(-beta (L - s)), never overflows
+            dec = np.exp(-bs)
+            for q in range(K):
+                o = orders[q]
+                r = o % 4
+                s_o = (sn, cs, -sn, -cs)[r]
+                c_o = (cs, -sn, -cs, sn)[r]
+                val = c[0] * s_o + c[1] * c_o + c[2] * (-1.0) ** o * dec
+                out[q, p, j] = (val + c[3] * grow) * b**o
+    return out
 
 
 def clamped_count(lam: NDArray) -> NDArray:
@@ -269,35 +312,17 @@ class MassLoadedBeam:
         return float(total)
 
     def evaluate_modes(self, betas: NDArray, coeffs: NDArray, xi: ArrayLike, orders=(0,)) -> list[NDArray]:
-        """Y_j^(o)(xi) of several modes at once: betas (n,), coeffs (n, segments, 4) -> [(*xi.shape, n)]."""
+        """Y_j^(o)(xi) of several modes at once: betas (n,), coeffs (n, segments, 4) -> [(*xi.shape, n)]
+        (compiled, :func:`_modes_at`: the searches call it on a few points at a time, often)."""
         xi = np.asarray(xi, dtype=float)
-        flat = np.clip(xi.ravel(), 0.0, 1.0)
-        seg = np.clip(np.searchsorted(self._nodes, flat, side="right") - 1, 0, len(self._lengths) - 1)
-        betas = np.asarray(betas, float)
-        out = np.empty((len(orders), flat.size, len(betas)))
-        for k, Lk in enumerate(self._lengths):
-            sel = np.flatnonzero(seg == k)
-            if not len(sel):
-                continue
-            bs = (flat[sel] - self._nodes[k])[:, None] * betas[None, :]  # (p, n)
-            c = coeffs[:, k, :]  # (n, 4)
-            if Lk < SHORT_SEGMENT:  # the Krylov basis of the short segment
-                d = _krylov_derivatives(bs)  # (4, 4, p, n)
-                for i, o in enumerate(orders):
-                    out[i, sel] = (
-                        np.einsum("fpn,nf->pn", d[o % 4], c) * betas**o
-                    )  # (the 4th derivative of a Krylov function is itself)
-                continue
-            grow = np.exp(-betas * Lk)[None, :] * np.exp(bs)  # exp(-beta (L - s)), never overflows
-            dec = np.exp(-bs)
-            sin, cos = np.sin(bs), np.cos(bs)
-            # sin(bs + o pi / 2) and cos(bs + o pi / 2) cycle through +-sin, +-cos
-            turn = ((sin, cos), (cos, -sin), (-sin, -cos), (-cos, sin))
-            for i, o in enumerate(orders):
-                s_o, c_o = turn[o % 4]
-                val = c[:, 0] * s_o + c[:, 1] * c_o + c[:, 2] * (-1.0) ** o * dec
-                out[i, sel] = (val + c[:, 3] * grow) * betas**o
-        return [o.reshape(*xi.shape, len(betas)) for o in out]
+        out = _modes_at(
+            self._nodes,
+            np.ascontiguousarray(betas, np.float64),
+            np.ascontiguousarray(coeffs, np.float64),
+            np.ascontiguousarray(xi.ravel()),
+            np.asarray(orders, np.int64),
+        )
+        return [o.reshape(*xi.shape, out.shape[2]) for o in out]
 
     def evaluate(self, beta: float, coeffs: NDArray, xi: ArrayLike, derivative: int | tuple = 0):
         """Y^(derivative)(xi) of the mode with ``coeffs`` (true, unscaled derivative).
