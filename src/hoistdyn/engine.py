@@ -17,6 +17,7 @@ from itertools import product
 import numpy as np
 from numpy.typing import NDArray
 
+from .core import taylor
 from .core.drive import Drive, PieceTable
 from .core.model import ELEMENTS, CraneModel, Functional, Regime, RegimeSystem
 
@@ -426,26 +427,6 @@ def first_signs(fn: Functional, series: NDArray, K: int, tau: NDArray) -> NDArra
     A coefficient is zero when it is below TIE_RTOL of the magnitude of its own terms (cancellation)
     or when its contribution g^(k) tau^k / k! over the regime's time scale tau is below TIE_RTOL of
     the largest contribution of any order (roundoff left in a rate that is 0, e.g. after an impact).
+    g^(k) = sum_d E_d z^(k + d) + k! D_k (compiled: :func:`hoistdyn.core.taylor.first_signs`).
     """
-    from math import factorial
-
-    R, F = fn.E0.shape[:2]
-    # g^(k) = sum_d E_d z^(k + d) + k! D_k and its terms' magnitude sum_d |E_d| |z^(k + d)| + |k! D_k|,
-    # every order at once: (R, F, nz) @ (R, nz, K + 1) per d
-    g = np.zeros((R, F, K + 1))
-    mag = np.zeros((R, F, K + 1))
-    for d, E in enumerate((fn.E0, fn.E1, fn.E2)):
-        zk = np.swapaxes(series[:, d : d + K + 1], 1, 2)
-        g += E @ zk
-        mag += np.abs(E) @ np.abs(zk)
-    dk = fn.D[:, :, : min(3, K + 1)] * np.array([1.0, 1.0, 2.0])[: min(3, K + 1)]
-    g[:, :, : dk.shape[2]] += dk
-    mag[:, :, : dk.shape[2]] += np.abs(dk)
-    weight = tau[:, None] ** np.arange(K + 1)[None, :] / np.array([factorial(k) for k in range(K + 1)])
-    contrib = np.abs(g) * weight[:, None, :]
-    nonzero = (np.abs(g) > TIE_RTOL * mag + 1e-300) & (
-        contrib > TIE_RTOL * contrib.max(axis=2, keepdims=True)
-    )
-    first = np.argmax(nonzero, axis=2)
-    sign = np.sign(np.take_along_axis(g, first[:, :, None], axis=2)[:, :, 0])
-    return np.where(nonzero.any(axis=2), sign, 0.0)
+    return taylor.first_signs(fn.E0, fn.E1, fn.E2, fn.D, series, K, tau, TIE_RTOL)

@@ -18,10 +18,13 @@ Every array carries a leading batch axis: B cases that share the same number of 
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
+
+from .taylor import series as taylor_series
 
 ROPES = (0, 1)
 SUPPORTS = (0, 1)
@@ -346,9 +349,9 @@ class RegimeSystem:
     T: NDArray  # (B, nz, nr)
     drive: NDArray  # (B, 3)
 
-    @property
+    @cached_property
     def reduced(self) -> tuple[NDArray, NDArray, NDArray, NDArray]:
-        """(M_r, C_r, K_r, f_r) = T^T (M, C, K, f) T on the free coordinates r."""
+        """(M_r, C_r, K_r, f_r) = T^T (M, C, K, f) T on the free coordinates r (once per system)."""
         T = self.T
         Tt = np.swapaxes(T, 1, 2)
         Mr = Tt @ (self.mass[:, :, None] * T)
@@ -360,28 +363,16 @@ class RegimeSystem:
 
     def project(self, z: NDArray) -> NDArray:
         """r with T r the M-orthogonal projection of z (B, nz) on the regime's subspace."""
-        T = self.T
-        Tt = np.swapaxes(T, 1, 2)
-        Mr = Tt @ (self.mass[:, :, None] * T)
-        return np.linalg.solve(Mr, Tt @ (self.mass * z)[..., None])[..., 0]
+        Tt = np.swapaxes(self.T, 1, 2)
+        return np.linalg.solve(self.reduced[0], Tt @ (self.mass * z)[..., None])[..., 0]
 
     def taylor(self, z: NDArray, zd: NDArray, order: int, tau: NDArray | float = 0.0) -> NDArray:
         """z^(k)(tau), k = 0 .. order, (B, order + 1, nz), from the equations of motion at a state there."""
         Mr, Cr, Kr, fr = self.reduced
-        r = [self.project(z), self.project(zd)]
-        Minv = np.linalg.inv(Mr)
-        t = np.broadcast_to(np.asarray(tau, float), (len(z),))[:, None]
-        # derivatives of the load f0 + f1 tau + f2 tau^2 at tau
-        fk = [
-            fr[:, :, 0] + fr[:, :, 1] * t + fr[:, :, 2] * t**2,
-            fr[:, :, 1] + 2 * fr[:, :, 2] * t,
-            2 * fr[:, :, 2],
-        ]
-        for k in range(order - 1):
-            load = fk[k] if k < 3 else 0.0
-            rhs = load - (Kr @ r[k][..., None] + Cr @ r[k + 1][..., None])[..., 0]
-            r.append((Minv @ rhs[..., None])[..., 0])
-        return np.stack(r, axis=1) @ np.swapaxes(self.T, 1, 2)
+        t = np.broadcast_to(np.asarray(tau, float), (len(z),))
+        return taylor_series(
+            np.linalg.inv(Mr), Kr, Cr, fr, self.project(z), self.project(zd), t, order, self.T
+        )
 
     # -- read-outs ------------------------------------------------------------------------------
     def rope_force(self) -> Functional:

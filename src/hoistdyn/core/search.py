@@ -50,7 +50,7 @@ def _window(fam, k0: NDArray, W: int, hi: NDArray):
     cut = np.flatnonzero(first <= W)
     if len(cut):
         tau[cut, first[cut]] = hi[cut]
-        V[cut, :, first[cut]] = _values_at(fam, cut, hi[cut])
+        V[cut, :, first[cut]] = fam.point_all(cut, hi[cut])  # (all F from one exponential)
     valid = np.arange(W)[None, :] < np.minimum(first, W)[:, None]  # interval j = [tau_j, tau_j+1]
     return tau, V, valid, first
 
@@ -64,14 +64,6 @@ def _largest_bound(bnd: NDArray) -> NDArray:
 def _needed(k0: NDArray, h: NDArray, hi: NDArray, W: int) -> int:
     """Grid intervals this window needs: the most any case has left, at most W."""
     return int(min(W, max(1, np.ceil(np.max((hi - k0 * h) / h) - 1e-9))))
-
-
-def _values_at(fam, rows: NDArray, tau: NDArray) -> NDArray:
-    """All F functions of the cases ``rows`` at one time each, (len(rows), F)."""
-    F = fam.shape[1]
-    b = np.repeat(rows, F)
-    f = np.tile(np.arange(F), len(rows))
-    return fam.point_values(b, f, np.repeat(tau, F), 0).reshape(len(rows), F)
 
 
 def maximize(
