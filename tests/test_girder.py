@@ -170,3 +170,39 @@ def test_a_sweep_over_gravity_takes_each_rows_self_weight(paper):
     moon = hd.simulate(paper.replace(analysis={"gravity": 1.62})).summary
     for key in ("total_max_beam_deflection", "total_max_bending_moment"):
         assert df[key].iloc[1] == pytest.approx(moon[key], rel=1e-9), key
+
+
+@settings(max_examples=30, deadline=None)
+@given(
+    span=st.floats(5.0, 40.0),
+    a1=st.floats(0.02, 0.45),
+    a2=st.floats(0.55, 0.98),
+    m=st.floats(100.0, 20000.0),
+    rho_a=st.floats(50.0, 2000.0),
+)
+def test_self_weight_pieces_equal_the_closed_forms(span, a1, a2, m, rho_a):
+    """The self-weight moment and deflection as piecewise polynomials (PPoly, built once per
+    search) equal the closed forms at every x, the carriages included: M = sum P g(x, a) +
+    q x (L - x) / 2 and its shear, w and w' of the beam formulas, w'' = M / EI, w''' = M' / EI."""
+    from hoistdyn.girder import self_weight_moment
+    from hoistdyn.metrics import self_weight_deflection, self_weight_slope
+
+    pos = [round(a1 * span, 6), round(a2 * span, 6)]
+    rope = {"stiffness": 2e6, "length": 10.0}
+    carriages = [{"position": p, "mass": m, "rope": rope} for p in pos]
+    case = hd.builtin_case("paper").replace(
+        beam={"span": span, "mass": rho_a * span}, carriage=carriages, payload={"centre": sum(pos) / 2}
+    )
+    g, L, ei = case.analysis.gravity, span, case.beam.bending_stiffness
+    q = case.beam.mass_per_length * g
+    x = np.union1d(np.linspace(0.0, L, 301), pos)
+    M, V = point_load_moment(L, pos, [m * g] * len(pos), x)
+    M, V = M + q * x * (L - x) / 2, V + q * (L - 2 * x) / 2
+    w, w1 = self_weight_slope(case, x)
+    Ms, ws = self_weight_moment(case), self_weight_deflection(case)
+    off = ~np.isin(x, pos)  # (the shear jumps at a load: compared off the loads)
+    for got, ref in ((Ms[0](x), M), (Ms[1](x)[off], V[off]), (ws[0](x), w), (ws[1](x), w1)):
+        assert np.all(np.abs(got - ref) <= 1e-13 * np.abs(ref).max())
+    assert np.all(np.abs(ws[2](x) - M / ei) <= 1e-13 * np.abs(M / ei).max())
+    assert np.all(np.abs(Ms[2](x) + q) <= 1e-13 * q)
+    assert np.all(np.abs(ws[0].derivative(3)(x)[off] - V[off] / ei) <= 1e-12 * np.abs(V / ei).max())

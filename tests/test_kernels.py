@@ -201,3 +201,31 @@ def test_field_window_kernels_equal_the_numpy_screening(R, n, nx, W, no, ties, l
     np.testing.assert_array_equal(ix, ref_ix)
     np.testing.assert_array_equal(ints, np.stack(ref[:4], axis=1).reshape(-1, 4))
     np.testing.assert_allclose(reals, np.stack(ref[4:], axis=1).reshape(-1, 5), rtol=1e-14, atol=1e-14 * size)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    R=st.integers(1, 6),
+    F=st.integers(1, 4),
+    W=st.integers(1, 40),
+    constant=st.booleans(),
+    nans=st.booleans(),
+    seed=st.integers(0, 2**32 - 1),
+)
+def test_intervals_above_equal_numpy_over_each_rows_intervals(R, F, W, constant, nans, seed):
+    """The 1-D scan's candidate intervals: max(g_j, g_j+1) + M_2 h^2 / 8 > thr on the intervals
+    before each row's end, in NumPy's order, with a bound that is a broadcast view (undamped) or
+    varies over the window, and NaN values never kept."""
+    rng = np.random.default_rng(seed)
+    V = rng.normal(size=(R, F, W + 1))
+    if nans:
+        V[rng.uniform(size=V.shape) < 0.05] = np.nan
+    bnd = rng.uniform(0.0, 3.0, (R, F, 1 if constant else W))
+    bnd = np.broadcast_to(bnd, (R, F, W)) if constant else bnd
+    hw = rng.uniform(0.1, 1.0, (R, W))
+    thr = rng.normal(size=(R, F))
+    last = rng.integers(0, W + 1, R)
+    got = kernels.intervals_above(V, last, bnd, hw, thr)
+    ub = np.maximum(V[:, :, :-1], V[:, :, 1:]) + bnd * hw[:, None, :] ** 2 / 8
+    valid = np.arange(W)[None, None, :] < last[:, None, None]
+    np.testing.assert_array_equal(got, np.argwhere((ub > thr[:, :, None]) & valid).reshape(-1, 3))

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.interpolate import PPoly
 
 from .case import Case
 from .modes import BeamModes
@@ -37,7 +38,9 @@ def self_weight_moment(case: Case):
     """The moment of the girder's own weight and the carriages' weight, as the field searches take it.
 
     Returns (M, M', M'', sup|M''|, sup|M''''|, sup|M'''|) with M'' = -q (q = rho A g) between the
-    carriages (so M''' = M'''' = 0 there).
+    carriages (so M''' = M'''' = 0 there). M, M' and M'' are :class:`scipy.interpolate.PPoly`: M is
+    the quadratic it is between the carriages, from the closed form (the searches evaluate it on a
+    few points at a time, often).
     """
     L, q = case.beam.span, case.beam.mass_per_length * case.analysis.gravity
     pos = [c.position for c in case.carriage]
@@ -48,14 +51,13 @@ def self_weight_moment(case: Case):
         x = np.asarray(x, float)
         return M + q * x * (L - x) / 2, V + q * (L - 2 * x) / 2
 
-    return (
-        lambda x: moment(x)[0],
-        lambda x: moment(x)[1],
-        lambda x: np.full(np.shape(x), -q),
-        q,
-        0.0,
-        0.0,
-    )
+    # M is quadratic between the loads: its Taylor coefficients at each piece's start, the shear
+    # there the right-hand one (V' = -q on the piece, so it follows from V at the piece's middle)
+    br = np.union1d([0.0, L], [a for a in pos if 0.0 < a < L])
+    x0, h = br[:-1], np.diff(br)
+    shear = moment(x0 + h / 2)[1] + q * h / 2
+    pp = PPoly(np.stack([np.full_like(x0, -q / 2), shear, moment(x0)[0]]), br)
+    return (pp, pp.derivative(1), pp.derivative(2), q, 0.0, 0.0)
 
 
 def largest_static_moment(span: float, positions, loads, q: float = 0.0) -> float:

@@ -11,6 +11,7 @@ from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.interpolate import PPoly
 
 from .case import Case
 from .core.model import Functional
@@ -58,20 +59,25 @@ def self_weight_deflection(case: Case):
     """Static deflection of the girder under its own weight and the carriages' weight.
 
     Returns (w, w', w'', sup|w''|, |w^(4)|, sup|w'''|): |w^(4)| is q / EI between the carriages, and
-    |w'''| = |V| / EI is at most the whole load over EI.
+    |w'''| = |V| / EI is at most the whole load over EI. w, w', w'' are
+    :class:`scipy.interpolate.PPoly` (w is the quartic it is between the carriages).
 
     Closed forms: uniform load q = rho A g, w = -q x (L^3 - 2 L x^2 + x^3) / (24 EI); point loads as above.
     """
     ei = case.beam.bending_stiffness
     q = case.beam.mass_per_length * case.analysis.gravity
+    # w is quartic between the carriages: w'' = M / EI, w''' = M' / EI, w'''' = -q / EI there, so its
+    # Taylor coefficients at each piece's start come from the moment's (a PPoly) and w, w' there
     moment = self_weight_moment(case)[0]
-    loads = _static_loads(case)  # (once: the searches call these on a few points at a time, often)
+    w0, w1 = _static_slope(*_static_loads(case), moment.x[:-1])
+    c = moment.c  # (-q / 2, M', M) per piece
+    w = PPoly(np.stack([c[0] / (12 * ei), c[1] / (6 * ei), c[2] / (2 * ei), w1, w0]), moment.x)
     # w'' = M / EI >= 0 (every load is downward): its sup is the largest moment, exactly
     s2 = static_design_moment(case) / ei
     return (
-        lambda x: _static_slope(*loads, x)[0],
-        lambda x: _static_slope(*loads, x)[1],
-        lambda x: moment(x) / ei,
+        w,
+        w.derivative(1),
+        w.derivative(2),
         s2,
         q / ei,
         (q * case.beam.span + sum(c.mass for c in case.carriage) * case.analysis.gravity) / ei,

@@ -132,6 +132,32 @@ def _top(a, b):
 
 
 @njit(**_JIT)
+def _intervals_above(V, last, bnd, hw, thr):
+    """(r, f, j) of the grid intervals j < last[r] of V (R, F, W+1) on which g may exceed thr[r, f]:
+    max(g_j, g_j+1) + bnd[r, f, j] hw[r, j]^2 / 8 > thr (bnd (R, F, W), or (R, F, 1) when it is
+    the same over the window), in the order r, f, j."""
+    R, F, _ = V.shape
+    one = bnd.shape[2] == 1
+    cap = 64
+    out = np.empty((cap, 3), np.int64)
+    K = 0
+    for r in range(R):
+        for f in range(F):
+            row, t = V[r, f], thr[r, f]
+            for j in range(last[r]):
+                ub = _top(row[j], row[j + 1]) + bnd[r, f, 0 if one else j] * hw[r, j] ** 2 / 8
+                if ub > t:
+                    if K == cap:
+                        cap *= 2
+                        grown = np.empty((cap, 3), np.int64)
+                        grown[:K] = out[:K]
+                        out = grown
+                    out[K, 0], out[K, 1], out[K, 2] = r, f, j
+                    K += 1
+    return out[:K]
+
+
+@njit(**_JIT)
 def _abs_field(Y, s, Q, r, t, i):
     """|Y_i . Q[r, :, t] + s_i|: the field at x line i and grid point t of row r."""
     acc = 0.0
@@ -276,6 +302,14 @@ def points_all(lam, w, p, b, tau, orders) -> np.ndarray:
 def extremes(V, last) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(argmax, max, min) over the last axis of V (R, F, W), points 0 .. last[r] of each row r."""
     return _extremes(_real(V), _index(last))
+
+
+def intervals_above(V, last, bnd, hw, thr) -> np.ndarray:
+    """(K, 3) = (r, f, j): the grid intervals of a scan window on which g may exceed thr, see
+    :func:`_intervals_above` (a bound constant over the window may come as a broadcast view)."""
+    if bnd.strides[2] == 0:
+        bnd = bnd[:, :, :1]
+    return _intervals_above(_real(V), _index(last), _real(bnd), _real(hw), _real(thr))
 
 
 def field_columns(Y, S, Q, last) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

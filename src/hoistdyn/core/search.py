@@ -39,7 +39,8 @@ def window_size(B: int, F: int, m: int, budget: float = 3e6) -> int:
 
 
 def _window(fam, k0: NDArray, W: int, hi: NDArray):
-    """Grid tau = (k0 + j) h, j = 0..W per case, cut at hi; values there and which intervals are valid."""
+    """Grid tau = (k0 + j) h, j = 0..W per case, cut at hi; values there, and the index of the cut
+    (W + 1 where the window ends before hi): intervals j < min(first, W) are in [0, hi]."""
     h = fam.step
     start = k0 * h
     V = fam.grid_values(start, h, W + 1)
@@ -51,14 +52,7 @@ def _window(fam, k0: NDArray, W: int, hi: NDArray):
     if len(cut):
         tau[cut, first[cut]] = hi[cut]
         V[cut, :, first[cut]] = fam.point_all(cut, hi[cut])  # (all F from one exponential)
-    valid = np.arange(W)[None, :] < np.minimum(first, W)[:, None]  # interval j = [tau_j, tau_j+1]
-    return tau, V, valid, first
-
-
-def _largest_bound(bnd: NDArray) -> NDArray:
-    """max over a window's intervals of a grid bound (B, F, W) -> (B, F); a bound constant over the
-    window (undamped) comes as a broadcast view, read at its first interval."""
-    return bnd[:, :, 0] if bnd.strides[2] == 0 else bnd.max(axis=2)
+    return tau, V, first
 
 
 def _needed(k0: NDArray, h: NDArray, hi: NDArray, W: int) -> int:
@@ -96,9 +90,10 @@ def maximize(
             break
         sub = fam.subset(rows)
         Wn = _needed(k0[rows], h[rows], hi[rows], W)
-        tau, V, valid, first = _window(sub, k0[rows], Wn, hi[rows])
+        tau, V, first = _window(sub, k0[rows], Wn, hi[rows])
+        last = np.minimum(first, Wn)
         # the largest and least value over the points up to the end (one pass, compiled)
-        j, v, vmin = kernels.extremes(V, np.minimum(first, Wn))
+        j, v, vmin = kernels.extremes(V, last)
         better = v > best[rows]
         best[rows] = np.where(better, v, best[rows])
         best_t[rows] = np.where(better, tau[np.arange(len(rows))[:, None], j], best_t[rows])
@@ -106,13 +101,8 @@ def maximize(
         bnd = sub.grid_bound(tau, 2)
         hw = tau[:, 1:] - tau[:, :-1]
         thr = _group_best(best, key)[rows] + PEAK_RTOL * scale[rows]
-        # an interval is kept when max(g_a, g_b) + bound h^2 / 8 > thr: first the intervals with an
-        # end above thr less the window's largest bound term, then the exact test on those alone
-        above = V > (thr - _largest_bound(bnd) * hw.max(axis=1)[:, None] ** 2 / 8)[:, :, None]
-        r, f, jj = np.nonzero((above[:, :, :-1] | above[:, :, 1:]) & valid[:, None, :])
-        ub = np.maximum(V[r, f, jj], V[r, f, jj + 1]) + bnd[r, f, jj] * hw[r, jj] ** 2 / 8
-        keep = ub > thr[r, f]
-        r, f, jj = r[keep], f[keep], jj[keep]
+        # an interval is kept when max(g_a, g_b) + bound h^2 / 8 > thr (one compiled pass)
+        r, f, jj = kernels.intervals_above(V, last, bnd, hw, thr).T
         if len(r):
             cands.append(
                 (rows[r], f, tau[r, jj], tau[r, jj + 1], V[r, f, jj], V[r, f, jj + 1], bnd[r, f, jj])
@@ -341,7 +331,7 @@ def maximize_field(
         R = len(rows)
         sub = fam.subset(rows)
         Wn = _needed(k0[rows], h[rows], hi[rows], W)
-        tau, Q, _, first = _window(sub, k0[rows], Wn, hi[rows])
+        tau, Q, first = _window(sub, k0[rows], Wn, hi[rows])
         Qa, Q2 = sub.grid_bound(tau, 0), sub.grid_bound(tau, 2)
         Mtt = np.einsum("n,bnw->bw", Y0, Q2)
         ht2 = (tau[:, 1:] - tau[:, :-1]) ** 2
