@@ -12,8 +12,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from hoistdyn.core.expoly import ExpPolyFamily
+from hoistdyn.core.peaks import hermite_max
 from hoistdyn.core.rise import first_rise, start_after_ties
-from hoistdyn.core.search import hermite_max, maximize, maximize_field
+from hoistdyn.core.search import maximize, maximize_field
 
 
 def random_family(rng, B, F, m=6, damped=True):

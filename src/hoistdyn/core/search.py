@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from . import kernels
+from . import kernels, peaks
 
 #: values within RTOL of the function's scale are treated as equal (roundoff of the grid values)
 RTOL = 1e-11
@@ -166,71 +166,17 @@ def _refine_1d(fam, best, best_t, scale, key, b, f, a, c, va, vc, bd) -> None:
 
     On a smooth family an interval also carries g' at its ends: g is at most the largest value of its
     cubic Hermite interpolant plus sup|g''''| h^4 / 384, a bound that shrinks as h^4 (so a peak is
-    certain after a few splits, where the h^2 bound needs a dozen); the smaller bound is used.
+    certain after a few splits, where the h^2 bound needs a dozen); the smaller bound is used, and
+    an interval is split where the interpolant peaks (the value there is within the h^4 term of the
+    interval's maximum, so the group's best rises at once; kept off the ends, so each split shrinks
+    the interval). An overflowed bound cannot be refined: such a case reports what the grid found.
+    Compiled, one level at a time over all intervals (:func:`hoistdyn.core.peaks.refine`).
     """
     hermite = getattr(fam, "smooth", False)
-    if hermite:
-        n = len(b)
-        da = fam.point_jet(np.concatenate((b, b)), np.concatenate((f, f)), np.concatenate((a, c)))[1]
-        da, dc = da[:n], da[n:]
-        b4 = fam.bound(b, f, a, c, 4)
-    for _ in range(MAX_LEVELS):
-        tol = PEAK_RTOL * scale[b, f]
-        w = c - a
-        ub = np.maximum(va, vc) + bd * w**2 / 8
-        if hermite:
-            hmax, at = hermite_max(va, vc, da, dc, w)
-            ub = np.minimum(ub, hmax + b4 * w**4 / 384)
-        top = _group_best(best, key)[b, f]
-        # (an overflowed bound cannot be refined: such a case reports what the grid found)
-        keep = (ub > top + tol) & (w > TTOL * np.maximum(c, fam.step[b])) & np.isfinite(ub)
-        if not keep.any():
-            return
-        b, f, a, c, va, vc, bd = (x[keep] for x in (b, f, a, c, va, vc, bd))
-        if hermite:
-            # split where the interpolant peaks: the value there is within the h^4 term of the
-            # interval's maximum, so the group's best rises at once (kept off the ends: each split
-            # shrinks the interval)
-            m = a + np.clip(at[keep], 0.125, 0.875) * (c - a)
-            vm, dm = fam.point_jet(b, f, m)
-            da, dc, b4 = da[keep], dc[keep], b4[keep]
-            da, dc = np.concatenate((da, dm)), np.concatenate((dm, dc))
-            b4 = np.concatenate((b4, b4))
-        else:
-            m = 0.5 * (a + c)
-            vm = fam.point_values(b, f, m, 0)
-        _scatter_best(best, b, f, vm, (best_t, m))
-        b, f = np.concatenate((b, b)), np.concatenate((f, f))
-        a, c, va, vc = (
-            np.concatenate((a, m)),
-            np.concatenate((m, c)),
-            np.concatenate((va, vm)),
-            np.concatenate((vm, vc)),
-        )
-        bd = np.concatenate((bd, bd))
-
-
-def hermite_max(va: NDArray, vc: NDArray, da: NDArray, dc: NDArray, h: NDArray) -> tuple[NDArray, NDArray]:
-    """The largest value on [0, h] of the cubic with values va, vc and slopes da, dc at its ends, and
-    where it is (as a fraction of h).
-
-    In s = t / h: H(s) = A s^3 + B s^2 + C s + va; its critical points are the roots of
-    3 A s^2 + 2 B s + C (the stable quadratic formula), evaluated where they fall inside [0, 1].
-    """
-    C = h * da
-    B = 3 * (vc - va) - h * (2 * da + dc)
-    A = 2 * (va - vc) + h * (da + dc)
-    out = np.maximum(va, vc)
-    where = np.where(vc > va, 1.0, 0.0)
-    with np.errstate(all="ignore"):
-        disc = B * B - 3 * A * C
-        q = -(B + np.copysign(np.sqrt(np.maximum(disc, 0.0)), B))
-        for s in (q / (3 * A), C / q, -C / (2 * B)):  # (the last: A = 0, a quadratic)
-            s = np.where((disc >= 0) & (s > 0) & (s < 1), s, 0.0)
-            v = ((A * s + B) * s + C) * s + va
-            higher = v > out
-            out, where = np.where(higher, v, out), np.where(higher, s, where)
-    return out, where
+    b4 = fam.bound(b, f, a, c, 4) if hermite else np.zeros(len(b))
+    peaks.refine(
+        fam, best, best_t, scale, key, b, f, a, c, va, vc, bd, b4, hermite, PEAK_RTOL, TTOL, MAX_LEVELS
+    )
 
 
 def _scatter_best(best, b, f, v, *where) -> None:
@@ -253,22 +199,10 @@ def _scatter_best(best, b, f, v, *where) -> None:
 
 
 def _polish_1d(fam, best, best_t, hi, wanted) -> None:
-    """Newton on g' = 0 from each wanted maximum (quadratic convergence), kept if it does not lower g."""
+    """Newton on g' = 0 from each wanted maximum (quadratic convergence), kept if it does not lower g
+    (compiled: :func:`hoistdyn.core.peaks.polish`)."""
     b, f = np.nonzero(wanted)
-    t = best_t[b, f]
-    top = hi[b]
-    v = best[b, f]
-    for _ in range(3):
-        g1 = fam.point_values(b, f, t, 1)
-        g2 = fam.point_values(b, f, t, 2)
-        step = np.where(g2 < 0, -g1 / np.where(g2 < 0, g2, -1.0), 0.0)
-        cap = fam.step[b]
-        tn = np.clip(t + np.clip(step, -cap, cap), 0.0, top)
-        vn = fam.point_values(b, f, tn, 0)
-        ok = vn >= v
-        t, v = np.where(ok, tn, t), np.where(ok, vn, v)
-    best[b, f] = v
-    best_t[b, f] = t
+    peaks.polish(fam, best, best_t, hi, b, f)
 
 
 def maximize_field(
