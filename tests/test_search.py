@@ -56,6 +56,37 @@ def test_maximum_is_never_below_a_dense_sample(seed):
     assert np.all((tau >= 0) & (tau <= fam.duration[:, None]))
 
 
+@pytest.mark.parametrize("seed", [7, 8])
+def test_maximum_of_piecewise_cubics_is_never_below_a_dense_sample(seed):
+    """The RK4 solver's family (C1 cubic Hermite pieces between its steps, each case its own step
+    and length) through the same compiled refinement and polish as the closed form's."""
+    from hoistdyn.solvers.rk4 import HermiteFamily
+
+    rng = np.random.default_rng(seed)
+    B, F = 6, 4
+    knots, coefs = [], []
+    for _ in range(B):
+        n = int(rng.integers(3, 40))
+        k = np.linspace(0.0, rng.uniform(0.2, 2.0), n + 1)
+        h = np.diff(k)
+        y, d = rng.normal(size=(F, n + 1)), rng.normal(size=(F, n + 1)) * 3
+        dy = (y[:, 1:] - y[:, :-1]) / h
+        c2 = (3 * dy - 2 * d[:, :-1] - d[:, 1:]) / h
+        c3 = (d[:, :-1] + d[:, 1:] - 2 * dy) / h**2
+        knots.append(k)
+        coefs.append(np.stack([y[:, :-1], d[:, :-1], c2, c3], axis=2))
+    fam = HermiteFamily(knots, coefs, np.array([k[-1] for k in knots]))
+    val, tau = maximize(fam)
+    t = np.linspace(0, 1, 20_001)[None, :] * fam.duration[:, None]
+    v = fam.values(t, 0)
+    scale = np.abs(v).max(axis=2)
+    assert np.all(val >= v.max(axis=2) - 1e-7 * scale)
+    b, f = np.repeat(np.arange(B), F), np.tile(np.arange(F), B)
+    np.testing.assert_allclose(
+        fam.point_values(b, f, tau.ravel(), 0), val.ravel(), rtol=0, atol=1e-12 * scale.max()
+    )
+
+
 @pytest.mark.parametrize("seed", [4, 5, 6])
 def test_first_root_is_never_after_a_dense_sign_change(seed):
     rng = np.random.default_rng(seed)
