@@ -230,6 +230,31 @@ def test_invalid_combinations_become_error_rows(paper):
     assert np.isnan(df["phi2"][1]) and df["phi2"][0] > 1
 
 
+def test_a_row_is_validated_as_its_case_alone(paper):
+    """The sections no path touches enter each row as the base case's validated models: a row's
+    error is still the one its case alone gets, for a swept field and for the cross-checks between
+    a swept section and untouched ones (the payload's centre against the carriages and the ground
+    supports)."""
+    ground = paper.replace(ground={"model": "supports", "supports": [2.0, 5.7]})
+    for base, vary in (
+        (paper, {"hoist.speed": [0.1, -0.1, 0.0], "hoist.acceleration": [0.3, -1.0]}),
+        (ground, {"payload.centre": [4.0, 1.9, 5.65, 30.0]}),
+    ):
+        df = sweep(base, vary)
+        for _, row in df.iterrows():
+            data = base.model_dump(exclude_none=True)
+            for path in vary:
+                section, leaf = path.split(".")
+                data[section] = {**data.get(section, {}), leaf: float(row[path])}
+            try:
+                hd.case_from_dict(data)
+            except hd.CaseError as exc:
+                assert row["error"] == str(exc).replace("invalid case:\n  ", "").replace("\n  ", "; ")
+                continue
+            assert pd.isna(row["error"])
+        assert df["error"].notna().sum() >= 2 and df["error"].isna().any()
+
+
 def test_the_crane_checks_of_a_sweep_row_are_its_own(paper):
     """A sweep runs the crane's own checks (statics, unit slips) once per value of the paths they
     read: each row still gets exactly the error or warnings a single case of it gets."""

@@ -86,6 +86,22 @@ def parse_path(path: str, case: Case) -> list[str | int]:
     return keys
 
 
+class _Row(Mapping):
+    """Row j of the summary columns, read in place (the warnings read a few of its keys)."""
+
+    def __init__(self, cols: dict, j: int):
+        self._cols, self._j = cols, j
+
+    def __getitem__(self, key):
+        return self._cols[key][self._j]
+
+    def __iter__(self):
+        return iter(self._cols)
+
+    def __len__(self) -> int:
+        return len(self._cols)
+
+
 def _set(data: dict, keys: list[str | int], value) -> None:
     """Set a nested value, copying only the containers on the path (the rest stays shared)."""
     node = data
@@ -110,8 +126,13 @@ def run_combinations(
     # the crane's own checks once per distinct value of the paths they read (a hoist sweep: once)
     crane = [j for j, k in enumerate(keys) if k[0] in CRANE_SECTIONS]
     checked: dict[tuple, list[str] | str] = {}
+    # the sections no path touches enter as the base case's validated models, which pydantic takes
+    # as they are: only the swept sections and the case's own cross-checks are validated per row
+    touched = {k[0] for k in keys}
+    valid_base = case_from_dict(base)
+    template = {name: v if name in touched else getattr(valid_base, name) for name, v in base.items()}
     for i, combo in enumerate(combos):
-        data = dict(base)
+        data = dict(template)
         for k, v in zip(keys, combo):
             _set(data, k, float(v))  # pydantic takes 3.0 for an int field and refuses 3.5
         try:
@@ -143,8 +164,7 @@ def run_combinations(
     warned = [""] * len(combos)
     if quantities == "all":  # the validity warnings read the full summary
         for j, (i, case) in enumerate(zip(valid, cases)):
-            row = {name: v[j] for name, v in cols.items()}
-            warned[i] = "; ".join(notes[j] + after_run(row, case))
+            warned[i] = "; ".join(notes[j] + after_run(_Row(cols, j), case))
     for name, v in cols.items():  # lists become _1, _2, ... columns
         full = np.full((len(combos), *v.shape[1:]), np.nan)
         full[valid] = v
