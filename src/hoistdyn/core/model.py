@@ -69,6 +69,12 @@ class Regime(NamedTuple):
 ELEMENTS = ("hold", "contact_a", "contact_b", "taut_1", "taut_2")
 
 
+def _frozen(a: NDArray) -> NDArray:
+    """``a`` made read-only: a cached array that a caller wrote to would change every later use."""
+    a.setflags(write=False)
+    return a
+
+
 @dataclass(frozen=True)
 class CraneModel:
     """Non-dimensional crane data for B cases (eq. 2, 5, 20, 26; LIFT-OFF-PHYSICS).
@@ -127,25 +133,30 @@ class CraneModel:
         return replace(self, **changes)
 
     # -- geometry -------------------------------------------------------------------------------
-    @property
+    @cached_property
     def payload_arms(self) -> NDArray:
-        """alpha_i (B, 2 ropes, 2): rise of suspension point i per (eta, theta) (eq. 25)."""
-        one = np.ones(self.B)
-        return np.stack([np.stack([one, self.arms[:, 0]], -1), np.stack([one, -self.arms[:, 1]], -1)], axis=1)
+        """alpha_i (B, 2 ropes, 2): rise of suspension point i per (eta, theta) (eq. 25).
 
-    @property
+        (This and the other geometry rows are built once per model: the engine reads them for every
+        regime; they are never written, and only the payload's M and J change during a run.)"""
+        one = np.ones(self.B)
+        return _frozen(
+            np.stack([np.stack([one, self.arms[:, 0]], -1), np.stack([one, -self.arms[:, 1]], -1)], axis=1)
+        )
+
+    @cached_property
     def stretch_rows(self) -> NDArray:
         """S (B, 2, nz): rope stretch / l_b = S z + u(t) / l_b - slack_i (eq. 25 with the drive)."""
-        return np.concatenate([self.rope_modes, -self.payload_arms], axis=2)
+        return _frozen(np.concatenate([self.rope_modes, -self.payload_arms], axis=2))
 
-    @property
+    @cached_property
     def support_rows(self) -> NDArray:
         """G (B, 2, nz): rise / l_b of the payload's ground support points, p_s = eta + (x_c - x_s) theta."""
         G = np.zeros((self.B, 2, self.nz))
         if self.support_arms is not None:
             G[:, :, self.n] = 1.0
             G[:, :, self.n + 1] = self.support_arms
-        return G
+        return _frozen(G)
 
     @property
     def mass(self) -> NDArray:
