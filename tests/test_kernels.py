@@ -229,3 +229,53 @@ def test_intervals_above_equal_numpy_over_each_rows_intervals(R, F, W, constant,
     ub = np.maximum(V[:, :, :-1], V[:, :, 1:]) + bnd * hw[:, None, :] ** 2 / 8
     valid = np.arange(W)[None, None, :] < last[:, None, None]
     np.testing.assert_array_equal(got, np.argwhere((ub > thr[:, :, None]) & valid).reshape(-1, 3))
+
+
+def _box_widths_reference(f, fx, fxx, ft, ftt, fxt, room, dl, reach, T0, M30, M21, M12, M03, lad):
+    """The peak boxes' ladder as NumPy computed it before the kernel (search.peak_boxes)."""
+    rx = reach[:, :, None, None] * lad[None, None, :, None]
+    rt = T0[:, None, None, None] * lad[None, None, None, :]
+
+    def ps(z):
+        return z[:, :, None, None]
+
+    def pp(z):
+        return z[:, None, None, None]
+
+    side = np.array([-1.0, 1.0])
+    a, c, e = ps(fxx) * rx**2, np.abs(ps(fxt)) * rx * rt, ps(ftt) * rt**2
+    alpha = (pp(M30) * rx**3 + 3 * pp(M21) * rx**2 * rt) / 6
+    gamma = (3 * pp(M12) * rx * rt**2 + pp(M03) * rt**3) / 6
+    A11, A22 = a / 2 + alpha, e / 2 + gamma
+    gx, gt = np.abs(ps(fx)), np.abs(ps(ft))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        smooth = (A11 <= 0) & (A22 <= 0) & (A11 * A22 >= c**2 / 4) & (gx * rx + gt * rt <= ps(room))
+        sliver = gx * ps(dl) + (np.abs(a) / 2 + alpha + c) * ps(dl) / rx
+        falls = ps(side * fx < 0) & (np.maximum(A11, 0) + c <= gx * rx) & (A22 <= 0)
+        falls &= gt * rt + sliver <= ps(room)
+    keeps_sign = gx * rx + gt * rt + (np.abs(a) + 2 * c + np.abs(e)) / 2 + alpha + gamma <= ps(f)
+    good = (smooth | falls) & keeps_sign & (rx > 2 * ps(dl)) & (ps(room) > 0)
+    return np.where(good, rx, 0.0).max(axis=2)
+
+
+@settings(max_examples=60, deadline=None)
+@given(P=st.integers(1, 30), knots=st.booleans(), seed=st.integers(0, 2**32 - 1))
+def test_peak_box_ladder_equals_the_numpy_ladder(P, knots, seed):
+    """The widest passing x half-width of every rung of the peak boxes' ladder, as NumPy found it:
+    peaks (f'' < 0) and points on a knot (one side falling, a sliver behind), boxes at the edge
+    of the span (no reach on one side) and rungs that fail."""
+    rng = np.random.default_rng(seed)
+    f = rng.uniform(0.5, 2.0, (P, 1)) * np.ones(2)
+    fx = rng.normal(0.0, 1.0, (P, 2)) * (1.0 if knots else 1e-3)
+    fxx, ftt = -rng.uniform(0.0, 4.0, (P, 2)), -rng.uniform(0.0, 4.0, (P, 2))
+    ft, fxt = rng.normal(0.0, 0.1, (P, 2)), rng.normal(0.0, 0.5, (P, 2))
+    room = rng.uniform(-0.01, 0.05, (P, 2))
+    dl = np.where(rng.uniform(size=(P, 1)) < 0.5, 1e-9, 0.0) * np.ones(2) if knots else np.zeros((P, 2))
+    reach = rng.uniform(0.0, 1.0, (P, 2)) * (rng.uniform(size=(P, 2)) < 0.9)
+    T0 = rng.uniform(0.01, 0.5, P)
+    M = [rng.uniform(0.0, 2.0, P) for _ in range(4)]
+    lad = 0.5 ** np.arange(8)
+    args = (f, fx, fxx, ft, ftt, fxt, room, dl, reach, T0, *M, lad)
+    got = kernels.box_widths(*args)
+    np.testing.assert_array_equal(got, _box_widths_reference(*args))
+    assert got.shape == (P, 2, 8)

@@ -12,6 +12,7 @@ p (B, F, P) real with ascending powers.
 from __future__ import annotations
 
 import cmath
+import math
 
 import numpy as np
 from numba import njit
@@ -155,6 +156,39 @@ def _intervals_above(V, last, bnd, hw, thr):
                     out[K, 0], out[K, 1], out[K, 2] = r, f, j
                     K += 1
     return out[:K]
+
+
+@njit(nogil=True, cache=True, error_model="numpy")
+def _box_widths(f, fx, fxx, ft, ftt, fxt, room, dl, reach, T0, M30, M21, M12, M03, lad):
+    """The widest x half-width per point p, side (left, right) and time half-width T0[p] lad[j]
+    of a peak box's ladder that passes the tests of :func:`hoistdyn.core.search.peak_boxes`
+    ((P, 2, len(lad)); 0 where none does): f and its jet (P, 2) one-sided at the point, room = the
+    limit less f, dl the sliver at a knot, reach the x room to the next knot, M_ab (P,) the
+    third-derivative bounds; rx = reach lad[i], rt = T0 lad[j] as in the NumPy ladder it replaces."""
+    P, S = f.shape[0], len(lad)
+    R = np.zeros((P, 2, S))
+    for p in range(P):
+        for sd in range(2):
+            side = -1.0 if sd == 0 else 1.0
+            gx, gt, rm, d = abs(fx[p, sd]), abs(ft[p, sd]), room[p, sd], dl[p, sd]
+            for j in range(S):
+                rt = T0[p] * lad[j]
+                widest = 0.0
+                for i in range(S):
+                    rx = reach[p, sd] * lad[i]
+                    a, c, e = fxx[p, sd] * (rx * rx), abs(fxt[p, sd]) * rx * rt, ftt[p, sd] * (rt * rt)
+                    alpha = (M30[p] * math.pow(rx, 3.0) + 3 * M21[p] * (rx * rx) * rt) / 6
+                    gamma = (3 * M12[p] * rx * (rt * rt) + M03[p] * math.pow(rt, 3.0)) / 6
+                    A11, A22 = a / 2 + alpha, e / 2 + gamma
+                    smooth = A11 <= 0 and A22 <= 0 and A11 * A22 >= (c * c) / 4 and gx * rx + gt * rt <= rm
+                    sliver = gx * d + (abs(a) / 2 + alpha + c) * d / rx
+                    falls = side * fx[p, sd] < 0 and _top(A11, 0.0) + c <= gx * rx and A22 <= 0
+                    falls = falls and gt * rt + sliver <= rm
+                    keeps = gx * rx + gt * rt + (abs(a) + 2 * c + abs(e)) / 2 + alpha + gamma <= f[p, sd]
+                    if (smooth or falls) and keeps and rx > 2 * d and rm > 0 and rx > widest:
+                        widest = rx
+                R[p, sd, j] = widest
+    return R
 
 
 @njit(**_JIT)
@@ -310,6 +344,14 @@ def intervals_above(V, last, bnd, hw, thr) -> np.ndarray:
     if bnd.strides[2] == 0:
         bnd = bnd[:, :, :1]
     return _intervals_above(_real(V), _index(last), _real(bnd), _real(hw), _real(thr))
+
+
+def box_widths(f, fx, fxx, ft, ftt, fxt, room, dl, reach, T0, M30, M21, M12, M03, lad) -> np.ndarray:
+    """(P, 2, len(lad)): the widest passing x half-width of each peak box ladder rung, see
+    :func:`_box_widths`."""
+    return _box_widths(
+        *(_real(a) for a in (f, fx, fxx, ft, ftt, fxt, room, dl, reach, T0, M30, M21, M12, M03, lad))
+    )
 
 
 def field_columns(Y, S, Q, last) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

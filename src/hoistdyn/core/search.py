@@ -587,30 +587,10 @@ def peak_boxes(fam, shapes, norms, static, ws, knots, b, x0, t0, limit, hi) -> l
     Qb = [fam.bound(bb, jj, np.repeat(tl, n), np.repeat(th, n), k).reshape(P, n) for k in range(4)]
     M30 = Qb[0] @ N3 + ws * (static[5] if static is not None else 0.0)
     M21, M12, M03 = Qb[1] @ N2, Qb[2] @ N1, Qb[3] @ N0
-    # the ladder: (P, side, x scale, t scale)
+    # the ladder: per point, side and time half-width T0 lad[j], the widest x half-width reach lad[i]
+    # that passes (A) or (B) and keeps the sign (compiled, one pass)
     lad = 0.5 ** np.arange(BOX_SCALES)
-    rx = reach[:, :, None, None] * lad[None, None, :, None]
-    rt = T0[:, None, None, None] * lad[None, None, None, :]
-
-    def ps(z):
-        return z[:, :, None, None]
-
-    def pp(z):
-        return z[:, None, None, None]
-
-    a, c, e = ps(fxx) * rx**2, np.abs(ps(fxt)) * rx * rt, ps(ftt) * rt**2
-    alpha = (pp(M30) * rx**3 + 3 * pp(M21) * rx**2 * rt) / 6
-    gamma = (3 * pp(M12) * rx * rt**2 + pp(M03) * rt**3) / 6
-    A11, A22 = a / 2 + alpha, e / 2 + gamma
-    gx, gt = np.abs(ps(fx)), np.abs(ps(ft))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        smooth = (A11 <= 0) & (A22 <= 0) & (A11 * A22 >= c**2 / 4) & (gx * rx + gt * rt <= ps(room))
-        sliver = gx * ps(dl) + (np.abs(a) / 2 + alpha + c) * ps(dl) / rx
-        falls = ps(side * fx < 0) & (np.maximum(A11, 0) + c <= gx * rx) & (A22 <= 0)
-        falls &= gt * rt + sliver <= ps(room)
-    keeps_sign = gx * rx + gt * rt + (np.abs(a) + 2 * c + np.abs(e)) / 2 + alpha + gamma <= ps(f)
-    good = (smooth | falls) & keeps_sign & (rx > 2 * ps(dl)) & (ps(room) > 0)
-    R = np.where(good, rx, 0.0).max(axis=2)  # (P, side, t scale): the widest x half-width passing
+    R = kernels.box_widths(f, fx, fxx, ft, ftt, fxt, room, dl, reach, T0, M30, M21, M12, M03, lad)
     area = R.sum(axis=1) * lad[None, :]
     k = np.argmax(area, axis=1)
     i = np.flatnonzero(area[np.arange(P), k] > 0)
