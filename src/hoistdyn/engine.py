@@ -371,10 +371,15 @@ def settle(
     best = natural.copy()
     best_score = np.full(R, np.inf)
 
+    subs: dict[bytes, CraneModel] = {}  # the candidates of the same cases share one sub-model
+
     def score(cand, todo):
         for c in {tuple(c) for c in cand[todo].tolist()}:
             sel = todo[np.all(cand[todo] == np.array(c), axis=1)]
-            sys = model[rows[sel]].system(Regime(*c), D[sel], lifted[rows[sel]])
+            key = sel.tobytes()
+            if key not in subs:
+                subs[key] = model[rows[sel]]
+            sys = subs[key].system(Regime(*c), D[sel], lifted[rows[sel]])
             viol = violations(sys, z[rows[sel]], zd[rows[sel]])
             s = viol * 16.0 + np.sum(np.array(c)[None, :] != natural[sel], axis=1)
             better = s < best_score[sel]
