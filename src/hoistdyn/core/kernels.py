@@ -205,37 +205,43 @@ def _field_columns(Y, S, Q, last):
     """Per objective o and row r: col[o, r, t] = max over the x lines of |f| at grid point t (0
     past last[r]; NaN if any value is), the grid point of the largest (the first of equals or the
     first NaN) and its x line (the first of equals). f = Y Q[r] + S[o] (Y (nx, n), S (no, nx),
-    Q (R, n, W+1)); Y Q is formed once for all objectives."""
+    Q (R, n, W+1)); Y Q is formed once for all objectives, x line by x line over the window's
+    points (the loops over the points innermost, where they vectorise)."""
     no, nx = S.shape
     R, n, T = Q.shape
     col = np.zeros((no, R, T))
     it = np.zeros((no, R), np.int64)
     ix = np.zeros((no, R), np.int64)
-    base = np.empty(nx)
+    base = np.empty(T)
     for r in range(R):
-        for t in range(last[r] + 1):
-            for i in range(nx):
-                acc = 0.0
-                for k in range(n):
-                    acc += Y[i, k] * Q[r, k, t]
-                base[i] = acc
+        cnt = last[r] + 1
+        q = Q[r]
+        for i in range(nx):
+            for t in range(cnt):
+                base[t] = 0.0
+            for k in range(n):
+                y = Y[i, k]
+                qk = q[k]
+                for t in range(cnt):
+                    base[t] += y * qk[t]
             for o in range(no):
-                s = S[o]
-                m = abs(base[0] + s[0])
-                if m == m:
-                    for i in range(1, nx):
-                        a = abs(base[i] + s[i])
-                        if a != a:
-                            m = a
-                            break
-                        if a > m:
-                            m = a
-                col[o, r, t] = m
-                top = col[o, r, it[o, r]]
-                if top == top and (m != m or m > top):
-                    it[o, r] = t
+                s = S[o, i]
+                c = col[o, r]
+                if i == 0:
+                    for t in range(cnt):
+                        c[t] = abs(base[t] + s)
+                else:  # (a NaN, once in, stays: a > NaN and NaN != NaN are both false)
+                    for t in range(cnt):
+                        a = abs(base[t] + s)
+                        c[t] = a if (a > c[t] or a != a) else c[t]
         for o in range(no):
-            s, k = S[o], it[o, r]
+            c, k = col[o, r], 0
+            for t in range(1, cnt):
+                top = c[k]
+                if top == top and (c[t] != c[t] or c[t] > top):
+                    k = t
+            it[o, r] = k
+            s = S[o]
             j, top = 0, _abs_field(Y, s, Q, r, k, 0)
             if top == top:
                 for i in range(1, nx):
