@@ -133,6 +133,17 @@ def _top(a, b):
 
 
 @njit(**_JIT)
+def _grown(a, cap):
+    """a (K, c) copied into the first rows of a new (cap, c) array (element by element: a slice
+    assignment would compile Numba's shape-mismatch error path, seconds of compile time)."""
+    out = np.empty((cap, a.shape[1]), a.dtype)
+    for i in range(a.shape[0]):
+        for j in range(a.shape[1]):
+            out[i, j] = a[i, j]
+    return out
+
+
+@njit(**_JIT)
 def _intervals_above(V, last, bnd, hw, thr):
     """(r, f, j) of the grid intervals j < last[r] of V (R, F, W+1) on which g may exceed thr[r, f]:
     max(g_j, g_j+1) + bnd[r, f, j] hw[r, j]^2 / 8 > thr (bnd (R, F, W), or (R, F, 1) when it is
@@ -150,9 +161,7 @@ def _intervals_above(V, last, bnd, hw, thr):
                 if ub > t:
                     if K == cap:
                         cap *= 2
-                        grown = np.empty((cap, 3), np.int64)
-                        grown[:K] = out[:K]
-                        out = grown
+                        out = _grown(out, cap)
                     out[K, 0], out[K, 1], out[K, 2] = r, f, j
                     K += 1
     return out[:K]
@@ -303,9 +312,7 @@ def _field_candidates(Y, Yxx, S, Sxx, Q, col, last, tol, gxx, Mtt, x4, xtt, hx, 
                         continue
                     if K == cap:
                         cap *= 2
-                        grown_i, grown_r = np.empty((cap, 4), np.int64), np.empty((cap, 5))
-                        grown_i[:K], grown_r[:K] = ints[:K], reals[:K]
-                        ints, reals = grown_i, grown_r
+                        ints, reals = _grown(ints, cap), _grown(reals, cap)
                     ints[K, 0], ints[K, 1], ints[K, 2], ints[K, 3] = o, r, j, i
                     reals[K, 0], reals[K, 1] = lo[i], lo[i + 1]
                     reals[K, 2], reals[K, 3] = hi[i], hi[i + 1]

@@ -28,7 +28,8 @@ def _series(Minv, Kr, Cr, fr, r0, r1, t, order, T):
     r = np.empty((count, nr))
     rhs = np.empty(nr)
     for b in range(B):
-        r[0], r[1] = r0[b], r1[b]
+        for i in range(nr):  # (element by element: an array assignment compiles its error path)
+            r[0, i], r[1, i] = r0[b, i], r1[b, i]
         tb = t[b]
         for k in range(order - 1):
             for i in range(nr):
