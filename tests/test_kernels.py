@@ -279,3 +279,35 @@ def test_peak_box_ladder_equals_the_numpy_ladder(P, knots, seed):
     got = kernels.box_widths(*args)
     np.testing.assert_array_equal(got, _box_widths_reference(*args))
     assert got.shape == (P, 2, 8)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    B=st.integers(1, 5),
+    F=st.integers(1, 6),
+    nz=st.integers(1, 8),
+    m=st.integers(0, 10),
+    P=st.integers(3, 5),
+    seed=st.integers(0, 2**32 - 1),
+)
+def test_readouts_of_a_closed_form_equal_the_numpy_products(B, F, nz, m, P, seed):
+    """w = (E0 Psi + E1 Psi lam + E2 Psi lam^2) amp and p = sum_d E_d poly^(d) + D, as the closed
+    form's read-outs were formed with NumPy's products (complex Psi: damped modes)."""
+    from hoistdyn.core.expoly import poly_derivative
+
+    rng = np.random.default_rng(seed)
+    E0, E1, E2 = (rng.normal(size=(B, F, nz)) for _ in range(3))
+    D = rng.normal(size=(B, F, 3))
+    psi = rng.normal(size=(B, nz, m)) + 1j * rng.normal(size=(B, nz, m))
+    lam = -rng.uniform(0, 2, (B, m)) + 1j * rng.uniform(1, 100, (B, m))
+    amp = rng.normal(size=(B, m)) + 1j * rng.normal(size=(B, m))
+    poly = rng.normal(size=(B, nz, P))
+    w, p = kernels.readouts(E0, E1, E2, D, psi, lam, amp, poly)
+    X = np.einsum("bfk,bkj->bfj", np.concatenate((E0, E1, E2), axis=1), psi)
+    ref_w = (X[:, :F] + lam[:, None] * X[:, F : 2 * F] + lam[:, None] ** 2 * X[:, 2 * F :]) * amp[:, None]
+    Pz = np.concatenate([poly_derivative(poly, k) for k in range(3)], axis=1)
+    ref_p = np.concatenate((E0, E1, E2), axis=2) @ Pz
+    ref_p[:, :, :3] += D
+    size = (np.abs(psi).sum(axis=1).max() if m else 1.0) * 1e4 * (np.abs(amp).max() if m else 1.0)
+    np.testing.assert_allclose(w, ref_w, rtol=0, atol=1e-13 * size)
+    np.testing.assert_allclose(p, ref_p, rtol=0, atol=1e-13 * (np.abs(ref_p).max() + 1) * 10)

@@ -321,6 +321,42 @@ def _field_candidates(Y, Yxx, S, Sxx, Q, col, last, tol, gxx, Mtt, x4, xtt, hx, 
     return ints[:K], reals[:K]
 
 
+@njit(**_JIT)
+def _readouts(E0, E1, E2, D, psi, lam, amp, poly):
+    """The closed form's read-outs g = E0 z + E1 z' + E2 z'' + D(tau) as exponential polynomials:
+    w (B, F, m) = (E0 Psi + E1 Psi lam + E2 Psi lam^2) amp, p (B, F, max(P, 3)) = sum_d E_d poly^(d)
+    + D, for z = poly(tau) + Re(Psi (amp exp(lam tau))) (Psi (B, nz, m), poly (B, nz, P))."""
+    B, F, nz = E0.shape
+    m, P = lam.shape[1], poly.shape[2]
+    Pw = max(P, D.shape[2])
+    w = np.zeros((B, F, m), np.complex128)
+    p = np.zeros((B, F, Pw))
+    for b in range(B):
+        for f in range(F):
+            for j in range(m):
+                x0, x1, x2 = 0j, 0j, 0j
+                for k in range(nz):
+                    s = psi[b, k, j]
+                    x0 += E0[b, f, k] * s
+                    x1 += E1[b, f, k] * s
+                    x2 += E2[b, f, k] * s
+                lj = lam[b, j]
+                w[b, f, j] = (x0 + lj * x1 + lj * lj * x2) * amp[b, j]
+            for k in range(nz):
+                e0, e1, e2 = E0[b, f, k], E1[b, f, k], E2[b, f, k]
+                for i in range(P):
+                    c = poly[b, k, i]
+                    acc = e0 * c
+                    if i + 1 < P:
+                        acc += e1 * (i + 1) * poly[b, k, i + 1]
+                    if i + 2 < P:
+                        acc += e2 * (i + 2) * (i + 1) * poly[b, k, i + 2]
+                    p[b, f, i] += acc
+            for i in range(D.shape[2]):
+                p[b, f, i] += D[b, f, i]
+    return w, p
+
+
 # The wrappers give each kernel one argument type (int64 indices, float64 times, contiguous), so
 # Numba compiles, and caches, a single version of each.
 
@@ -380,6 +416,13 @@ def field_candidates(Y, Yxx, S, Sxx, Q, col, last, tol, gxx, Mtt, x4, xtt, hx, h
     return _field_candidates(
         *(_real(a) for a in args), _index(last), *(_real(a) for a in (tol, gxx, Mtt, x4, xtt, hx, ht2))
     )
+
+
+def readouts(E0, E1, E2, D, psi, lam, amp, poly) -> tuple[np.ndarray, np.ndarray]:
+    """(w, p) of the read-outs of a closed form, see :func:`_readouts`."""
+    c = np.complex128
+    args = [_real(a) for a in (E0, E1, E2, D)]
+    return _readouts(*args, *(np.ascontiguousarray(a, c) for a in (psi, lam, amp)), _real(poly))
 
 
 def grid(lam, w, p, start, h, count: int) -> np.ndarray:

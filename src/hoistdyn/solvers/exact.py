@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from ..core import kernels
 from ..core.expoly import ExpPolyFamily, poly_derivative, poly_values
 from ..core.model import Functional, RegimeSystem
 from ..core.rise import first_rise, start_after_ties
@@ -41,15 +42,8 @@ class ClosedForm:
 
     def family(self, fn: Functional, duration: NDArray | None = None) -> ExpPolyFamily:
         """The closed form of the read-outs ``fn``: g = E0 z + E1 z' + E2 z'' + D(tau)."""
-        F = fn.E0.shape[1]
-        E = np.concatenate((fn.E0, fn.E1, fn.E2), axis=1)  # (B, 3F, nz)
-        # real products (batched BLAS), not a complex einsum: E is real
-        X = (E @ self.Psi.real) + 1j * (E @ self.Psi.imag)  # (B, 3F, m)
-        lam = self.lam[:, None, :]
-        w = (X[:, :F] + lam * X[:, F : 2 * F] + lam**2 * X[:, 2 * F :]) * self.amp[:, None, :]
-        Pz = np.concatenate([poly_derivative(self.poly, k) for k in range(3)], axis=1)  # (B, 3 nz, P)
-        p = np.concatenate((fn.E0, fn.E1, fn.E2), axis=2) @ Pz
-        p[:, :, :3] += fn.D
+        # (compiled, one pass per case: the products are of a few coordinates each)
+        w, p = kernels.readouts(fn.E0, fn.E1, fn.E2, fn.D, self.Psi, self.lam, self.amp, self.poly)
         return ExpPolyFamily(self.lam, w, p, self.duration if duration is None else duration)
 
     def state(self, tau: NDArray, order: int = 0) -> NDArray:
