@@ -1,5 +1,7 @@
-"""Compiled evaluation of exponential polynomials: g(tau) = p(tau) + Re sum_j w_j exp(lambda_j tau),
-and the one-pass reductions of the peak searches' scan windows.
+"""Compiled evaluation of exponential polynomials: g(tau) = p(tau) + Re sum_j w_j exp(lambda_j tau)
+(at points, on grids, and formed from a closed form's read-outs), and the one-pass pieces of the
+peak searches: the scan windows' reductions (1-D extremes and candidate intervals; a field's
+column maxima and candidate rectangles) and the peak boxes' ladder.
 
 The searches call these kernels on thousands of points at a time. In NumPy each call built several
 temporaries (the exponentials, their real and imaginary parts, the products) and, on small arrays,
