@@ -35,27 +35,35 @@ def _poly(p, b, f, t, k):
 
 
 @njit(**_JIT)
+def _point(lam, w, p, b, f0, G, t, orders, out):
+    """g_{b, f0 + g}^(k)(t) for each order k of ``orders`` and g < G into out[q, g], from one
+    exponential per exponent (the one evaluation at a point: :func:`_points` and the compiled
+    peak search call it)."""
+    K = len(orders)
+    for q in range(K):
+        for g in range(G):
+            out[q, g] = _poly(p, b, f0 + g, t, orders[q])
+    for j in range(lam.shape[1]):
+        lj = lam[b, j]
+        e = cmath.exp(lj * t)
+        for q in range(K):
+            ek = e
+            for _ in range(orders[q]):
+                ek *= lj
+            for g in range(G):
+                out[q, g] += (w[b, f0 + g, j] * ek).real
+
+
+@njit(**_JIT)
 def _points(lam, w, p, b, f, tau, orders):
     """g_{b f}^(k)(tau) for each point n and order k: (len(orders), N, G). With f (N,), G = 1 and the
     function is f[n]; with f empty, G = F and every function of case b[n], from one exponential per
     exponent and point."""
-    K, N, m, F = len(orders), len(b), lam.shape[1], w.shape[1]
+    K, N, F = len(orders), len(b), w.shape[1]
     G = 1 if len(f) else F
     out = np.empty((K, N, G))
     for n in range(N):
-        bn, t, f0 = b[n], tau[n], f[n] if len(f) else 0
-        for q in range(K):
-            for g in range(G):
-                out[q, n, g] = _poly(p, bn, f0 + g, t, orders[q])
-        for j in range(m):
-            lj = lam[bn, j]
-            e = cmath.exp(lj * t)
-            for q in range(K):
-                ek = e
-                for _ in range(orders[q]):
-                    ek *= lj
-                for g in range(G):
-                    out[q, n, g] += (w[bn, f0 + g, j] * ek).real
+        _point(lam, w, p, b[n], f[n] if len(f) else 0, G, tau[n], orders, out[:, n, :])
     return out
 
 

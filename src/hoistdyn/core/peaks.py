@@ -16,13 +16,12 @@ loops, bit for bit.
 
 from __future__ import annotations
 
-import cmath
 import math
 
 import numpy as np
 from numba import njit
 
-from .kernels import _poly, _top
+from .kernels import _point, _top
 
 _JIT = {"nogil": True, "cache": True, "fastmath": False}
 
@@ -46,22 +45,13 @@ def _cubic(kn, koff, cf, poff, b, f, t, order):
 
 
 @njit(**_JIT)
-def _orders(kind, lam, w, p, kn, koff, cf, poff, b, f, t, lo, hi, out):
-    """g^(k)(t) for k = lo .. hi into out[0 .. hi - lo] (one exponential per term)."""
+def _orders(kind, lam, w, p, kn, koff, cf, poff, b, f, t, orders, out):
+    """g^(k)(t) of function f of case b for each order k of ``orders`` into out[q, 0]."""
     if kind == CUBICS:
-        for k in range(lo, hi + 1):
-            out[k - lo] = _cubic(kn, koff, cf, poff, b, f, t, k)
-        return
-    for k in range(lo, hi + 1):
-        out[k - lo] = _poly(p, b, f, t, k)
-    for j in range(lam.shape[1]):
-        lj = lam[b, j]
-        e = cmath.exp(lj * t)
-        for k in range(lo, hi + 1):
-            ek = e
-            for _ in range(k):
-                ek *= lj
-            out[k - lo] += (w[b, f, j] * ek).real
+        for q in range(len(orders)):
+            out[q, 0] = _cubic(kn, koff, cf, poff, b, f, t, orders[q])
+    else:
+        _point(lam, w, p, b, f, 1, t, orders, out)
 
 
 @njit(inline="always", **_JIT)
@@ -134,16 +124,17 @@ def _refine(
         for j in range(key.shape[1]):
             if key[i, j] >= 0 and best[i, j] > gtop[key[i, j]]:
                 gtop[key[i, j]] = best[i, j]
-    jet = np.empty(2)
+    jet = np.empty((2, 1))
+    value, value_slope = np.zeros(1, np.int64), np.arange(2)
     N = len(b)
     da, dc = np.empty(N), np.empty(N)
     if hermite:
         for i in range(N):
-            _orders(kind, lam, w, p, kn, koff, cf, poff, b[i], f[i], a[i], 0, 1, jet)
-            da[i] = jet[1]
+            _orders(kind, lam, w, p, kn, koff, cf, poff, b[i], f[i], a[i], value_slope, jet)
+            da[i] = jet[1, 0]
         for i in range(N):
-            _orders(kind, lam, w, p, kn, koff, cf, poff, b[i], f[i], c[i], 0, 1, jet)
-            dc[i] = jet[1]
+            _orders(kind, lam, w, p, kn, koff, cf, poff, b[i], f[i], c[i], value_slope, jet)
+            dc[i] = jet[1, 0]
     for _ in range(levels):
         top = gtop.copy()  # the threshold of this level: each group's best at its start
         N = len(b)
@@ -165,12 +156,12 @@ def _refine(
                 continue
             if hermite:
                 m = ai + min(max(at, 0.125), 0.875) * (ci - ai)
-                _orders(kind, lam, w, p, kn, koff, cf, poff, bi, fi, m, 0, 1, jet)
+                _orders(kind, lam, w, p, kn, koff, cf, poff, bi, fi, m, value_slope, jet)
             else:
                 m = 0.5 * (ai + ci)
-                _orders(kind, lam, w, p, kn, koff, cf, poff, bi, fi, m, 0, 0, jet)
-                jet[1] = 0.0
-            vm, dm = jet[0], jet[1]
+                _orders(kind, lam, w, p, kn, koff, cf, poff, bi, fi, m, value, jet)
+                jet[1, 0] = 0.0
+            vm, dm = jet[0, 0], jet[1, 0]
             if vm > best[bi, fi]:
                 best[bi, fi], best_t[bi, fi] = vm, m
                 g = key[bi, fi]
@@ -200,21 +191,21 @@ def _refine(
 def _polish(kind, lam, w, p, kn, koff, cf, poff, step, best, best_t, hi, b, f, steps):
     """Newton on g' = 0 from best_t[b, f] of each listed function, each step capped at the grid step
     and kept within [0, hi[b]] if it does not lower g; best, best_t updated in place."""
-    d = np.empty(2)
-    v0 = np.empty(1)
+    d, v0 = np.empty((2, 1)), np.empty((1, 1))
+    slope_curvature, value = np.arange(1, 3), np.zeros(1, np.int64)
     for i in range(len(b)):
         bi, fi = b[i], f[i]
         t, v = best_t[bi, fi], best[bi, fi]
         for _ in range(steps):
-            _orders(kind, lam, w, p, kn, koff, cf, poff, bi, fi, t, 1, 2, d)
-            g1, g2 = d[0], d[1]
+            _orders(kind, lam, w, p, kn, koff, cf, poff, bi, fi, t, slope_curvature, d)
+            g1, g2 = d[0, 0], d[1, 0]
             s = -g1 / g2 if g2 < 0 else 0.0
             cap = step[bi]
             tn = t + min(max(s, -cap), cap)
             tn = min(max(tn, 0.0), hi[bi])
-            _orders(kind, lam, w, p, kn, koff, cf, poff, bi, fi, tn, 0, 0, v0)
-            if v0[0] >= v:
-                t, v = tn, v0[0]
+            _orders(kind, lam, w, p, kn, koff, cf, poff, bi, fi, tn, value, v0)
+            if v0[0, 0] >= v:
+                t, v = tn, v0[0, 0]
         best[bi, fi], best_t[bi, fi] = v, t
 
 
