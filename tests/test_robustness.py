@@ -362,15 +362,27 @@ def test_random_valid_cases_run_or_say_why(data):
     assert not bad, bad
 
 
+def test_ctrl_c_outside_the_command_ends_with_status_130():
+    """The CI failure of stop 20: a Ctrl-C that came once the sweep had returned (printing its
+    warnings, winding down) escaped `main`'s handler and killed the program by SIGINT (status -2)
+    with a traceback. It must end as any interrupt does."""
+    code = "import hoistdyn.cli as c\ndef m():\n    raise KeyboardInterrupt\nc.main = m\nc.cli()\n"
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert p.returncode == 130, p.stderr
+    assert p.stderr.strip() == "hoistdyn: interrupted"
+
+
 def test_ctrl_c_stops_a_sweep_at_once(tmp_path):
-    """The issue: the first Ctrl-C was ignored by the worker threads. A chunk of this sweep takes
-    well over 10 s (chattering ropes); after SIGINT the program must end with status 130 without
-    waiting for it (3 s allowed for the interpreter to wind down)."""
+    """The issue: the first Ctrl-C was ignored by the worker threads. A chunk of this sweep (500
+    cases of 30 s with chattering ropes) takes about 25 s on this machine, so the sweep cannot end
+    before the signal even on one several times faster (the test's first form, 250 cases of 8 s,
+    took 6 s in all and once ended just as the signal came); after SIGINT the program must end with
+    status 130 without waiting for the chunk (3 s allowed for the interpreter to wind down)."""
     import signal
     import time
 
     f = tmp_path / "c.toml"
-    f.write_text(hd.paper_case_text().replace("duration = 3.0", "duration = 8.0"))
+    f.write_text(hd.paper_case_text().replace("duration = 3.0", "duration = 30.0"))
     p = subprocess.Popen(
         [
             sys.executable,
@@ -379,7 +391,7 @@ def test_ctrl_c_stops_a_sweep_at_once(tmp_path):
             "sweep",
             str(f),
             "--vary",
-            "hoist.speed=0.4:1.0:250",
+            "hoist.speed=0.4:1.0:1000",
             "--out",
             str(tmp_path / "r.csv"),
         ],

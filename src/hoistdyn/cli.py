@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import signal
 import sys
 import warnings
 from pathlib import Path
@@ -627,8 +628,15 @@ def cli() -> None:
 
     A sweep's worker threads cannot be stopped inside a chunk; the interpreter would wait for them
     at exit, so the program leaves without waiting (nothing is written after an interrupt anyway).
+    A Ctrl-C outside the command (printing the warnings, winding down) ends the same way; once the
+    command has returned, its results are written and a late Ctrl-C is ignored.
     """
-    code = main()
+    try:
+        code = main()
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+    except KeyboardInterrupt:
+        print("hoistdyn: interrupted", file=sys.stderr)
+        code = 130
     if code == 130:
         sys.stdout.flush()
         sys.stderr.flush()
