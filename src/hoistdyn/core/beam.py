@@ -22,6 +22,8 @@ from numba import njit
 from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import brentq
 
+from .kernels import _JIT, _index, _real
+
 #: segments shorter than this (of the span) take the Krylov basis: the exponential one degenerates
 SHORT_SEGMENT = 0.05
 #: masses closer than this (of the span) to each other or to a support: the eigenvalue count runs on
@@ -59,7 +61,7 @@ def _basis_derivatives(beta: float, s: NDArray, length: float) -> NDArray:
     return np.stack([sin_k, cos_k, dec, grow], axis=1)
 
 
-@njit(nogil=True, cache=True)
+@njit(**_JIT)
 def _modes_at(nodes, betas, coeffs, xi, orders):
     """Y_j^(o)(xi_p) for each order o, point p and mode j: (len(orders), len(xi), len(betas)).
 
@@ -317,10 +319,10 @@ class MassLoadedBeam:
         xi = np.asarray(xi, dtype=float)
         out = _modes_at(
             self._nodes,
-            np.ascontiguousarray(betas, np.float64),
-            np.ascontiguousarray(coeffs, np.float64),
-            np.ascontiguousarray(xi.ravel()),
-            np.asarray(orders, np.int64),
+            _real(betas),
+            _real(coeffs),
+            _real(xi.ravel()),
+            _index(orders),
         )
         return [o.reshape(*xi.shape, out.shape[2]) for o in out]
 

@@ -150,14 +150,7 @@ class ExpPolyFamily:
 
     def point_values(self, b: NDArray, f: NDArray, tau: NDArray, order: int = 0) -> NDArray:
         """g_{b f}^(order)(tau) for individual (case, function, time) triples, each (N,)."""
-        return self._points(b, f, tau, (order,))[0]
-
-    def point_jet(self, b: NDArray, f: NDArray, tau: NDArray) -> tuple[NDArray, NDArray]:
-        """g and g' of individual (case, function, time) triples, each (N,), from one exponential."""
-        return self._points(b, f, tau, (0, 1))
-
-    def _points(self, b: NDArray, f: NDArray, tau: NDArray, orders) -> NDArray:
-        return kernels.points(self.lam, self.w, self.p, b, f, tau, orders)
+        return kernels.points(self.lam, self.w, self.p, b, f, tau, (order,))[0]
 
     def point_all(self, b: NDArray, tau: NDArray, order: int = 0) -> NDArray:
         """All F functions of cases b at times tau (each (N,)) -> (N, F), one exponential per point."""

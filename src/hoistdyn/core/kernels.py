@@ -177,7 +177,7 @@ def _intervals_above(V, last, bnd, hw, thr):
     return out[:K]
 
 
-@njit(nogil=True, cache=True, error_model="numpy")
+@njit(error_model="numpy", **_JIT)
 def _box_widths(f, fx, fxx, ft, ftt, fxt, room, dl, reach, T0, M30, M21, M12, M03, lad):
     """The widest x half-width per point p, side (left, right) and time half-width T0[p] lad[j]
     of a peak box's ladder that passes the tests of :func:`hoistdyn.core.search.peak_boxes`

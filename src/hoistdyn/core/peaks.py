@@ -21,9 +21,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .kernels import _point, _top
-
-_JIT = {"nogil": True, "cache": True, "fastmath": False}
+from .kernels import _JIT, _index, _point, _real, _top
 
 EXPPOLY, CUBICS = 0, 1
 
@@ -221,7 +219,7 @@ def hermite_max(va, vc, da, dc, h) -> tuple[np.ndarray, np.ndarray]:
     """The largest value on [0, h] of each cubic with values va, vc and slopes da, dc at its ends,
     and where it is (as a fraction of h): (value, where), each (N,)."""
     va, vc, da, dc, h = np.broadcast_arrays(*(np.asarray(x, float) for x in (va, vc, da, dc, h)))
-    return _hermite_maxima(*(_reals(x.ravel()) for x in (va, vc, da, dc, h)))
+    return _hermite_maxima(*(_real(x.ravel()) for x in (va, vc, da, dc, h)))
 
 
 def family_arrays(fam) -> tuple:
@@ -252,28 +250,20 @@ def family_arrays(fam) -> tuple:
     return out
 
 
-def _ints(x) -> np.ndarray:
-    return np.ascontiguousarray(x, np.int64)
-
-
-def _reals(x) -> np.ndarray:
-    return np.ascontiguousarray(x, np.float64)
-
-
 def refine(fam, best, best_t, scale, key, b, f, a, c, va, vc, bd, b4, hermite, rtol, ttol, levels):
     """Compiled :func:`hoistdyn.core.search._refine_1d` (best, best_t (B, F) raised in place)."""
     arrays = family_arrays(fam)
     _refine(
         *arrays,
-        _reals(fam.step),
+        _real(fam.step),
         best,
         best_t,
-        _reals(scale),
-        _ints(key),
-        _ints(b),
-        _ints(f),
-        *(_reals(x) for x in (a, c, va, vc, bd)),
-        _reals(b4),
+        _real(scale),
+        _index(key),
+        _index(b),
+        _index(f),
+        *(_real(x) for x in (a, c, va, vc, bd)),
+        _real(b4),
         bool(hermite),
         float(rtol),
         float(ttol),
@@ -283,4 +273,4 @@ def refine(fam, best, best_t, scale, key, b, f, a, c, va, vc, bd, b4, hermite, r
 
 def polish(fam, best, best_t, hi, b, f, steps: int = 3) -> None:
     """Compiled Newton polish of the listed maxima (best, best_t (B, F) updated in place)."""
-    _polish(*family_arrays(fam), _reals(fam.step), best, best_t, _reals(hi), _ints(b), _ints(f), int(steps))
+    _polish(*family_arrays(fam), _real(fam.step), best, best_t, _real(hi), _index(b), _index(f), int(steps))

@@ -14,7 +14,7 @@ from math import factorial
 import numpy as np
 from numba import njit
 
-_JIT = {"nogil": True, "cache": True, "fastmath": False}
+from .kernels import _JIT, _real
 
 
 @njit(**_JIT)
@@ -100,8 +100,8 @@ def _first_signs(E0, E1, E2, D, series, weight, rtol):
 
 def series(Minv, Kr, Cr, fr, r0, r1, t, order: int, T) -> np.ndarray:
     """z^(k) at an instant, k = 0 .. order, (B, order + 1, nz), from the reduced equations of motion."""
-    real = [np.ascontiguousarray(a, np.float64) for a in (Minv, Kr, Cr, fr, r0, r1, t)]
-    return _series(*real, int(order), np.ascontiguousarray(T, np.float64))
+    real = [_real(a) for a in (Minv, Kr, Cr, fr, r0, r1, t)]
+    return _series(*real, int(order), _real(T))
 
 
 def first_signs(E0, E1, E2, D, series, K: int, tau, rtol: float) -> np.ndarray:
@@ -114,5 +114,5 @@ def first_signs(E0, E1, E2, D, series, K: int, tau, rtol: float) -> np.ndarray:
     """
     k = np.arange(K + 1)
     weight = np.asarray(tau, float)[:, None] ** k[None, :] / np.array([factorial(i) for i in k], float)
-    real = [np.ascontiguousarray(a, np.float64) for a in (E0, E1, E2, D, series, weight)]
+    real = [_real(a) for a in (E0, E1, E2, D, series, weight)]
     return _first_signs(*real, float(rtol))
