@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import hoistdyn as hd
-from hoistdyn.batch import solve_group
-from hoistdyn.simulate import SimulationResult
-from hoistdyn.solvers.ivp import IVPSolver
-from hoistdyn.trajectory import Trajectory
+from hoistdyn.engine.ivp import IVPSolver
+from hoistdyn.results.batch import solve_group
+from hoistdyn.results.simulate import SimulationResult
+from hoistdyn.results.trajectory import Trajectory
 
 
 def simulate_ivp(case: hd.Case, rtol: float = 1e-8) -> SimulationResult:

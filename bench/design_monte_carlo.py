@@ -21,8 +21,8 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(__file__))
 import hoistdyn as hd  # noqa: E402
 from _timing import best_of  # noqa: E402
-from hoistdyn.design import design_inputs, drive_profile, profile_case  # noqa: E402
-from hoistdyn.sweeps import sample  # noqa: E402
+from hoistdyn.studies.design import design_inputs, drive_profile, profile_case  # noqa: E402
+from hoistdyn.studies.sweeps import sample  # noqa: E402
 
 UNCERTAIN = {"carriage[0].rope.slack": ("uniform", 0.0, 0.05), "beam.damping_ratio": ("uniform", 0.005, 0.03)}
 N = 2000

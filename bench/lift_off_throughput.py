@@ -21,7 +21,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
 import hoistdyn as hd  # noqa: E402
-import hoistdyn.sweeps as sw  # noqa: E402
+import hoistdyn.studies.sweeps as sw  # noqa: E402
 from _ivp import simulate_ivp  # noqa: E402
 from _timing import best_of  # noqa: E402
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 import time
 
 import hoistdyn as hd
-from hoistdyn.multibody import MultibodyOptions, simulate_multibody
+from hoistdyn.checks.multibody import MultibodyOptions, simulate_multibody
 
 KEYS = [
     ("t1", "lift_off_time", None),

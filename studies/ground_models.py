@@ -13,8 +13,8 @@ import warnings
 import numpy as np
 
 import hoistdyn as hd
-from hoistdyn.codes import HOISTING_CLASSES, en13001_phi2
-from hoistdyn.codes import hoisting_class_of as hoisting_class
+from hoistdyn.studies.codes import HOISTING_CLASSES, en13001_phi2
+from hoistdyn.studies.codes import hoisting_class_of as hoisting_class
 
 SPEEDS = np.array([0.02, 0.05, 0.1, 0.133, 0.2, 0.3, 0.4, 0.5, 0.63, 0.8, 1.0])
 

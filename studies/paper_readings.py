@@ -12,8 +12,8 @@ import numpy as np
 from scipy.optimize import least_squares
 
 import hoistdyn as hd
-from hoistdyn.core.beam import MassLoadedBeam
-from hoistdyn.metrics import hanging_rope_forces, static_deflection
+from hoistdyn.model.beam import MassLoadedBeam
+from hoistdyn.model.statics import hanging_rope_forces, static_deflection
 
 PUBLISHED_HZ = np.array([10.6271, 40.7298, 85.6621])
 

@@ -7,8 +7,8 @@ from scipy.optimize import brentq
 import hoistdyn as hd
 from fe_beam import betas as fe_betas
 from fe_beam import modes as fe_modes
-from hoistdyn.core import krylov
-from hoistdyn.core.beam import MassLoadedBeam, clamped_count
+from hoistdyn.model import krylov
+from hoistdyn.model.beam import MassLoadedBeam, clamped_count
 
 
 def test_bare_beam_is_j_pi():

@@ -6,7 +6,7 @@ import pytest
 
 import hoistdyn as hd
 from conftest import edit
-from hoistdyn.case import BoxSection, Rope
+from hoistdyn.model.case import BoxSection, Rope
 
 
 def test_paper_case_values(paper):

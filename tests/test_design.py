@@ -8,9 +8,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import hoistdyn as hd
-from hoistdyn import codes
 from hoistdyn.cli import main
-from hoistdyn.design import design, design_inputs, drive_profile, profile_case
+from hoistdyn.studies import codes
+from hoistdyn.studies.design import design, design_inputs, drive_profile, profile_case
 
 V_MAX, V_CS = 8 / 60, 0.8 / 60  # 8 m/min and 0.8 m/min in m/s
 
@@ -100,8 +100,7 @@ def test_checks_against_the_assumed_class(ground):
     for c in r.checks:
         assert c["ok"] == (c["simulated"] <= c["limit"]) and c["clause"].startswith("EN 13001-2:2014")
     # the moment check's limit: max_x [M_self-weight + phi2 M_payload], on a dense grid of closed forms
-    from hoistdyn.girder import point_load_moment
-    from hoistdyn.metrics import hanging_rope_forces
+    from hoistdyn.model.statics import hanging_rope_forces, point_load_moment
 
     m = by["HD3 C1: girder bending moment with self-weight <= self-weight + HC2 phi2 x payload (static)"]
     case, g, L = ground, ground.analysis.gravity, ground.beam.span

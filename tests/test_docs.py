@@ -20,8 +20,8 @@ import pytest
 from pydantic import BaseModel
 
 import hoistdyn as hd
-from hoistdyn.case import Design
 from hoistdyn.cli import main
+from hoistdyn.model.case import Design
 
 ROOT = Path(__file__).resolve().parents[1]
 PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]

@@ -4,7 +4,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hoistdyn.core.drive import Drive, PieceTable
+from hoistdyn.model.drive import Drive, PieceTable
 
 drives = st.builds(
     lambda v, a, creep, end: Drive(

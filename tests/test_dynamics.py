@@ -5,10 +5,10 @@ import pytest
 
 import hoistdyn as hd
 from conftest import edit
-from hoistdyn.batch import solve_group
-from hoistdyn.solvers.exact import ExactSolver
-from hoistdyn.solvers.ivp import IVPSolver
-from hoistdyn.trajectory import Trajectory
+from hoistdyn.engine.exact import ExactSolver
+from hoistdyn.engine.ivp import IVPSolver
+from hoistdyn.results.batch import solve_group
+from hoistdyn.results.trajectory import Trajectory
 
 SCALARS = [
     "lift_off_time",
@@ -380,7 +380,7 @@ def test_tension_only_ropes_never_push():
     assert min(lin["min_rope_force"]) < -1e4
     assert ten["min_rope_force"] == [0.0, 0.0] and ten["slack_events"] > 0
     # the read-outs themselves, before the clip at 0 that removes roundoff at the slackening instants
-    from hoistdyn.core.model import RegimeSystem
+    from hoistdyn.model.regimes import RegimeSystem
 
     tr = hd.simulate(base).trajectory
     f = tr.read(np.linspace(0, tr.end_time, 20001), RegimeSystem.rope_force)
@@ -467,9 +467,9 @@ def test_an_undamped_slack_rope_has_one_event_function(paper):
     """A slack rope ends its regime when k s (or, with a dashpot, min(k s, k s + c s')) rises
     through 0. Without a dashpot the pair is one function twice, bit for bit, so the root search
     treats it as one function (and may finish the root by Newton) instead of bisecting a pair."""
-    from hoistdyn.core.model import Regime
-    from hoistdyn.crane import crane_model
-    from hoistdyn.modes import beam_modes
+    from hoistdyn.model.crane import crane_model
+    from hoistdyn.model.modes import beam_modes
+    from hoistdyn.model.regimes import Regime
 
     damped = edit(
         paper,

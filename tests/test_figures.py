@@ -11,7 +11,7 @@ from matplotlib.transforms import Bbox
 
 import hoistdyn as hd
 from conftest import edit
-from hoistdyn import plots
+from hoistdyn.outputs import plots
 from test_lift_off_reference import CASES
 
 #: boxes may touch (anti-aliasing, rounding of the extents): overlaps below 1.5 px are not overlaps

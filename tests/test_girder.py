@@ -1,4 +1,4 @@
-"""Issue 10: the girder's bending moment and stress (hoistdyn.girder), against closed forms and limits.
+"""Issue 10: the girder's bending moment and stress (hoistdyn.results.girder), against closed forms and limits.
 
 The dynamic moment is checked against the independent force-summation moment of
 tests/lift_off_reference.py (test_lift_off_reference.py) and against RK4 (test_dynamics.py).
@@ -11,10 +11,10 @@ from hypothesis import strategies as st
 
 import hoistdyn as hd
 from conftest import edit
-from hoistdyn.case import CaseError
-from hoistdyn.girder import largest_static_moment, moment_field, point_load_moment
-from hoistdyn.metrics import field_shapes
-from hoistdyn.modes import beam_modes
+from hoistdyn.model.case import CaseError
+from hoistdyn.model.modes import beam_modes
+from hoistdyn.model.statics import largest_static_moment, point_load_moment
+from hoistdyn.results.girder import field_shapes, moment_field
 
 
 def _unit_load_response(case, n):
@@ -54,7 +54,7 @@ def test_the_modes_alone_converge_to_the_closed_form_moment(paper):
         exact = point_load_moment(paper.beam.span, [a], [1.0], x)[0]
         errs.append(np.abs(field(x)[0][:, :n] @ w[0] - exact).max() / exact.max())
         y = field_shapes(modes)[0](x)[0] @ w[0]
-        from hoistdyn.metrics import point_load_deflection
+        from hoistdyn.model.statics import point_load_deflection
 
         yc = point_load_deflection(paper.beam.span, paper.beam.bending_stiffness, [a], [1.0], x)[0]
         assert np.abs(y - yc).max() < 2e-3 * np.abs(yc).max()
@@ -152,7 +152,7 @@ def test_moment_with_damping_and_paper_formulation_is_finite(paper):
     P=st.lists(st.lists(st.floats(0.0, 1e6), min_size=3, max_size=3), min_size=1, max_size=4),
 )
 def test_point_load_peak_is_the_largest_static_moment(span, a, P):
-    from hoistdyn.girder import point_load_peak
+    from hoistdyn.model.statics import point_load_peak
 
     pos = np.array(a) * span
     loads = np.array(P)[:, : len(a)]
@@ -184,8 +184,7 @@ def test_self_weight_pieces_equal_the_closed_forms(span, a1, a2, m, rho_a):
     """The self-weight moment and deflection as piecewise polynomials (PPoly, built once per
     search) equal the closed forms at every x, the carriages included: M = sum P g(x, a) +
     q x (L - x) / 2 and its shear, w and w' of the beam formulas, w'' = M / EI, w''' = M' / EI."""
-    from hoistdyn.girder import self_weight_moment
-    from hoistdyn.metrics import self_weight_deflection, self_weight_slope
+    from hoistdyn.model.statics import self_weight_deflection, self_weight_moment, self_weight_slope
 
     pos = [round(a1 * span, 6), round(a2 * span, 6)]
     rope = {"stiffness": 2e6, "length": 10.0}

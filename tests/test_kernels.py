@@ -12,8 +12,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hoistdyn.core import kernels
-from hoistdyn.core.expoly import ExpPolyFamily
+from hoistdyn.engine import kernels
+from hoistdyn.engine.expoly import ExpPolyFamily
 
 
 def _family(rng, B, F, m, P, damped):
@@ -293,7 +293,7 @@ def test_peak_box_ladder_equals_the_numpy_ladder(P, knots, seed):
 def test_readouts_of_a_closed_form_equal_the_numpy_products(B, F, nz, m, P, seed):
     """w = (E0 Psi + E1 Psi lam + E2 Psi lam^2) amp and p = sum_d E_d poly^(d) + D, as the closed
     form's read-outs were formed with NumPy's products (complex Psi: damped modes)."""
-    from hoistdyn.core.expoly import poly_derivative
+    from hoistdyn.engine.expoly import poly_derivative
 
     rng = np.random.default_rng(seed)
     E0, E1, E2 = (rng.normal(size=(B, F, nz)) for _ in range(3))

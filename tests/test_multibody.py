@@ -15,9 +15,14 @@ import pytest
 
 import hoistdyn as hd
 from conftest import edit
+from hoistdyn.checks.multibody import (
+    MultibodyOptions,
+    girder_mesh,
+    multibody_frequencies,
+    simulate_multibody,
+)
+from hoistdyn.checks.validate import validate
 from hoistdyn.cli import main
-from hoistdyn.multibody import MultibodyOptions, girder_mesh, multibody_frequencies, simulate_multibody
-from hoistdyn.validate import validate
 
 
 @pytest.fixture(scope="module")

@@ -5,9 +5,10 @@ from html.parser import HTMLParser
 import pytest
 
 from hoistdyn.cli import main
-from hoistdyn.paper import PUBLISHED, PaperComparison, markdown_table, printed
-from hoistdyn.plots import run_figures
-from hoistdyn.report import html_report
+from hoistdyn.outputs.paper_table import markdown_table
+from hoistdyn.outputs.plots import run_figures
+from hoistdyn.outputs.report import html_report
+from hoistdyn.studies.paper import PUBLISHED, PaperComparison, printed
 
 
 @pytest.fixture(scope="module")
@@ -161,7 +162,7 @@ def test_lift_off_figures_show_the_regimes(slack_data):
     shaded where the force is 0; the timeline has one bar row per element; the drive speed is drawn."""
     import matplotlib.pyplot as plt
 
-    from hoistdyn.plots import (
+    from hoistdyn.outputs.plots import (
         hoist_speed_figure,
         regime_timeline_figure,
         rope_force_figure,

@@ -11,8 +11,8 @@ import pytest
 import xarray as xr
 
 import hoistdyn as hd
-from hoistdyn.metrics import hanging_rope_forces
-from hoistdyn.plausibility import PlausibilityWarning
+from hoistdyn.model.plausibility import PlausibilityWarning
+from hoistdyn.model.statics import hanging_rope_forces
 from test_lift_off_reference import CASES
 
 
@@ -68,7 +68,7 @@ def test_error_is_missing_for_good_rows_in_every_output(paper, tmp_path):
 
 def test_every_sweep_gives_a_summary_and_a_picture(tmp_path, capsys):
     from hoistdyn.cli import main
-    from hoistdyn.sweeps import sweep_summary
+    from hoistdyn.studies.sweeps import sweep_summary
 
     out = tmp_path / "two.csv"
     argv = [
@@ -107,7 +107,7 @@ def test_slack_flags_per_rope(paper_result):
 
 def test_the_report_lists_the_warnings(paper):
     """The end-of-time peak warning reaches the report too (not only stderr and --json)."""
-    from hoistdyn.report import html_report
+    from hoistdyn.outputs.report import html_report
 
     with pytest.warns(PlausibilityWarning):
         r = hd.simulate(paper.replace(analysis={"duration": 30.0}))
@@ -127,7 +127,7 @@ def test_one_naming_scheme_everywhere(tmp_path, capsys):
     """Carriages 1, 2, 3 in case order with their positions (the first listed is on the right),
     ropes 1 left / 2 right, the girder's peak D_girder: in the CLI, the report, results.nc, validate."""
     from hoistdyn.cli import _print_validation, main
-    from hoistdyn.report import html_report
+    from hoistdyn.outputs.report import html_report
 
     f = tmp_path / "three.toml"
     f.write_text(THREE)
@@ -160,3 +160,17 @@ def test_one_naming_scheme_everywhere(tmp_path, capsys):
     table = capsys.readouterr().out
     assert "D1 max |carriage 1 (x = 15.5 m)|" in table and "D3 max |carriage 3 (x = 20 m)|" in table
     assert "left carriage" not in table and "D_girder max |girder deflection|" in table
+
+
+def test_run_out_prints_each_warning_once(tmp_path, capsys):
+    """`run --out` re-ran the case for the report's modal convergence and printed its warnings again."""
+    from hoistdyn.cli import main
+
+    f = tmp_path / "fast.toml"
+    f.write_text(hd.builtin_case_text("paper-on-ground").replace("speed = 0.133", "speed = 0.6"))
+    assert main(["run", str(f), "--out", str(tmp_path / "o")]) == 0
+    lines = [ln for ln in capsys.readouterr().err.splitlines() if ln.startswith("hoistdyn: warning:")]
+    assert any("rope length changes by" in ln for ln in lines)
+    assert len(lines) == len(set(lines)), lines
+    page = (tmp_path / "o" / "report.html").read_text()
+    assert page.count("rope length changes by") == 1

@@ -17,7 +17,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import hoistdyn as hd
-from hoistdyn.plausibility import PlausibilityWarning, preflight, work_estimate
+from hoistdyn.model.plausibility import PlausibilityWarning, preflight, work_estimate
 
 PAPER = hd.paper_case_text()
 
@@ -99,7 +99,7 @@ def test_the_work_estimate_of_the_paper_case():
     # bare-beam bound of mode 3 (9 x 6.9 Hz) plus the payload on its ropes; ~200 cycles in 3.2 s
     assert 60 < est["highest_frequency_hz"] < 120 and est["cycles"] < 1e3
     # (a sweep hands this bound on to the engine, which would compute it again otherwise)
-    from hoistdyn.crane import lift_off_bound
+    from hoistdyn.model.crane import lift_off_bound
 
     assert est["lift_off_bound"] == lift_off_bound(hd.paper_case())
     assert preflight(hd.paper_case(), output=True) == []
@@ -203,8 +203,8 @@ def test_close_carriages_against_the_krylov_equation(gap):
     merged-mass limit in proportion to the gap (the issue: 0.2 mm gave f1 4.2 % off)."""
     from scipy.optimize import brentq
 
-    from hoistdyn.core.beam import MassLoadedBeam
-    from hoistdyn.core.krylov import frequency_determinant
+    from hoistdyn.model.beam import MassLoadedBeam
+    from hoistdyn.model.krylov import frequency_determinant
 
     L, rho_al = 19.5, 1.0e4
     xi = np.array([2.0, 5.7, 5.7 + gap]) / L

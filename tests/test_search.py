@@ -11,10 +11,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hoistdyn.core.expoly import ExpPolyFamily
-from hoistdyn.core.peaks import hermite_max
-from hoistdyn.core.rise import first_rise, start_after_ties
-from hoistdyn.core.search import maximize, maximize_field
+from hoistdyn.engine.expoly import ExpPolyFamily
+from hoistdyn.engine.peaks import hermite_max
+from hoistdyn.engine.rise import first_rise, start_after_ties
+from hoistdyn.engine.search import maximize, maximize_field
 
 
 def random_family(rng, B, F, m=6, damped=True):
@@ -60,7 +60,7 @@ def test_maximum_is_never_below_a_dense_sample(seed):
 def test_maximum_of_piecewise_cubics_is_never_below_a_dense_sample(seed):
     """The RK4 solver's family (C1 cubic Hermite pieces between its steps, each case its own step
     and length) through the same compiled refinement and polish as the closed form's."""
-    from hoistdyn.solvers.rk4 import HermiteFamily
+    from hoistdyn.engine.rk4 import HermiteFamily
 
     rng = np.random.default_rng(seed)
     B, F = 6, 4
@@ -347,7 +347,7 @@ def test_field_maximum_on_a_kink_is_never_below_a_dense_sample():
 def test_a_peak_box_holds_no_higher_value():
     """peak_boxes at the maxima (and at arbitrary points): |f| sampled densely in each box, its
     edges and corners, never exceeds the limit the box was built for."""
-    from hoistdyn.core.search import _newton_2d, peak_boxes
+    from hoistdyn.engine.search import _newton_2d, peak_boxes
 
     rng = np.random.default_rng(22)
     fam, shapes, norms, L, a = _kinked_field(rng)
@@ -415,7 +415,7 @@ def test_a_peak_box_stops_short_of_the_next_higher_ripple():
     ripple, whose crests are local maxima a little lower than their neighbours nearer t = 2.5 and
     closer together (0.157 s) than the grid step. A box around a crest, for a limit just above its
     value, must stop before the next higher crest (which its Taylor remainder terms make it do)."""
-    from hoistdyn.core.search import _newton_2d, peak_boxes
+    from hoistdyn.engine.search import _newton_2d, peak_boxes
 
     L, c = 10.0, 2.5
     lam = np.array([[1j, 40j]])
@@ -482,7 +482,7 @@ def test_a_peak_box_stops_short_of_the_next_higher_ripple_along_the_span():
     """The same along x: f = sin(pi x / L) + 0.08 sin(12 pi x / L), constant in time, whose crests
     are local maxima a little lower than their neighbours nearer mid-span: a crest's box must stop
     before the next higher one (its x remainder terms alone make it do so)."""
-    from hoistdyn.core.search import peak_boxes
+    from hoistdyn.engine.search import peak_boxes
 
     L = 10.0
     k = np.array([np.pi / L, 12 * np.pi / L])

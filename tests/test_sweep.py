@@ -6,18 +6,11 @@ import pytest
 
 import hoistdyn as hd
 from conftest import edit
-from hoistdyn.batch import summaries
 from hoistdyn.cli import main
-from hoistdyn.codes import en13001_phi2
-from hoistdyn.codes import hoisting_class_of as hoisting_class
-from hoistdyn.sweeps import (
-    ParameterPathError,
-    parse_path,
-    parse_vary,
-    sample,
-    sensitivity,
-    sweep,
-)
+from hoistdyn.results.batch import summaries
+from hoistdyn.studies.codes import en13001_phi2
+from hoistdyn.studies.codes import hoisting_class_of as hoisting_class
+from hoistdyn.studies.sweeps import ParameterPathError, parse_path, parse_vary, sample, sensitivity, sweep
 
 
 def _agree(batch, single):
@@ -258,7 +251,7 @@ def test_a_row_is_validated_as_its_case_alone(paper):
 def test_the_crane_checks_of_a_sweep_row_are_its_own(paper):
     """A sweep runs the crane's own checks (statics, unit slips) once per value of the paths they
     read: each row still gets exactly the error or warnings a single case of it gets."""
-    from hoistdyn.plausibility import preflight
+    from hoistdyn.model.plausibility import preflight
 
     vary = {"beam.second_moment": [9e-3, 9e-5, 9e-7], "hoist.speed": [0.1, 0.2], "payload.mass": [4e3, 5e5]}
     df = sweep(paper, vary)
@@ -377,7 +370,7 @@ def test_an_undamped_case_batched_with_a_damped_one_is_computed_as_alone(paper):
     Every value to 1e-13. Where a smooth peak lies (its position and time) its values fix only to
     ~sqrt(eps): a batch and a single run, whose grids differ, polish it to points 3e-11 apart, and
     y_s at that position (phi1's denominator) follows; those to 1e-9 (the issue asks 1e-8)."""
-    from hoistdyn.batch import summaries
+    from hoistdyn.results.batch import summaries
 
     fast = paper.replace(hoist={"speed": 0.6})  # slack ropes: 30-odd regime changes
     damped = fast.replace(beam={"damping_ratio": 0.02})

@@ -13,7 +13,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from hoistdyn.core import taylor
+from hoistdyn.engine import taylor
 
 
 def _reference_series(Minv, Kr, Cr, fr, r0, r1, t, order, T):

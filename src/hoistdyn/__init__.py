@@ -1,6 +1,6 @@
 """hoistdyn: uprising dynamics of double-carriage overhead cranes (beam, carriages, ropes, payload)."""
 
-from .case import (
+from .model.case import (
     BUILTIN_CASES,
     Case,
     CaseError,
@@ -12,11 +12,12 @@ from .case import (
     paper_case,
     paper_case_text,
 )
-from .design import DesignResult, design
-from .modes import BeamModes, beam_modes
-from .options import RK4, Exact, OutputGrid
-from .simulate import AssumptionWarning, SimulationError, SimulationResult, simulate
-from .sweeps import ParameterPathError, sample, sensitivity, sweep
+from .model.modes import BeamModes, beam_modes
+from .results.options import RK4, Exact, OutputGrid
+from .results.provenance import __version__ as __version__
+from .results.simulate import AssumptionWarning, SimulationError, SimulationResult, simulate
+from .studies.design import DesignResult, design
+from .studies.sweeps import ParameterPathError, sample, sensitivity, sweep
 
 __all__ = [
     "BUILTIN_CASES",
@@ -45,9 +46,3 @@ __all__ = [
     "simulate",
     "sweep",
 ]
-try:
-    from importlib.metadata import version as _version
-
-    __version__ = _version("hoistdyn")
-except Exception:  # pragma: no cover - not installed
-    __version__ = "0+unknown"

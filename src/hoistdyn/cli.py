@@ -12,8 +12,16 @@ from pathlib import Path
 
 import numpy as np
 
-from .case import BUILTIN_CASES, Case, CaseError, builtin_case, builtin_case_text, load_case, paper_case
-from .simulate import SimulationError
+from .model.case import (
+    BUILTIN_CASES,
+    Case,
+    CaseError,
+    builtin_case,
+    builtin_case_text,
+    load_case,
+    paper_case,
+)
+from .results.simulate import SimulationError
 
 
 def _case(path: str | None) -> Case:
@@ -51,7 +59,7 @@ def _fmt_pair(v) -> str:
 
 
 def _print_summary(s: dict) -> None:
-    from . import labels
+    from .model import labels
 
     pos = s["carriage_positions"]
     names = ", ".join(labels.carriage_peak(i) for i in range(len(pos)))
@@ -142,9 +150,9 @@ def _emit(args, data, show, wrote: str | None = None) -> int:
 
 
 def _cmd_run(args) -> int:
-    from .options import OutputGrid
-    from .plausibility import output_stride, preflight
-    from .simulate import simulate
+    from .model.plausibility import output_stride, preflight
+    from .results.options import OutputGrid
+    from .results.simulate import simulate
 
     case = _case(args.case)
     out = _out_dir(args.out)
@@ -167,8 +175,9 @@ def _cmd_run(args) -> int:
     with _progress(6 if args.out else 2, "hoistdyn run") as bar:
         bar.update(2)
         if out is not None:
-            from .plots import run_images
-            from .report import html_report, modal_convergence
+            from .outputs.plots import run_images
+            from .outputs.report import html_report
+            from .studies.convergence import modal_convergence
 
             (out / "summary.json").write_text(json.dumps(s, indent=2) + "\n")
             ds = result.to_xarray()
@@ -187,7 +196,8 @@ def _cmd_run(args) -> int:
 
 
 def _cmd_paper(args) -> int:
-    from .paper import compare_with_paper, markdown_table
+    from .outputs.paper_table import markdown_table
+    from .studies.paper import compare_with_paper
 
     out = _out_dir(args.out)
     cmp = compare_with_paper(multibody=not args.no_multibody, progress=sys.stderr.isatty())
@@ -208,7 +218,7 @@ def _cmd_paper(args) -> int:
 
 
 def _cmd_modes(args) -> int:
-    from .modes import beam_modes
+    from .model.modes import beam_modes
 
     case = _case(args.case)
     if args.n is not None and not 1 <= args.n <= 50:
@@ -263,7 +273,7 @@ def _print_validation(d: dict) -> None:
         ("mode", "analytical (Hz)", "multibody (Hz)", "error (%)"),
         rows,
     )
-    from . import labels
+    from .model import labels
 
     pos = a["carriage_positions"]
     spec = [
@@ -299,13 +309,13 @@ def _print_validation(d: dict) -> None:
 
 
 def _cmd_validate(args) -> int:
-    from .multibody import MultibodyOptions
-    from .validate import validate
+    from .checks.multibody import MultibodyOptions
+    from .checks.validate import validate
 
     case = _case(args.case)
     out = _out_dir(args.out)
-    from .modes import beam_modes
-    from .plausibility import highest_frequency_hz
+    from .model.modes import beam_modes
+    from .model.plausibility import highest_frequency_hz
 
     f = max(
         float(beam_modes(case).frequencies_hz.max()),
@@ -320,7 +330,7 @@ def _cmd_validate(args) -> int:
     v = validate(case, opt, progress=not args.json and sys.stderr.isatty() or args.progress)
     d = v.to_dict()
     if out is not None:
-        from .plots import overlay
+        from .outputs.plots import overlay
 
         (out / "validation.json").write_text(json.dumps(d, indent=2) + "\n")
         overlay(
@@ -332,8 +342,8 @@ def _cmd_validate(args) -> int:
 
 
 def _cmd_sweep(args) -> int:
-    from .codes import hoisting_class_of
-    from .sweeps import parse_vary, sweep
+    from .studies.codes import hoisting_class_of
+    from .studies.sweeps import parse_vary, sweep
 
     case = _case(args.case)
     if not args.vary:
@@ -375,8 +385,8 @@ def _cmd_sweep(args) -> int:
         df.to_parquet(out, index=False)
     bad = int(df["error"].notna().sum())
     print(f"hoistdyn sweep: {len(df)} cases ({bad} invalid) written to {out}")
-    from .plots import save, sweep_line_figure, sweep_map_figure
-    from .sweeps import sweep_summary
+    from .outputs.plots import save, sweep_line_figure, sweep_map_figure
+    from .studies.sweeps import sweep_summary
 
     summary = sweep_summary(df, list(vary))
     if len(summary):
@@ -398,7 +408,7 @@ def _cmd_sweep(args) -> int:
         path = save(sweep_line_figure(df, x), out.with_name(out.stem + "_lines.png"))
         print(f"  phi2 and the girder's stress (or moment) against {x}: {path}")
     if "hoist.speed" in vary:
-        from .plots import phi2_speed_figure
+        from .outputs.plots import phi2_speed_figure
 
         others = [p for p in vary if p != "hoist.speed"]
         fig_path = save(phi2_speed_figure(df, "hoist.speed", others), out.with_name(out.stem + "_phi2.png"))
@@ -493,7 +503,7 @@ def _print_design(d: dict) -> None:
 
 
 def _cmd_design(args) -> int:
-    from .design import design
+    from .studies.design import design
 
     case = _case(args.case)
     out = _out_dir(args.out)
@@ -506,7 +516,7 @@ def _cmd_design(args) -> int:
         result = design(case, scheduler=args.scheduler, progress=bar.update if total else None)
     d = result.to_dict()
     if args.out:
-        from .design_note import design_html, design_images
+        from .outputs.design_note import design_html, design_images
 
         images = design_images(result)
         for name, png in images.items():
@@ -520,7 +530,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="hoistdyn", description="Uprising dynamics of double-carriage overhead cranes."
     )
-    from . import __version__
+    from .results.provenance import __version__
 
     p.add_argument("--version", action="version", version=f"hoistdyn {__version__}")
     sub = p.add_subparsers(dest="command", required=True)

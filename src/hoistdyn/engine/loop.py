@@ -1,0 +1,437 @@
+"""The event-driven engine: regime after regime, for one case or a batch of many (a case is a batch of one).
+
+Each round takes every unfinished case through one regime: the cases in the same regime are solved
+together (closed form, or RK4), the first event of each is found (an element switching, a drive
+breakpoint, the end of the simulated time), the state is carried to it, a landing applies its
+impact impulse, and the next regime is settled from the state and the Taylor series of the
+candidate regimes' event functions (so ties, e.g. both supports of a symmetric crane opening at
+once, are decided by the next time derivative). The segments are kept for the read-outs.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from itertools import product
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..model.drive import Drive, PieceTable
+from ..model.regimes import ELEMENTS, CraneModel, Functional, Regime, RegimeSystem
+from . import taylor
+
+#: Taylor orders used to settle ties
+TIE_ORDER = 4
+#: a coefficient is zero when below this fraction of the sum of its terms' magnitudes
+TIE_RTOL = 1e-9
+MAX_SEGMENTS = 5000
+MAX_ZERO_SEGMENTS = 20
+
+
+class EngineError(RuntimeError):
+    """A case the engine cannot carry to its end (the message says why, in words)."""
+
+
+@dataclass
+class Segment:
+    """One regime of some cases: ``cases`` (global indices), from ``t0`` for ``duration`` [s]."""
+
+    cases: NDArray
+    t0: NDArray
+    duration: NDArray
+    regime: Regime
+    system: RegimeSystem
+    solution: object  # ClosedForm (exact) or the RK4 solution, batched like ``cases``
+    lifting: NDArray  # (len(cases),) bool: after lift-off
+    fired: NDArray | None = None  # (len(cases), events) bool: the events that ended it
+    event_names: tuple = ()
+
+    @property
+    def ended_by(self) -> list[list[str]]:
+        """Per case, the elements whose events ended the segment."""
+        if self.fired is None:
+            return [[] for _ in self.cases]
+        return [[n for n, f in zip(self.event_names, row) if f] for row in self.fired]
+
+
+@dataclass
+class Run:
+    """The solved motion of B cases: segments and the events' record."""
+
+    model: CraneModel
+    drives: list[Drive]
+    segments: list[Segment]
+    lift_off_time: NDArray
+    end_time: NDArray
+    support_lift_off_times: NDArray  # (B, 2)
+    landings: NDArray
+    first_landing_time: NDArray
+    slack_events: NDArray
+    impact_energy: NDArray  # kinetic energy lost in impacts [J], (B,)
+    lift_off_state: NDArray  # (B, 2, nz): z and z' at lift-off
+    drive_switch: list  # creep end per case (time or None)
+    drive_offset: NDArray  # paper formulation: u / l_b restarted at lift-off
+    errors: list = field(default_factory=list)
+    release_time: NDArray | None = None  # (B,) when part of the payload was let go [s], NaN: never
+
+    def segments_of(self, case: int) -> list[tuple[Segment, int]]:
+        """(segment, row) pairs of one case in time order."""
+        out = []
+        for s in self.segments:
+            rows = np.flatnonzero(s.cases == case)
+            out.extend((s, int(r)) for r in rows)
+        return sorted(out, key=lambda sr: sr[0].t0[sr[1]])
+
+
+def _regime_array(regimes: NDArray) -> list[Regime]:
+    return [Regime(*map(bool, r)) for r in regimes]
+
+
+def initial_regime(model: CraneModel) -> NDArray:
+    """At t = 0: the release hold on (release model), every support in contact, ropes to be settled."""
+    B = model.B
+    r = np.zeros((B, 5), bool)
+    if model.ground == "release":
+        r[:, 0] = True
+    else:
+        r[:, 1:3] = True
+    r[:, 3:5] = True
+    return r
+
+
+def run(
+    model: CraneModel,
+    drives: Sequence[Drive],
+    durations: NDArray,
+    bounds: NDArray,
+    solver,
+    releases: NDArray | None = None,
+) -> Run:
+    """Carry B cases from rest at t = 0 to ``durations`` after lift-off.
+
+    bounds (B,): a time by which the payload must have left the ground (else the case fails).
+    releases (B, 3): [delay after lift-off s, M, J of the payload after it lets part go] (NaN: no
+    release). The release is a breakpoint: the state is continuous (the part let go leaves with the
+    payload's velocity), the mass and rotary inertia drop, and the regime is settled anew.
+    """
+    B, nz = model.B, model.nz
+    run_model = model
+    release_at = np.full(B, np.inf)
+    released = np.full(B, np.nan)  # when the payload let part go
+    if releases is not None and np.isfinite(releases[:, 0]).any():
+        releases = np.asarray(releases, float)
+        model = model[np.arange(B)]  # a working copy (fancy indexing copies) whose payload masses change
+    t = np.zeros(B)
+    z = np.zeros((B, nz))
+    zd = np.zeros((B, nz))
+    reg = initial_regime(model)
+    lifted = np.zeros(B, bool)
+    t1 = np.full(B, np.nan)
+    t_end = np.full(B, np.inf)
+    switch: list = [None] * B
+    offset = np.zeros(B)
+    sup_open = np.full((B, 2), np.nan)
+    landings = np.zeros(B, int)
+    first_landing = np.full(B, np.nan)
+    slack_events = np.zeros(B, int)
+    impact = np.zeros(B)
+    state_t1 = np.zeros((B, 2, nz))
+    errors: list = [None] * B
+    done = np.zeros(B, bool)
+    nseg = np.zeros(B, int)
+    nzero = np.zeros(B, int)
+    segments: list[Segment] = []
+    durations = np.asarray(durations, float)
+    bounds = np.asarray(bounds, float)
+
+    pieces = PieceTable(list(drives), switch)
+
+    def drive_coeffs(rows):
+        """u / l_b over the coming segment as a quadratic in tau, and the next breakpoint (absolute)."""
+        start, u0, v0, a, nxt = pieces.at(rows, t[rows])
+        s = t[rows] - start
+        D = np.stack([u0 + v0 * s + 0.5 * a * s * s - offset[rows], v0 + a * s, 0.5 * a], axis=1)
+        return D, nxt
+
+    # settle the regime at t = 0 (ropes with no slack are tied: their stretch starts at 0)
+    rows = np.arange(B)
+    D0, _ = drive_coeffs(rows)
+    # (the supports carry the lever-rule shares of the weight at t = 0: in contact, not tied)
+    tied = np.zeros((B, 5), bool)
+    tied[:, 3:5] = True
+    reg[rows] = settle(model, rows, reg, z, zd, D0, lifted, tied)
+
+    while not done.all():
+        act = np.flatnonzero(~done)
+        nrig = np.zeros(B, int)
+        keys: dict[tuple, list[int]] = {}
+        for rg in {tuple(r) for r in reg[act].tolist()}:  # (tolist: Python bools, fast)
+            sel = act[np.all(reg[act] == np.array(rg), axis=1)]
+            sub = model[sel]
+            nrig[sel] = sub.rigid_modes(Regime(*rg))
+            # undamped cases keep the undamped closed form whatever the others in the batch do, so
+            # a batch computes each case exactly as a single run would
+            damp = sub.damped_rows(Regime(*rg))
+            for nr in np.unique(nrig[sel]):
+                for d in (False, True):
+                    pick = sel[(nrig[sel] == nr) & (damp == d)]
+                    if len(pick):
+                        keys[(rg, int(nr), d)] = list(pick)
+        for (rg, nr, _), idx in keys.items():
+            rows = np.array(idx)
+            regime = Regime(*rg)
+            D, nxt = drive_coeffs(rows)
+            sub = model[rows]
+            sys = sub.system(regime, D, lifted[rows])
+            limit = np.where(lifted[rows], np.minimum(t_end[rows], release_at[rows]), bounds[rows])
+            tau_max = np.maximum(np.minimum(nxt, limit) - t[rows], 0.0)
+            try:
+                sol, tau_e, roots, names = solver.advance(sys, z[rows], zd[rows], nr, tau_max)
+            except (ValueError, np.linalg.LinAlgError) as exc:
+                for b in rows:
+                    errors[b] = str(exc)
+                done[rows] = True
+                continue
+            seg = Segment(rows, t[rows].copy(), tau_e, regime, sys, sol, lifted[rows].copy())
+            segments.append(seg)
+            nseg[rows] += 1
+            nzero[rows] = np.where(tau_e <= 1e-12 * np.maximum(t[rows], 1.0), nzero[rows] + 1, 0)
+            z1, zd1 = solver.state(sol, tau_e)
+            t_new = t[rows] + tau_e
+            t[rows], z[rows], zd[rows] = t_new, z1, zd1
+            tol = 1e-12 * np.maximum(tau_e, 1e-3) + 1e-15
+            fired = roots <= (tau_e + tol)[:, None]  # (R, E) elements switching now
+            seg.fired, seg.event_names = fired, tuple(names)
+            at_end = ~fired.any(axis=1) & (t_new >= limit - 1e-12 * np.maximum(limit, 1.0))
+            # the payload lets part of itself go: not an end, a breakpoint with the lighter payload
+            drop = at_end & lifted[rows] & (limit == release_at[rows])
+            if drop.any():
+                b = rows[drop]
+                model.M[b], model.J[b] = releases[b, 1], releases[b, 2]
+                released[b] = t_new[drop]
+                release_at[b] = np.inf
+                at_end = at_end & ~drop
+            # the run ends; or it failed to lift off
+            stop = at_end & lifted[rows]
+            fail = at_end & ~lifted[rows]
+            for k in np.flatnonzero(fail):
+                errors[rows[k]] = no_lift_off_message(bounds[rows[k]])
+            done[rows[stop | fail]] = True
+            bad = (nseg[rows] > MAX_SEGMENTS) | (nzero[rows] > MAX_ZERO_SEGMENTS)
+            for k in np.flatnonzero(bad & ~done[rows]):
+                errors[rows[k]] = (
+                    f"the motion switches regime more than {MAX_SEGMENTS} times or keeps switching at "
+                    f"t = {t_new[k]:.6g} s (chattering on the ground or a rope, e.g. a restitution near 1)"
+                )
+                done[rows[k]] = True
+            live = ~done[rows] & fired.any(axis=1)
+            # otherwise a drive breakpoint: re-settle the ropes (their rate may jump)
+            brk = (~done[rows] & ~fired.any(axis=1) & ~at_end) | drop
+            if not (live | brk).any():
+                continue
+            cur = reg[rows].copy()
+            tie = np.zeros((len(rows), 5), bool)
+            for e, name in enumerate(names):
+                tie[:, ELEMENTS.index(name)] |= fired[:, e]
+            tie[brk, 3:5] = True
+            # rigid ground: a support that comes down lands with an impulse
+            if model.ground == "rigid":
+                landing = tie[:, 1:3] & ~cur[:, 1:3]
+                hit = np.flatnonzero(landing.any(axis=1) & (live | brk))
+                if len(hit):
+                    zd_h, loss = impact_velocities(sub[hit], zd[rows[hit]], cur[hit, 1:3], landing[hit])
+                    zd[rows[hit]] = zd_h
+                    impact[rows[hit]] += loss
+                    tie[hit, 1:3] |= cur[hit, 1:3]
+                    after = lifted[rows[hit]]
+                    landings[rows[hit]] += np.where(after, landing[hit].sum(axis=1), 0)
+                    new_first = after & np.isnan(first_landing[rows[hit]])
+                    first_landing[rows[hit[new_first]]] = t_new[hit[new_first]]
+            moving = np.flatnonzero(live | brk)
+            if not len(moving):
+                continue
+            Dm, _ = drive_coeffs(rows[moving])
+            new = settle(model, rows[moving], reg, z, zd, Dm, lifted, tie[moving])
+            old = reg[rows[moving]]
+            reg[rows[moving]] = new
+            gm = rows[moving]
+            slack_events[gm] += np.sum(old[:, 3:5] & ~new[:, 3:5], axis=1)
+            for s in (0, 1):
+                opened = old[:, 1 + s] & ~new[:, 1 + s] & np.isnan(sup_open[gm, s])
+                sup_open[gm[opened], s] = t[gm[opened]]
+            off = np.flatnonzero(~lifted[gm] & ~(new[:, 0] | new[:, 1] | new[:, 2]))
+            for k in off:
+                b = gm[k]
+                lifted[b] = True
+                t1[b] = t[b]
+                t_end[b] = t[b] + durations[b]
+                if releases is not None and np.isfinite(releases[b, 0]):
+                    release_at[b] = t[b] + releases[b, 0]
+                state_t1[b] = (z[b], zd[b])
+                if model.ground == "release":
+                    sup_open[b] = t[b]
+                if drives[b].creeps_until_lift_off:
+                    switch[b] = t[b]
+                    pieces.update(b, switch[b])
+                if model.formulation == "paper":  # eq. 27-28 restart the stretch at lift-off
+                    offset[b] = drives[b].wound_in(np.array([t[b]]))[0]
+    return Run(
+        run_model,
+        list(drives),
+        segments,
+        t1,
+        np.where(lifted, t_end, t),
+        sup_open,
+        landings,
+        first_landing,
+        slack_events,
+        impact,
+        state_t1,
+        switch,
+        offset,
+        errors,
+        released,
+    )
+
+
+def no_lift_off_message(bound: float) -> str:
+    return (
+        f"the payload does not leave the ground within {bound:.4g} s: the ropes cannot lift it "
+        "(e.g. the paper formulation's eq. 21 with ropes stiffer than the girder never reaches the "
+        "payload weight, or the hoist creeps too slowly)"
+    )
+
+
+def impact_velocities(model: CraneModel, zd: NDArray, closed: NDArray, landing: NDArray):
+    """Rigid ground: post-impact rates of the landing cases and the kinetic energy lost [J].
+
+    Newton's restitution at every support that lands (approach rate times -e, e = 0 plastic), a
+    closed support kept from sinking; impulses >= 0 (linear complementarity, solved by trying the
+    active sets). Only the payload's rates change: the ropes transmit no impulse.
+    """
+    B, n = model.B, model.n
+    out = zd.copy()
+    loss = np.zeros(B)
+    G = model.support_rows[:, :, n:]  # (B, 2, 2)
+    mp = np.stack([model.M, model.J], axis=1)
+    for b in range(B):
+        v = zd[b, n:]
+        inv = 1.0 / mp[b]
+        inv_W = G[b] * inv[None, :]
+        W = inv_W @ G[b].T
+        pm = G[b] @ v
+        e = model.restitution[b] if model.restitution is not None else 0.0
+        involved = np.flatnonzero(landing[b] | closed[b])
+        target = np.where(landing[b], -e * pm, 0.0)
+        # tiny approach rates (a bounce that has died out) land plastically: no Zeno sequence
+        target = np.where(np.abs(pm) < 1e-9 * np.maximum(np.abs(v).max(), 1e-300), 0.0, target)
+        chosen = None
+        for k in range(1 << len(involved)):
+            A = [involved[i] for i in range(len(involved)) if k >> i & 1]
+            lam = np.zeros(2)
+            if A:
+                lam[A] = np.linalg.solve(W[np.ix_(A, A)], target[A] - pm[A])
+            pp = pm + W @ lam
+            if np.all(lam >= -1e-12 * max(np.abs(lam).max(), 1e-300)) and np.all(
+                pp[involved] >= target[involved] - 1e-12 * max(np.abs(pm).max(), 1e-300)
+            ):
+                chosen = lam
+                break
+        if chosen is None:  # pragma: no cover - the LCP of a positive definite W always has a solution
+            chosen = np.zeros(2)
+        vn = v + inv_W.T @ chosen
+        out[b, n:] = vn
+        scale = model.force[b] * model.length[b]  # energy unit rho A l_b^3 (1/s^2) ... in J
+        loss[b] = 0.5 * scale * (np.sum(mp[b] * v**2) - np.sum(mp[b] * vn**2))
+    return out, loss
+
+
+def settle(
+    model: CraneModel,
+    rows: NDArray,
+    reg: NDArray,
+    z: NDArray,
+    zd: NDArray,
+    D: NDArray,
+    lifted: NDArray,
+    tied: NDArray,
+) -> NDArray:
+    """The regime that the state of cases ``rows`` leads into (R, 5), given which elements are tied.
+
+    Candidates change tied elements only (the release hold never re-engages); a candidate is
+    consistent when each element's event function in it is <= 0 just after the instant (the sign of
+    the first non-zero Taylor coefficient). The consistent candidate nearest to "every tied element
+    switched" is chosen; where none is consistent, the one with the fewest violations.
+    """
+    R = len(rows)
+    cur = reg[rows]
+    natural = cur ^ tied
+    natural[:, 0] &= cur[:, 0]
+    best = natural.copy()
+    best_score = np.full(R, np.inf)
+
+    subs: dict[bytes, CraneModel] = {}  # the candidates of the same cases share one sub-model
+
+    def score(cand, todo):
+        for c in {tuple(c) for c in cand[todo].tolist()}:
+            sel = todo[np.all(cand[todo] == np.array(c), axis=1)]
+            key = sel.tobytes()
+            if key not in subs:
+                subs[key] = model[rows[sel]]
+            sys = subs[key].system(Regime(*c), D[sel], lifted[rows[sel]])
+            viol = violations(sys, z[rows[sel]], zd[rows[sel]])
+            s = viol * 16.0 + np.sum(np.array(c)[None, :] != natural[sel], axis=1)
+            better = s < best_score[sel]
+            best[sel[better]] = np.array(c)
+            best_score[sel[better]] = s[better]
+
+    # the natural candidate first: where it is consistent (score 0) nothing can be nearer
+    score(natural, np.arange(R))
+    todo = np.flatnonzero(best_score > 0)
+    if not len(todo):
+        return best
+    elements = [e for e in range(5) if tied[todo, e].any()]
+    for bits in product((False, True), repeat=len(elements)):
+        cand = cur.copy()
+        for e, v in zip(elements, bits):
+            cand[:, e] = np.where(tied[:, e], v, cur[:, e])
+        cand[:, 0] &= cur[:, 0]
+        score(cand, todo[np.any(cand[todo] != natural[todo], axis=1)])
+    return best
+
+
+def violations(sys: RegimeSystem, z: NDArray, zd: NDArray) -> NDArray:
+    """Number of elements whose event function in ``sys`` would rise above 0 just after now (R,)."""
+    K = TIE_ORDER
+    events = sys.events()
+    if not events:
+        return np.zeros(len(z), int)
+    series = taylor.regime_series(sys, z, zd, K + 2)  # (R, K + 3, nz)
+    fn = Functional.stack([e.parts for e in events])
+    sign = first_signs(fn, series, K, time_scale(sys))  # (R, parts)
+    out = np.zeros(len(z), int)
+    c = 0
+    for ev in events:
+        out += ~np.any(sign[:, c : c + ev.parts.F] <= 0, axis=1)
+        c += ev.parts.F
+    return out
+
+
+def time_scale(sys: RegimeSystem) -> NDArray:
+    """1 / (the regime's fastest rate) per case, by Gershgorin on M^-1 K and M^-1 C (R,)."""
+    m = sys.mass
+    w2 = np.max(np.abs(sys.K).sum(axis=2) / m, axis=1)
+    c = np.max(np.abs(sys.C).sum(axis=2) / m, axis=1)
+    return 1.0 / np.maximum(np.sqrt(w2) + c, 1e-300)
+
+
+def first_signs(fn: Functional, series: NDArray, K: int, tau: NDArray) -> NDArray:
+    """Sign of the first non-zero Taylor coefficient g^(k)(0), k = 0..K, of each functional (R, F).
+
+    A coefficient is zero when it is below TIE_RTOL of the magnitude of its own terms (cancellation)
+    or when its contribution g^(k) tau^k / k! over the regime's time scale tau is below TIE_RTOL of
+    the largest contribution of any order (roundoff left in a rate that is 0, e.g. after an impact).
+    g^(k) = sum_d E_d z^(k + d) + k! D_k (compiled: :func:`hoistdyn.engine.taylor.first_signs`).
+    """
+    return taylor.first_signs(fn.E0, fn.E1, fn.E2, fn.D, series, K, tau, TIE_RTOL)

@@ -1,0 +1,553 @@
+"""The crane as a set of linear regimes, non-dimensional (eq. 12-28; LIFT-OFF-PHYSICS).
+
+Coordinates ``z = (q_1 .. q_n, eta, theta)``: the modal coordinates of the mass-loaded girder
+(eq. 15), the payload rise ``eta = y_p / l_b`` and its rotation ``theta`` (clockwise, left side up).
+The equations are divided by ``rho A l_b^3``: masses are (1, .., 1, M, J) with M = m / (rho A l_b) and
+J = J_c / (rho A l_b^3) (eq. 20, 26), girder block ``q'' + 2 zeta omega q' + omega^2 q``, forces in
+units of ``rho A l_b^2``, lengths in units of l_b, time in seconds.
+
+A *regime* says which unilateral elements act: the release hold (the paper's ground), the two
+ground supports (rigid: closed = the point is on the ground; compliant: in contact), the two ropes
+(taut). In a regime the motion is linear with a load polynomial in time (the drive makes it at most
+quadratic): ``M z'' + C z' + K z = f(tau)`` on the subspace ``z = T r`` that closed rigid supports
+leave free. Each element has one *event function* in each regime, whose rise through zero ends it.
+
+Every array carries a leading batch axis: B cases that share the same number of modes and ground model.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from functools import cached_property
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import NDArray
+
+ROPES = (0, 1)
+SUPPORTS = (0, 1)
+
+
+class Regime(NamedTuple):
+    """Which elements act: release hold, ground supports a and b, ropes 1 and 2 (left first)."""
+
+    hold: bool
+    contact_a: bool
+    contact_b: bool
+    taut_1: bool
+    taut_2: bool
+
+    @property
+    def contact(self) -> tuple[bool, bool]:
+        return (self.contact_a, self.contact_b)
+
+    @property
+    def taut(self) -> tuple[bool, bool]:
+        return (self.taut_1, self.taut_2)
+
+    def on_ground(self) -> bool:
+        return self.hold or self.contact_a or self.contact_b
+
+    def with_element(self, element: str, value: bool) -> Regime:
+        return self._replace(**{element: value})
+
+    def label(self, ground: str) -> str:
+        """A short description in words, e.g. "on support b, rope 1 slack"."""
+        if ground == "release":
+            where = "held on the ground" if self.hold else "free"
+        else:
+            word = "support" if ground == "rigid" else "contact"
+            on = [s for s, c in zip("ab", self.contact) if c]
+            where = f"on {word}{'s' if len(on) > 1 else ''} {' and '.join(on)}" if on else "free"
+        slack = [str(i + 1) for i, t in enumerate(self.taut) if not t]
+        return where + (f", rope{'s' if len(slack) > 1 else ''} {' and '.join(slack)} slack" if slack else "")
+
+
+#: unilateral element names, as in Regime
+ELEMENTS = ("hold", "contact_a", "contact_b", "taut_1", "taut_2")
+
+
+def _frozen(a: NDArray) -> NDArray:
+    """``a`` made read-only: a cached array that a caller wrote to would change every later use."""
+    a.setflags(write=False)
+    return a
+
+
+@dataclass(frozen=True)
+class CraneModel:
+    """Non-dimensional crane data for B cases (eq. 2, 5, 20, 26; LIFT-OFF-PHYSICS).
+
+    omega (B, n): girder frequencies [rad/s]; zeta (B,): modal damping ratio;
+    rope_modes (B, 2, n): Y_j at the left and right roped carriage; carriage_modes (B, c, n): at every
+    carriage (case order); K, C (B, 2): rope stiffness k / (rho A l_b) [1/s^2] and damping c / (rho A l_b)
+    [1/s]; slack (B, 2): rope slack / l_b; M, J, Omega2 (B,): payload mass and inertia ratios, g / l_b;
+    arms (B, 2): (l1, l2) / l_b; support_arms (B, 2): (x_c - x_a, x_c - x_b) / l_b; Kg, Cg (B,): ground
+    stiffness and damping per support (compliant ground); restitution (B,) (rigid ground);
+    delta0 (B, 2): compliant supports' compression at t = 0; length, force (B,): l_b [m] and
+    rho A l_b^2 [N], to turn results into SI units.
+    """
+
+    omega: NDArray
+    zeta: NDArray
+    rope_modes: NDArray
+    carriage_modes: NDArray
+    K: NDArray
+    C: NDArray
+    slack: NDArray
+    M: NDArray
+    J: NDArray
+    Omega2: NDArray
+    arms: NDArray
+    length: NDArray
+    force: NDArray
+    ground: str = "release"  # "release", "rigid" or "compliant"
+    support_arms: NDArray = field(default=None)
+    Kg: NDArray = field(default=None)
+    Cg: NDArray = field(default=None)
+    restitution: NDArray = field(default=None)
+    delta0: NDArray = field(default=None)
+    tension_only: bool = True
+    formulation: str = "consistent"
+
+    @property
+    def B(self) -> int:
+        return self.omega.shape[0]
+
+    @property
+    def n(self) -> int:
+        return self.omega.shape[1]
+
+    @property
+    def nz(self) -> int:
+        return self.n + 2
+
+    def __getitem__(self, rows) -> CraneModel:
+        """The cases ``rows`` of the batch."""
+        changes = {}
+        for name in self.__dataclass_fields__:
+            v = getattr(self, name)
+            if isinstance(v, np.ndarray):
+                changes[name] = v[rows]
+        return replace(self, **changes)
+
+    # -- geometry -------------------------------------------------------------------------------
+    @cached_property
+    def payload_arms(self) -> NDArray:
+        """alpha_i (B, 2 ropes, 2): rise of suspension point i per (eta, theta) (eq. 25).
+
+        (This and the other geometry rows are built once per model: the engine reads them for every
+        regime; they are never written, and only the payload's M and J change during a run.)"""
+        one = np.ones(self.B)
+        return _frozen(
+            np.stack([np.stack([one, self.arms[:, 0]], -1), np.stack([one, -self.arms[:, 1]], -1)], axis=1)
+        )
+
+    @cached_property
+    def stretch_rows(self) -> NDArray:
+        """S (B, 2, nz): rope stretch / l_b = S z + u(t) / l_b - slack_i (eq. 25 with the drive)."""
+        return _frozen(np.concatenate([self.rope_modes, -self.payload_arms], axis=2))
+
+    @cached_property
+    def support_rows(self) -> NDArray:
+        """G (B, 2, nz): rise / l_b of the payload's ground support points, p_s = eta + (x_c - x_s) theta."""
+        G = np.zeros((self.B, 2, self.nz))
+        if self.support_arms is not None:
+            G[:, :, self.n] = 1.0
+            G[:, :, self.n + 1] = self.support_arms
+        return _frozen(G)
+
+    @property
+    def mass(self) -> NDArray:
+        """Diagonal of the mass matrix (B, nz)."""
+        return np.concatenate([np.ones((self.B, self.n)), self.M[:, None], self.J[:, None]], axis=1)
+
+    def fixed_payload(self, regime: Regime) -> bool:
+        return regime.hold or (self.ground == "rigid" and regime.contact_a and regime.contact_b)
+
+    def pivot(self, regime: Regime) -> int | None:
+        """The rigid support the payload pivots about (one closed), or None."""
+        if self.ground != "rigid" or regime.contact_a == regime.contact_b:
+            return None
+        return 0 if regime.contact_a else 1
+
+    def basis(self, regime: Regime) -> NDArray:
+        """T (B, nz, nr): z = T r spans the motions the closed rigid supports allow."""
+        n, B = self.n, self.B
+        if self.fixed_payload(regime):
+            T = np.zeros((B, self.nz, n))
+            T[:, :n, :n] = np.eye(n)
+            return T
+        s = self.pivot(regime)
+        if s is None:
+            return np.broadcast_to(np.eye(self.nz), (B, self.nz, self.nz)).copy()
+        T = np.zeros((B, self.nz, n + 1))
+        T[:, :n, :n] = np.eye(n)
+        T[:, n, n] = -self.support_arms[:, s]  # rotation about support s: eta = -(x_c - x_s) theta
+        T[:, n + 1, n] = 1.0
+        return T
+
+    def rigid_modes(self, regime: Regime, tol: float = 1e-9) -> NDArray:
+        """Number of free rigid-body motions of the payload in ``regime`` (B,), int.
+
+        A payload direction is rigid when no taut rope and no compliant contact resists it (the
+        girder modes always have stiffness). Restraints weaker than ``tol`` (a rope right above the
+        pivot, to rounding) count as none.
+        """
+        T = self.basis(regime)
+        P = T[:, self.n :, self.n :]  # payload block of the basis, (B, 2, nr - n)
+        free = P.shape[2]
+        if free == 0:
+            return np.zeros(self.B, int)
+        rows = []
+        S = self.stretch_rows[:, :, self.n :]
+        for i in ROPES:
+            if regime.taut[i] or not self.tension_only:
+                rows.append(S[:, i])
+        if self.ground == "compliant":
+            G = self.support_rows[:, :, self.n :]
+            for s in SUPPORTS:
+                if regime.contact[s]:
+                    rows.append(G[:, s])
+        if not rows:
+            return np.full(self.B, free)
+        R = np.einsum("bri,bij->brj", np.stack(rows, axis=1), P)
+        sv = np.linalg.svd(R, compute_uv=False)
+        rank = np.sum(sv > tol * np.maximum(np.abs(R).max(axis=(1, 2)), 1e-300)[:, None], axis=1)
+        return free - rank
+
+    def damping(self, regime: Regime) -> NDArray:
+        """C (B, nz, nz) of ``regime``: the girder's modal damping, taut ropes' and contacts' dashpots."""
+        B, n, nz = self.B, self.n, self.nz
+        C = np.zeros((B, nz, nz))
+        idx = np.arange(n)
+        C[:, idx, idx] = 2 * self.zeta[:, None] * self.omega
+        if self.ropes_load_girder(regime):
+            S = self.stretch_rows
+            for i in ROPES:
+                if self.taut(regime)[i]:
+                    C += self.C[:, i, None, None] * S[:, i, :, None] * S[:, i, None, :]
+        if self.ground == "compliant":
+            G = self.support_rows
+            for s in SUPPORTS:
+                if regime.contact[s]:
+                    C += self.Cg[:, None, None] * G[:, s, :, None] * G[:, s, None, :]
+        return C
+
+    def damped_rows(self, regime: Regime) -> NDArray:
+        """Cases (B,) whose equations in ``regime`` have damping (their C is not 0)."""
+        return np.any(self.damping(regime) != 0, axis=(1, 2))
+
+    def taut(self, regime: Regime) -> tuple[bool, bool]:
+        """Ropes that act as springs in ``regime`` (linear ropes always do)."""
+        return regime.taut if self.tension_only else (True, True)
+
+    # -- regime systems -------------------------------------------------------------------------
+    def system(self, regime: Regime, drive: NDArray, lifted: NDArray | None = None) -> RegimeSystem:
+        """``M z'' + C z' + K z = f(tau)`` of ``regime`` from a segment start.
+
+        drive (B, 3): u / l_b = drive[0] + drive[1] tau + drive[2] tau^2 over the segment.
+        lifted (B,) bool: the paper formulation's lifting equations (eq. 27-28, no gravity) apply.
+        """
+        B, n, nz = self.B, self.n, self.nz
+        m = self.mass
+        K = np.zeros((B, nz, nz))
+        idx = np.arange(n)
+        K[:, idx, idx] = self.omega**2
+        f = np.zeros((B, nz, 3))
+        paper_lifting = np.zeros(B, bool) if lifted is None or self.formulation != "paper" else lifted
+        f[:, n, 0] = -np.where(paper_lifting, 0.0, self.M * self.Omega2)
+        S = self.stretch_rows
+        s0, s1 = self.rope_drive(drive)
+        rope_on_beam = self.ropes_load_girder(regime)
+        for i in ROPES:
+            if not self.taut(regime)[i]:
+                continue
+            Si = S[:, i]
+            if rope_on_beam:
+                K += self.K[:, i, None, None] * Si[:, :, None] * Si[:, None, :]
+            f -= (self.K[:, i, None] * s0[:, i] + self.C[:, i, None] * s1[:, i])[:, None, :] * Si[:, :, None]
+        if self.ground == "compliant":
+            G = self.support_rows
+            for s in SUPPORTS:
+                if regime.contact[s]:
+                    Gs = G[:, s]
+                    K += self.Kg[:, None, None] * Gs[:, :, None] * Gs[:, None, :]
+                    f[:, :, 0] += (self.Kg * self.delta0[:, s])[:, None] * Gs
+        C = self.damping(regime)
+        return RegimeSystem(self, regime, m, K, C, f, self.basis(regime), np.asarray(drive, float))
+
+    def ropes_load_girder(self, regime: Regime) -> bool:
+        """Whether the rope stretch loads the girder (eq. 21 as printed leaves it out during the hold)."""
+        return not (self.formulation == "paper" and regime.hold)
+
+    def rope_drive(self, drive: NDArray) -> tuple[NDArray, NDArray]:
+        """Rope stretch offsets: sigma_i = S_i z + s0_i(tau), its rate S_i z' + s1_i(tau); (B, 2, 3) each."""
+        d = np.asarray(drive, float)
+        s0 = np.repeat(d[:, None, :], 2, axis=1).copy()
+        s0[:, :, 0] -= self.slack
+        s1 = np.zeros_like(s0)
+        s1[:, :, 0] = d[:, None, 1]
+        s1[:, :, 1] = 2 * d[:, None, 2]
+        return s0, s1
+
+
+@dataclass(frozen=True)
+class Functional:
+    """Linear read-outs ``g = E0 . z + E1 . z' + E2 . z'' + D(tau)`` of B cases, F of them.
+
+    E0, E1, E2 (B, F, nz); D (B, F, 3), polynomial in the segment time (ascending powers).
+    """
+
+    E0: NDArray
+    E1: NDArray
+    E2: NDArray
+    D: NDArray
+
+    @classmethod
+    def zeros(cls, B: int, F: int, nz: int) -> Functional:
+        z = np.zeros((B, F, nz))
+        return cls(z, z.copy(), z.copy(), np.zeros((B, F, 3)))
+
+    @classmethod
+    def stack(cls, parts: list[Functional]) -> Functional:
+        return cls(*(np.concatenate([getattr(p, k) for p in parts], axis=1) for k in ("E0", "E1", "E2", "D")))
+
+    def __getitem__(self, sel) -> Functional:
+        """Functionals ``sel`` (an index or slice on the F axis)."""
+        sel = sel if isinstance(sel, slice | list | np.ndarray) else [sel]
+        return Functional(self.E0[:, sel], self.E1[:, sel], self.E2[:, sel], self.D[:, sel])
+
+    def rows(self, sel) -> Functional:
+        """The same read-outs for the cases ``sel`` of the batch."""
+        return Functional(self.E0[sel], self.E1[sel], self.E2[sel], self.D[sel])
+
+    def scaled(self, factor) -> Functional:
+        f = np.asarray(factor, float)
+        f = f.reshape(f.shape + (1,) * (3 - f.ndim)) if f.ndim else f
+        return Functional(self.E0 * f, self.E1 * f, self.E2 * f, self.D * f)
+
+    def __add__(self, other: Functional) -> Functional:
+        return Functional(self.E0 + other.E0, self.E1 + other.E1, self.E2 + other.E2, self.D + other.D)
+
+    def __neg__(self) -> Functional:
+        return self.scaled(-1.0)
+
+    @property
+    def F(self) -> int:
+        return self.E0.shape[1]
+
+
+@dataclass(frozen=True)
+class EventFunction:
+    """The event of one element in one regime: ``min(parts)`` rising through zero ends the regime."""
+
+    element: str
+    parts: Functional  # F = 1 (a single function) or 2 (the minimum of two)
+
+
+@dataclass(frozen=True)
+class RegimeSystem:
+    """One regime's equations for B cases: ``diag(mass) z'' + C z' + K z = f(tau)``, ``z = T r``."""
+
+    model: CraneModel
+    regime: Regime
+    mass: NDArray  # (B, nz) diagonal
+    K: NDArray  # (B, nz, nz)
+    C: NDArray  # (B, nz, nz)
+    f: NDArray  # (B, nz, 3)
+    T: NDArray  # (B, nz, nr)
+    drive: NDArray  # (B, 3)
+
+    @cached_property
+    def reduced(self) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+        """(M_r, C_r, K_r, f_r) = T^T (M, C, K, f) T on the free coordinates r (once per system)."""
+        T = self.T
+        Tt = np.swapaxes(T, 1, 2)
+        Mr = Tt @ (self.mass[:, :, None] * T)
+        return Mr, Tt @ self.C @ T, Tt @ self.K @ T, Tt @ self.f
+
+    @property
+    def damped(self) -> bool:
+        return bool(np.any(self.C != 0))
+
+    def project(self, z: NDArray) -> NDArray:
+        """r with T r the M-orthogonal projection of z (B, nz) on the regime's subspace."""
+        Tt = np.swapaxes(self.T, 1, 2)
+        return np.linalg.solve(self.reduced[0], Tt @ (self.mass * z)[..., None])[..., 0]
+
+    # -- read-outs ------------------------------------------------------------------------------
+    def rope_force(self) -> Functional:
+        """F_i (B, 2) [N], tension positive; zero while slack (eq. 25; LIFT-OFF-PHYSICS "Ropes")."""
+        md = self.model
+        out = self.rope_potential_force()
+        on = np.array(md.taut(self.regime), float)
+        return out.scaled(on[None, :])
+
+    def rope_potential_force(self) -> Functional:
+        """k_i s_i + c_i s_i' (B, 2) [N] whether or not the rope is taut."""
+        md = self.model
+        B, nz = md.B, md.nz
+        S = md.stretch_rows
+        s0, s1 = md.rope_drive(self.drive)
+        fs = md.force[:, None, None]
+        K, C = md.K[:, :, None], md.C[:, :, None]
+        return Functional(fs * K * S, fs * C * S, np.zeros((B, 2, nz)), fs * (K * s0 + C * s1))
+
+    def girder_load(self) -> Functional:
+        """Downward point loads of the ropes on the girder at the roped carriages (B, 2) [N].
+
+        The rope forces, except in the paper formulation's hold (eq. 21 as printed), where only the
+        winding term k u(t) reaches the girder.
+        """
+        if self.model.ropes_load_girder(self.regime):
+            return self.rope_force()
+        F = self.rope_force()
+        return Functional(np.zeros_like(F.E0), np.zeros_like(F.E1), F.E2, F.D)
+
+    def rope_stretch(self) -> Functional:
+        """s_i (B, 2) [m]."""
+        md = self.model
+        S = md.stretch_rows
+        s0, _ = md.rope_drive(self.drive)
+        L = md.length[:, None, None]
+        z = np.zeros_like(S)
+        return Functional(L * S, z, z.copy(), L * s0)
+
+    def support_reaction(self) -> Functional:
+        """Ground reaction on each support (B, 2) [N]; the release model's holding force m g - F1 - F2 twice.
+
+        Rigid supports: from the payload's equations with the closed supports' constraint forces;
+        compliant: the spring-dashpot force while in contact.
+        """
+        md = self.model
+        B, n, nz = md.B, md.n, md.nz
+        out = Functional.zeros(B, 2, nz)
+        F = self.rope_force().scaled(1.0 / md.force[:, None, None])  # non-dimensional
+        total = Functional(
+            F.E0.sum(1, keepdims=True),
+            F.E1.sum(1, keepdims=True),
+            F.E2.sum(1, keepdims=True),
+            F.D.sum(1, keepdims=True),
+        )
+        weight = Functional.zeros(B, 1, nz)
+        weight.D[:, 0, 0] = md.M * md.Omega2
+        vertical = weight + (-total)  # m g - F1 - F2 (payload at rest)
+        if md.ground == "release":
+            if self.regime.hold:
+                out = Functional.stack([vertical, vertical])
+        elif md.ground == "rigid":
+            if md.fixed_payload(self.regime):
+                ath = md.payload_arms[:, :, 1]  # (B, 2): d p_i / d theta
+                moment = Functional(
+                    *(-np.einsum("bi,bik->bk", ath, getattr(F, k))[:, None] for k in ("E0", "E1", "E2", "D"))
+                )
+                da, db = md.support_arms[:, 0], md.support_arms[:, 1]
+                w = 1.0 / (db - da)
+                ra = vertical.scaled((db * w)[:, None, None]) + (-moment).scaled(w[:, None, None])
+                rb = moment.scaled(w[:, None, None]) + (-vertical).scaled((da * w)[:, None, None])
+                out = Functional.stack([ra, rb])
+            elif (s := md.pivot(self.regime)) is not None:
+                r = vertical
+                r.E2[:, 0, n] += md.M
+                parts = [r if k == s else Functional.zeros(B, 1, nz) for k in SUPPORTS]
+                out = Functional.stack(parts)
+        else:
+            parts = []
+            for s in SUPPORTS:
+                parts.append(
+                    self.ground_potential_force()[s] if self.regime.contact[s] else Functional.zeros(B, 1, nz)
+                )
+            return Functional.stack(parts)
+        return out.scaled(md.force[:, None, None])
+
+    def ground_potential_force(self) -> Functional:
+        """Compliant supports' spring-dashpot force k_g delta + c_g delta' (B, 2) [N], contact or not."""
+        md = self.model
+        G = md.support_rows
+        fs = md.force[:, None, None]
+        D = np.zeros((md.B, 2, 3))
+        D[:, :, 0] = md.Kg[:, None] * md.delta0
+        return Functional(
+            -fs * md.Kg[:, None, None] * G, -fs * md.Cg[:, None, None] * G, np.zeros_like(G), fs * D
+        )
+
+    def support_gap(self) -> Functional:
+        """Rise of each support point above its rest position (B, 2) [m] (rigid ground: height above it)."""
+        md = self.model
+        G = md.support_rows * md.length[:, None, None]
+        z = np.zeros_like(G)
+        return Functional(G, z, z.copy(), np.zeros((md.B, 2, 3)))
+
+    def coordinate(self, index: int, derivative: int = 0, scale=1.0) -> Functional:
+        """z_index (or its rate) times ``scale`` (B,) as a functional, (B, 1)."""
+        md = self.model
+        out = Functional.zeros(md.B, 1, md.nz)
+        getattr(out, f"E{derivative}")[:, 0, index] = scale
+        return out
+
+    def coordinate_block(self, count: int, derivative: int = 0) -> Functional:
+        """The first ``count`` coordinates (the girder's modal coordinates q for count = n), (B, count)."""
+        md = self.model
+        out = Functional.zeros(md.B, count, md.nz)
+        getattr(out, f"E{derivative}")[:, np.arange(count), np.arange(count)] = 1.0
+        return out
+
+    def carriage_displacement(self, derivative: int = 0) -> Functional:
+        """Vertical displacement (or velocity) of every carriage (B, c) [m], up positive (eq. 15)."""
+        md = self.model
+        c = md.carriage_modes.shape[1]
+        out = Functional.zeros(md.B, c, md.nz)
+        getattr(out, f"E{derivative}")[:, :, : md.n] = md.length[:, None, None] * md.carriage_modes
+        return out
+
+    # -- events ---------------------------------------------------------------------------------
+    def events(self) -> list[EventFunction]:
+        """Each element's event function in this regime (its rise through 0 ends the regime)."""
+        # built once per system: the engine asks for them to solve and to settle ties
+        if "_events" not in self.__dict__:
+            self.__dict__["_events"] = self._build_events()
+        return self.__dict__["_events"]
+
+    def _build_events(self) -> list[EventFunction]:
+        md, rg = self.model, self.regime
+        out: list[EventFunction] = []
+        if md.ground == "release":
+            if rg.hold:
+                out.append(EventFunction("hold", -self.support_reaction()[0]))
+        elif md.ground == "rigid":
+            R, gap = self.support_reaction(), self.support_gap()
+            for s, name in zip(SUPPORTS, ("contact_a", "contact_b")):
+                out.append(EventFunction(name, -(R[s] if rg.contact[s] else gap[s])))
+        else:
+            R, pot = self.support_reaction(), self.ground_potential_force()
+            spring = self.ground_potential_force()
+            spring = Functional(spring.E0, np.zeros_like(spring.E1), spring.E2, spring.D)
+            for s, name in zip(SUPPORTS, ("contact_a", "contact_b")):
+                out.append(
+                    EventFunction(name, -R[s] if rg.contact[s] else Functional.stack([spring[s], pot[s]]))
+                )
+        if md.tension_only:
+            F = self.rope_force()
+            pot = self.rope_potential_force()
+            s0, _ = md.rope_drive(self.drive)
+            # k s alone, its polynomial written directly (not k s + c s' minus c s': no roundoff at 0)
+            spring = Functional(
+                pot.E0, np.zeros_like(pot.E1), pot.E2, md.force[:, None, None] * md.K[:, :, None] * s0
+            )
+            for i, name in zip(ROPES, ("taut_1", "taut_2")):
+                # without a dashpot both are k s: the same function twice, so the search sees one
+                # function and may finish its root by Newton
+                damped = (md.C[:, i] > 0)[:, None, None]
+                if damped.all() or not damped.any():
+                    second = pot[i] if damped.all() else spring[i]
+                else:
+                    second = Functional(
+                        *(
+                            np.where(damped, getattr(pot[i], k), getattr(spring[i], k))
+                            for k in ("E0", "E1", "E2", "D")
+                        )
+                    )
+                out.append(
+                    EventFunction(name, -F[i] if rg.taut[i] else Functional.stack([spring[i], second]))
+                )
+        return out

@@ -1,0 +1,5 @@
+"""Studies of many runs: sweeps and Monte Carlo samples, the design check and the codes' dynamic
+factors, modal convergence, the comparison with the paper.
+
+Imports :mod:`hoistdyn.model`, :mod:`hoistdyn.engine`, :mod:`hoistdyn.results` and :mod:`hoistdyn.checks`.
+"""

@@ -1,0 +1,413 @@
+"""Design studies: parameter grids, random samples and sensitivities, in-process or on Dask.
+
+Parameter paths name numeric case fields the way they read in the case file, with 0-based
+carriage indices: ``"hoist.speed"``, ``"payload.centre"``, ``"carriage[1].position"``,
+``"carriage[0].rope.stiffness"``, ``"beam.second_moment"``.
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+import re
+import types
+import typing
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from numbers import Real
+
+import numpy as np
+import pandas as pd
+from pydantic import BaseModel
+
+from ..model.case import Case, CaseError, case_from_dict
+
+#: cases per task: the unit of work in-process and on Dask alike, so results are identical (a larger
+#: batch spreads the engine's per-round Python work over more cases: 500 runs ~20 % faster than 250)
+CHUNK = 500
+#: threads for in-process sweeps (the machine has 2 cores)
+THREADS = max(1, min(4, os.cpu_count() or 1))
+
+_TOKEN = re.compile(r"^([A-Za-z_]\w*)(?:\[(\d+)\])?$")
+
+
+class ParameterPathError(ValueError):
+    """A parameter path that does not name a numeric field of the case."""
+
+
+def _field_model(model: type[BaseModel], name: str):
+    ann = model.model_fields[name].annotation
+    args = typing.get_args(ann)
+    if typing.get_origin(ann) in (typing.Union, types.UnionType):
+        ann = next(a for a in args if a is not type(None))
+        args = typing.get_args(ann)
+    if typing.get_origin(ann) is list:
+        return "list", args[0]
+    if typing.get_origin(ann) is typing.Annotated:
+        ann = args[0]
+    return "value", ann
+
+
+def parse_path(path: str, case: Case) -> list[str | int]:
+    """Split and check ``path`` against the case schema; raises :class:`ParameterPathError`."""
+    keys: list[str | int] = []
+    model: type[BaseModel] | None = Case
+    for part in path.split("."):
+        m = _TOKEN.match(part)
+        if not m or model is None:
+            raise ParameterPathError(f"parameter path '{path}': cannot read '{part}'")
+        name, index = m.group(1), m.group(2)
+        if name not in model.model_fields:
+            raise ParameterPathError(
+                f"parameter path '{path}': '{name}' is not a field here; allowed: "
+                f"{', '.join(model.model_fields)}"
+            )
+        kind, ann = _field_model(model, name)
+        keys.append(name)
+        if kind == "list":
+            if index is None:
+                raise ParameterPathError(f"parameter path '{path}': '{name}' needs an index, e.g. {name}[0]")
+            n = len(getattr(case, name))
+            if int(index) >= n:
+                raise ParameterPathError(f"parameter path '{path}': index {index} out of range ({n} {name}s)")
+            keys.append(int(index))
+        elif index is not None:
+            raise ParameterPathError(f"parameter path '{path}': '{name}' is not a list")
+        if isinstance(ann, type) and issubclass(ann, BaseModel):
+            model = ann
+        else:
+            if ann not in (float, int):
+                raise ParameterPathError(f"parameter path '{path}': '{name}' is not a numeric field")
+            model = None
+    if model is not None:
+        raise ParameterPathError(
+            f"parameter path '{path}' names a table, not a number; pick one of "
+            f"{', '.join(model.model_fields)}"
+        )
+    return keys
+
+
+class _Row(Mapping):
+    """Row j of the summary columns, read in place (the warnings read a few of its keys)."""
+
+    def __init__(self, cols: dict, j: int):
+        self._cols, self._j = cols, j
+
+    def __getitem__(self, key):
+        return self._cols[key][self._j]
+
+    def __iter__(self):
+        return iter(self._cols)
+
+    def __len__(self) -> int:
+        return len(self._cols)
+
+
+def _set(data: dict, keys: list[str | int], value) -> None:
+    """Set a nested value, copying only the containers on the path (the rest stays shared)."""
+    node = data
+    for k in keys[:-1]:
+        child = node.get(k, {}) if isinstance(node, dict) else node[k]
+        child = dict(child) if isinstance(child, dict) else list(child)
+        node[k] = child
+        node = child
+    node[keys[-1]] = value
+
+
+def run_combinations(
+    base: dict, paths: Sequence[str], keys: Sequence[list], combos: Sequence[tuple], quantities: str = "all"
+) -> pd.DataFrame:
+    """Rows for explicit value combinations (one task; picklable for Dask)."""
+    import warnings
+
+    from ..model.plausibility import CRANE_SECTIONS, after_run, budget_checks, crane_checks
+    from ..results.batch import summary_columns
+
+    valid, cases, errors, notes, bounds = [], [], [], [], []
+    # the crane's own checks once per distinct value of the paths they read (a hoist sweep: once)
+    crane = [j for j, k in enumerate(keys) if k[0] in CRANE_SECTIONS]
+    checked: dict[tuple, list[str] | str] = {}
+    # the sections no path touches enter as the base case's validated models, which pydantic takes
+    # as they are: only the swept sections and the case's own cross-checks are validated per row
+    touched = {k[0] for k in keys}
+    valid_base = case_from_dict(base)
+    template = {name: v if name in touched else getattr(valid_base, name) for name, v in base.items()}
+    for i, combo in enumerate(combos):
+        data = dict(template)
+        for k, v in zip(keys, combo):
+            _set(data, k, float(v))  # pydantic takes 3.0 for an int field and refuses 3.5
+        try:
+            case = case_from_dict(data)
+            # the budget and the meaningless inputs: an error row, not a hang
+            est = budget_checks(case)
+            key = tuple(combo[j] for j in crane)
+            if key not in checked:
+                try:
+                    checked[key] = crane_checks(case)
+                except CaseError as exc:
+                    checked[key] = str(exc)
+            if isinstance(checked[key], str):
+                raise CaseError(checked[key])
+            notes.append(checked[key])
+            bounds.append(est["lift_off_bound"])
+            cases.append(case)
+            valid.append(i)
+            errors.append(None)  # None (NaN in a CSV read back): a good row in every output
+        except CaseError as exc:
+            errors.append(str(exc).replace("invalid case:\n  ", "").replace("\n  ", "; "))
+    table = {p: [c[j] for c in combos] for j, p in enumerate(paths)}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the eq. 30 check is a column here (rope_length_change)
+        cols, failed = summary_columns(cases, quantities=quantities, bounds=bounds) if cases else ({}, [])
+    for i, msg in zip(valid, failed):
+        if msg is not None:
+            errors[i] = msg
+    warned = [""] * len(combos)
+    if quantities == "all":  # the validity warnings read the full summary
+        for j, (i, case) in enumerate(zip(valid, cases)):
+            warned[i] = "; ".join(notes[j] + after_run(_Row(cols, j), case))
+    for name, v in cols.items():  # lists become _1, _2, ... columns
+        full = np.full((len(combos), *v.shape[1:]), np.nan)
+        full[valid] = v
+        if full.ndim == 1:
+            table[name] = full
+        else:
+            for j in range(full.shape[1]):
+                table[f"{name}_{j + 1}"] = full[:, j]
+    if "modes" in table:
+        table["modes"] = pd.array(np.where(np.isnan(table["modes"]), pd.NA, table["modes"]), dtype="Int64")
+    table["warnings"] = warned
+    table["error"] = errors
+    return pd.DataFrame(table)
+
+
+def _client(scheduler):
+    if scheduler is None:
+        return None
+    from dask.distributed import Client
+
+    if isinstance(scheduler, Client):
+        return scheduler
+    try:
+        return Client(scheduler, timeout="10s")
+    except (OSError, TimeoutError) as exc:
+        raise OSError(f"cannot reach the Dask scheduler at {scheduler!r}: {exc}") from None
+
+
+def _run(
+    case: Case,
+    paths: Sequence[str],
+    combos: list[tuple],
+    scheduler=None,
+    progress: Callable[[int], None] | None = None,
+    quantities: str = "all",
+) -> pd.DataFrame:
+    if case.analysis.solver != "exact":
+        raise CaseError(
+            'analysis.solver: sweeps run the batched exact solver; set solver = "exact" '
+            "(an RK4 sweep would only add time-stepping error)"
+        )
+    keys = [parse_path(p, case) for p in paths]
+    base = case.model_dump(exclude_none=True)
+    chunks = [combos[i : i + CHUNK] for i in range(0, len(combos), CHUNK)]
+    client = _client(scheduler)
+    try:
+        frames = _run_chunks(client, base, paths, keys, chunks, progress, quantities)
+    finally:
+        if client is not None and client is not scheduler:  # we opened it from an address
+            client.close()
+    df = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=list(paths))
+    cols = list(paths) + [c for c in df.columns if c not in paths and c != "error"] + ["error"]
+    return df[cols]
+
+
+def _run_chunks(client, base, paths, keys, chunks, progress, quantities="all") -> list[pd.DataFrame]:
+    """The chunks' tables in chunk order: on threads in-process, or as tasks on ``client``."""
+    if client is None:
+        from concurrent.futures import ThreadPoolExecutor
+
+        # NumPy releases the GIL in its array kernels: the chunks run side by side on the cores
+        pool = ThreadPoolExecutor(max_workers=min(THREADS, max(len(chunks), 1)))
+        try:
+            futures = [pool.submit(run_combinations, base, paths, keys, ch, quantities) for ch in chunks]
+            frames = []
+            for fut, ch in zip(futures, chunks):
+                frames.append(fut.result())
+                if progress:
+                    progress(len(ch))
+        except BaseException:  # Ctrl-C: drop the chunks not started; the running ones end with their chunk
+            pool.shutdown(wait=False, cancel_futures=True)
+            raise
+        pool.shutdown()
+        return frames
+    from dask.distributed import as_completed
+
+    futures = {
+        client.submit(run_combinations, base, paths, keys, ch, quantities, pure=False): i
+        for i, ch in enumerate(chunks)
+    }
+    done = {}
+    try:
+        for fut in as_completed(futures):
+            done[futures[fut]] = fut.result()
+            if progress:
+                progress(len(chunks[futures[fut]]))
+    except BaseException:  # Ctrl-C: cancel every task on the cluster
+        client.cancel(list(futures))
+        raise
+    return [done[i] for i in range(len(chunks))]
+
+
+def sweep(
+    case: Case,
+    vary: Mapping[str, Iterable[float]],
+    *,
+    scheduler=None,
+    progress: Callable[[int], None] | None = None,
+) -> pd.DataFrame:
+    """Run the full grid product of ``vary`` (path -> values); one row per combination.
+
+    Columns: one per varied path (named as the path), one per scalar summary quantity of
+    ``hoistdyn run --json`` (lists as ``_1``, ``_2``, ...), and ``error`` (empty, or why the
+    combination is not a valid case). ``scheduler``: a ``dask.distributed.Client`` or its address.
+    """
+    if not vary:
+        raise ValueError("sweep(vary): give at least one path -> values")
+    paths = list(vary)
+    combos = list(itertools.product(*[_values(p, vary[p]) for p in paths]))
+    return _run(case, paths, combos, scheduler, progress)
+
+
+def _values(path: str, values) -> list[float]:
+    """The grid values of ``path``: a non-empty flat list of finite numbers (else a ValueError naming it)."""
+    if isinstance(values, str) or any(
+        isinstance(v, str | bool) for v in np.ravel(np.asarray(values, dtype=object))
+    ):
+        raise ValueError(f"sweep(vary['{path}']): give numbers, not strings or booleans (got {values!r})")
+    try:
+        arr = np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"sweep(vary['{path}']): the values must be numbers (got {values!r})") from None
+    arr = np.atleast_1d(arr)
+    if arr.ndim != 1:
+        raise ValueError(f"sweep(vary['{path}']): give a flat list of numbers (got shape {arr.shape})")
+    if arr.size == 0:
+        raise ValueError(f"sweep(vary['{path}']): the list of values is empty")
+    if not np.isfinite(arr).all():
+        raise ValueError(f"sweep(vary['{path}']): every value must be finite")
+    return list(arr)
+
+
+def sample(
+    case: Case,
+    ranges: Mapping[str, tuple],
+    n: int,
+    seed: int = 0,
+    *,
+    scheduler=None,
+    progress: Callable[[int], None] | None = None,
+    quantities: str = "all",
+) -> pd.DataFrame:
+    """``n`` random cases; ``ranges``: path -> ``("uniform", low, high)`` or ``("normal", mean, std)``.
+
+    ``quantities = "phi2"`` reports only the hoist load (lift_off_time, max_rope_force_sum, phi2).
+    """
+    from ..model.numbers import count
+
+    n = count("sample(n)", n, 1, 10**7)
+    if not ranges:
+        raise ValueError("sample(ranges): give at least one path -> (distribution, a, b)")
+    rng = np.random.default_rng(seed)
+    paths = list(ranges)
+    cols = []
+    for p in paths:
+        spec = ranges[p]
+        if isinstance(spec, str) or len(spec) != 3:
+            raise ValueError(
+                f"sample(ranges['{p}']): give ('uniform', low, high) or ('normal', mean, std) (got {spec!r})"
+            )
+        dist, a, b = spec
+        if not all(isinstance(v, Real) and not isinstance(v, bool) and np.isfinite(v) for v in (a, b)):
+            raise ValueError(
+                f"sample(ranges['{p}']): the two numbers must be finite numbers (got {a!r}, {b!r})"
+            )
+        if dist == "uniform":
+            if not a < b:
+                raise ValueError(f"{p}: uniform range needs low < high (got {a}, {b})")
+            cols.append(rng.uniform(a, b, n))
+        elif dist == "normal":
+            if not b > 0:
+                raise ValueError(f"{p}: normal needs std > 0 (got {b})")
+            cols.append(rng.normal(a, b, n))
+        else:
+            raise ValueError(f"{p}: distribution must be 'uniform' or 'normal' (got {dist!r})")
+    return _run(case, paths, list(zip(*cols)), scheduler, progress, quantities)
+
+
+def sensitivity(
+    df: pd.DataFrame, inputs: Sequence[str], outputs: Sequence[str] = ("phi2", "max_beam_deflection")
+) -> pd.DataFrame:
+    """Spearman rank correlation of each input with each output (valid rows), strongest first."""
+    from scipy.stats import spearmanr
+
+    missing = [c for c in [*inputs, *outputs] if c not in df.columns]
+    if missing:
+        raise ValueError(
+            f"sensitivity(df): no column {missing[0]!r} (the frame has {len(df.columns)} columns)"
+        )
+    ok = df[df["error"].isna()] if "error" in df else df
+    if len(ok) < 3:
+        raise ValueError(f"sensitivity(df): needs at least 3 valid rows (got {len(ok)})")
+    rows = []
+    for i in inputs:
+        row = {"input": i}
+        for o in outputs:
+            row[o] = float(spearmanr(ok[i], ok[o]).statistic)
+        rows.append(row)
+    out = pd.DataFrame(rows)
+    return out.reindex(out[list(outputs)].abs().max(axis=1).sort_values(ascending=False).index).reset_index(
+        drop=True
+    )
+
+
+def parse_vary(text: str) -> tuple[str, np.ndarray]:
+    """CLI form ``path=start:stop:num`` (inclusive linspace) or ``path=v1,v2,...``."""
+    if "=" not in text:
+        raise ValueError(f"--vary '{text}': expected path=start:stop:num or path=v1,v2,...")
+    path, spec = text.split("=", 1)
+    try:
+        if ":" in spec:
+            a, b, n = spec.split(":")
+            if int(n) < 1:
+                raise ValueError
+            return path.strip(), np.linspace(float(a), float(b), int(n))
+        return path.strip(), np.array([float(v) for v in spec.split(",")])
+    except ValueError:
+        raise ValueError(
+            f"--vary '{text}': values must be start:stop:num (num >= 1) or a comma list"
+        ) from None
+
+
+#: the outputs a sweep's summary table and map report (when present)
+SWEEP_OUTPUTS = (
+    ("phi2", "φ2"),
+    ("phi1", "φ1 (eq. 32)"),
+    ("max_rope_force_sum", "F (N)"),
+    ("max_beam_deflection", "D_girder (m)"),
+    ("total_max_bending_moment", "M with self-weight (N m)"),
+    ("max_bending_stress", "σ with self-weight (Pa)"),
+    ("lift_off_time", "t1 (s)"),
+)
+
+
+def sweep_summary(df, inputs: list[str]) -> pd.DataFrame:
+    """Min and max of each output over the good rows, with the inputs where each occurs."""
+    ok = df[df["error"].isna()]
+    rows = []
+    for key, _ in SWEEP_OUTPUTS:
+        if key not in ok or ok[key].isna().all():
+            continue
+        for which, idx in (("min", ok[key].idxmin()), ("max", ok[key].idxmax())):
+            row = {"output": key, "extreme": which, "value": float(ok.at[idx, key])}
+            row.update({p: float(ok.at[idx, p]) for p in inputs})
+            rows.append(row)
+    return pd.DataFrame(rows)
