@@ -234,3 +234,38 @@ def test_any_design_table_is_valid_or_a_case_error(table):
     for dc in codes.DRIVE_CLASSES:
         for comb in ("A1/B1", "C1"):
             profile_case(c, drive_profile(inputs, dc, comb)[0])  # every profile is a valid case
+
+
+@pytest.mark.parametrize(
+    "uncertain, says",
+    [
+        ({"hoist.speed": ["uniform", -1.0, -0.5]}, "hoist.speed"),
+        ({"analysis.modes": ["uniform", 1.0, 6.0]}, "analysis.modes"),
+    ],
+)
+def test_a_monte_carlo_whose_samples_are_all_invalid_is_an_error(uncertain, says):
+    """KeyError: 'phi2' in design.py when every sample was an invalid case."""
+    case = hd.builtin_case("paper-on-ground").replace(
+        design={"drive_class": "HD2", "uncertain": uncertain, "samples": 8}
+    )
+    with pytest.raises(hd.CaseError, match="all 8 Monte Carlo samples") as exc:
+        design(case)
+    assert says in str(exc.value)
+
+
+def test_design_check_exits_1_when_a_check_fails(tmp_path, capsys):
+    """`hoistdyn design --check` exited 0 whatever the verdicts (scripts and CI could not see a failure)."""
+    base = hd.builtin_case_text("paper-on-ground")
+    failing = tmp_path / "hc1.toml"
+    failing.write_text(base + '\n[design]\ndrive_class = "HD2"\nhoisting_class = "HC1"\n')
+    assert main(["design", str(failing), "--json"]) == 0  # without --check: the note, status 0
+    capsys.readouterr()
+    assert main(["design", str(failing), "--json", "--check"]) == 1
+    assert "check(s) fail" in capsys.readouterr().err
+    passing = tmp_path / "hc4.toml"
+    slow = base.replace("speed = 0.133", "speed = 0.05").replace(
+        "damping_ratio = 0.0 ", "damping_ratio = 0.03"
+    )
+    passing.write_text(slow + '\n[design]\ndrive_class = "HD2"\nhoisting_class = "HC4"\n')
+    assert main(["design", str(passing), "--json", "--check"]) == 0
+    assert all(c["ok"] for c in json.loads(capsys.readouterr().out)["checks"])

@@ -4,6 +4,7 @@ from html.parser import HTMLParser
 
 import pytest
 
+import hoistdyn as hd
 from hoistdyn.cli import main
 from hoistdyn.outputs.paper_table import markdown_table
 from hoistdyn.outputs.plots import run_figures
@@ -192,3 +193,53 @@ def test_lift_off_figures_show_the_regimes(slack_data):
     assert fig4.axes[0].lines[0].get_ydata().max() == pytest.approx(0.6)
     for f in (fig, fig2, fig3, fig4):
         plt.close(f)
+
+
+class _Cells(HTMLParser):
+    """The rows of every table: lists of cell texts."""
+
+    def __init__(self):
+        super().__init__()
+        self.rows, self._cell = [], None
+
+    def handle_starttag(self, tag, attrs):
+        if tag == "tr":
+            self.rows.append([])
+        elif tag in ("td", "th"):
+            self._cell = ""
+
+    def handle_data(self, data):
+        if self._cell is not None:
+            self._cell += data
+
+    def handle_endtag(self, tag):
+        if tag in ("td", "th") and self._cell is not None:
+            self.rows[-1].append(self._cell)
+            self._cell = None
+
+
+def test_the_case_inputs_table_shows_every_input_in_full(tmp_path):
+    """ground.supports showed as 2.0 (the 5.7 became a CSS class) and design.uncertain as "uniform"."""
+    case = hd.builtin_case("paper-on-ground").replace(
+        design={"drive_class": "HD2", "uncertain": {"hoist.speed": ["uniform", 0.1, 0.15]}}
+    )
+    result = hd.simulate(case)
+    p = _Cells()
+    p.feed(html_report(result, None, {}))
+    cells = {r[0]: r[1] for r in p.rows if len(r) >= 2}
+    assert cells["ground.supports"] == "[2, 5.7]"
+    assert cells["design.uncertain.hoist.speed"] == "[uniform, 0.1, 0.15]"
+    assert cells["carriage[1].position"] == "5.7"
+    dumped = dict(_flatten_inputs(case.model_dump(exclude_none=True)))
+    assert set(dumped) <= set(cells)  # every input has its row
+
+
+def _flatten_inputs(d, prefix=""):
+    for k, v in d.items():
+        if isinstance(v, dict) and not (k == "uncertain" and not v):
+            yield from _flatten_inputs(v, f"{prefix}{k}.")
+        elif isinstance(v, list) and v and isinstance(v[0], dict):
+            for i, item in enumerate(v):
+                yield from _flatten_inputs(item, f"{prefix}{k}[{i}].")
+        else:
+            yield f"{prefix}{k}", v

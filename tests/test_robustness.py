@@ -410,3 +410,56 @@ def test_ctrl_c_stops_a_sweep_at_once(tmp_path):
     assert p.returncode == 130 and "interrupted" in p.stderr.read()
     assert waited < 3.0, waited
     assert not (tmp_path / "r.csv").exists()
+
+
+@pytest.mark.parametrize("formulation", ["consistent", "paper"])
+def test_the_pushing_rope_warning_gives_a_remedy_the_case_accepts(paper, formulation):
+    """`hoistdyn paper` advised analysis.ropes = "tension-only", which the paper formulation refuses."""
+    fast = paper.replace(hoist={"speed": 0.6}, analysis={"ropes": "linear", "formulation": formulation})
+    with pytest.warns(PlausibilityWarning, match=r"carriage\[0\].rope pushes the payload") as rec:
+        hd.simulate(fast)
+    msg = next(str(w.message) for w in rec if "pushes" in str(w.message))
+    fix = {"ropes": "tension-only"}
+    if formulation == "paper":
+        assert 'formulation = "consistent"' in msg
+        fix["formulation"] = "consistent"
+    else:
+        assert "formulation" not in msg
+    fast.replace(analysis=fix)  # the advice, as given, is a valid case
+
+
+def _error(argv, capsys) -> str:
+    from hoistdyn.cli import main
+
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    return err
+
+
+def test_messages_name_the_thing_that_is_wrong(tmp_path, capsys):
+    """What a new user hit: each message named the wrong thing or nothing at all."""
+    binary = tmp_path / "photo.toml"
+    binary.write_bytes(bytes(range(128, 256)) * 3)
+    err = _error(["run", str(binary)], capsys)
+    assert "not a text file" in err and "codec" not in err
+    err = _error(["run", "paper-on-grund"], capsys)
+    assert "built-in cases are paper, paper-on-ground" in err
+    err = _error(["run", ""], capsys)
+    assert "no case file given" in err and "case file ." not in err
+    err = _error(["validate", "--step", "-1"], capsys)
+    assert "must be a number > 0" in err and "or smaller" not in err
+    err = _error(
+        ["sweep", "--vary", "hoist.speed=0.1,0.2", "--workers", "0", "--out", str(tmp_path / "s.csv")], capsys
+    )
+    assert "--workers 0" in err
+
+
+def test_a_soft_ground_is_named_when_the_lift_would_take_forever():
+    """A ground stiffness of 1 N/m was blamed on hoist.speed."""
+    soft = hd.builtin_case("paper-on-ground").replace(ground={"stiffness": 1.0})
+    with pytest.raises(hd.CaseError, match=r"100 % of that stretch comes from ground.stiffness"):
+        preflight(soft)
+    soft_rope = hd.loads_case(hd.paper_case_text().replace("stiffness = 2.5e6", "stiffness = 1.0"))
+    with pytest.raises(hd.CaseError, match=r"comes from carriage\[i\].rope.stiffness"):
+        preflight(soft_rope)

@@ -382,3 +382,14 @@ def test_an_undamped_case_batched_with_a_damped_one_is_computed_as_alone(paper):
             rel = 1e-9 if k.endswith(("_position", "_time")) or k in where else 1e-13
             assert row[k] == pytest.approx(v, rel=rel, abs=1e-300), k
     assert row["slack_events"] == single["slack_events"] > 10
+
+
+@pytest.mark.parametrize("extra", [[], ["--vary", "payload.centre=3,4"]])
+def test_a_sweep_whose_cases_are_all_invalid_is_an_error_and_draws_nothing(tmp_path, capsys, extra):
+    """KeyError: 'phi2' in phi2_speed_figure; with a second path, exit 0 and an empty phi2 plot."""
+    out = tmp_path / "x.csv"
+    assert main(["sweep", "--vary", "hoist.speed=-1,-2", *extra, "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "every one of the" in err and "hoist.speed" in err
+    assert not list(tmp_path.glob("*.png"))
+    assert pd.read_csv(out)["error"].notna().all()

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import signal
 import sys
@@ -30,6 +31,16 @@ def _case(path: str | None) -> Case:
         return paper_case()
     if path in BUILTIN_CASES and not Path(path).exists():
         return builtin_case(path)
+    if not path.strip():
+        raise CaseError(
+            f"no case file given (got {path!r}); give a TOML file or one of the built-in cases: "
+            f"{', '.join(BUILTIN_CASES)}"
+        )
+    if not Path(path).exists() and Path(path).suffix != ".toml":  # a built-in name mistyped?
+        raise CaseError(
+            f"{path}: no such case file and no built-in case of that name; the built-in cases are "
+            f"{', '.join(BUILTIN_CASES)} (hoistdyn case NAME prints one to edit)"
+        )
     return load_case(path)
 
 
@@ -321,7 +332,9 @@ def _cmd_validate(args) -> int:
         float(beam_modes(case).frequencies_hz.max()),
         highest_frequency_hz(case.replace(analysis={"modes": 1})),
     )
-    if not 0 < args.step <= 1 / (20 * f):
+    if not (math.isfinite(args.step) and args.step > 0):
+        raise CaseError(f"--step {args.step:g}: the time step must be a number > 0 (s), e.g. 1e-4")
+    if not args.step <= 1 / (20 * f):
         raise CaseError(
             f"--step {args.step:g}: generalized-alpha needs 20 steps per period of the fastest vibration "
             f"compared ({f:.4g} Hz); use --step {1 / (20 * f):.2g} or smaller"
@@ -362,6 +375,8 @@ def _cmd_sweep(args) -> int:
     _writable_dir(out.parent, out)
     total = int(np.prod([len(v) for v in vary.values()]))
     scheduler, cluster = args.scheduler, None
+    if args.workers is not None and not 1 <= args.workers <= 256:
+        raise CaseError(f"--workers {args.workers}: the number of Dask worker processes must be 1..256")
     if args.workers:
         from dask.distributed import Client, LocalCluster
 
@@ -385,6 +400,14 @@ def _cmd_sweep(args) -> int:
         df.to_parquet(out, index=False)
     bad = int(df["error"].notna().sum())
     print(f"hoistdyn sweep: {len(df)} cases ({bad} invalid) written to {out}")
+    if bad == len(df):  # nothing to summarise or draw
+        first = df["error"].iloc[0]
+        print(
+            f"hoistdyn: error: every one of the {len(df)} cases is invalid (the table lists each one's "
+            f"error); the first: {first}",
+            file=sys.stderr,
+        )
+        return 2
     from .outputs.plots import save, sweep_line_figure, sweep_map_figure
     from .studies.sweeps import sweep_summary
 
@@ -523,7 +546,12 @@ def _cmd_design(args) -> int:
             (out / name).write_bytes(png)
         (out / "design.html").write_text(design_html(result, images), encoding="utf-8")
         (out / "design.json").write_text(json.dumps(d, indent=2) + "\n")
-    return _emit(args, d, _print_design, "design.html, design.json and figures")
+    code = _emit(args, d, _print_design, "design.html, design.json and figures")
+    failed = [c["check"] for c in d["checks"] if not c["ok"]]
+    if args.check and failed:  # for scripts and CI: the note is written, the status says it fails
+        print(f"hoistdyn design: {len(failed)} check(s) fail: {'; '.join(failed)}", file=sys.stderr)
+        return 1
+    return code
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -593,6 +621,7 @@ def build_parser() -> argparse.ArgumentParser:
     de.add_argument("case", nargs="?", help="TOML case file (with a [design] table) or a built-in case name")
     de.add_argument("--out", metavar="DIR", help="write design.html, design.json and the figures")
     de.add_argument("--json", action="store_true", help="print only the results as JSON")
+    de.add_argument("--check", action="store_true", help="exit with status 1 when a design check fails")
     de.add_argument("--samples", type=int, metavar="N", help="Monte Carlo samples (overrides design.samples)")
     de.add_argument("--scheduler", metavar="ADDRESS", help="run the Monte Carlo on a Dask scheduler")
     de.set_defaults(func=_cmd_design)

@@ -535,6 +535,11 @@ def load_case(path: str | Path) -> Case:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise CaseError(f"cannot read case file {path}: {exc.strerror}") from None
+    except UnicodeDecodeError as exc:
+        raise CaseError(
+            f"{path}: not a text file (byte {exc.start} is not UTF-8); a case file is TOML text, "
+            "e.g. from `hoistdyn case paper-on-ground`"
+        ) from None
     return loads_case(text, source=str(path))
 
 

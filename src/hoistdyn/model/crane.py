@@ -111,18 +111,34 @@ def lift_off_bound(case: Case) -> float:
     roped = case.roped_carriages
     ropes = [case.carriage[i].rope for i in roped]
     L, ei = case.beam.span, case.beam.bending_stiffness
-    flex = _flexibility(L, ei, tuple(case.carriage[i].position for i in roped))
-    mg = case.payload.mass * case.analysis.gravity
-    k_min = min(r.spring_rate for r in ropes)
-    u = max(r.slack for r in ropes) + 10 * mg * (1 / k_min + flex)
-    if case.ground.kind == "compliant":
-        u += 10 * mg / case.ground.stiffness
+    u = sum(lift_off_stretch(case).values())
     t_wind = drive(case).time_to_wind(u / L)
     k_sum = sum(r.spring_rate for r in ropes)
     slow = 2 * np.pi * np.sqrt(case.payload.mass / k_sum) + 2 * np.pi * np.sqrt(
         case.beam.mass * L**3 / (np.pi**4 * ei)
     )
     return float(t_wind + 10 * slow + 1.0)
+
+
+def lift_off_stretch(case: Case) -> dict[str, float]:
+    """The hoist travel [m] that :func:`lift_off_bound` allows for, by what it winds in: the slack
+    (``carriage[i].rope.slack``), ten times the weight's stretch of the softest rope
+    (``rope.stiffness``), of the girder at the carriages (``beam.second_moment``) and of a compliant
+    ground (``ground.stiffness``)."""
+    roped = case.roped_carriages
+    ropes = [case.carriage[i].rope for i in roped]
+    mg = case.payload.mass * case.analysis.gravity
+    flex = _flexibility(
+        case.beam.span, case.beam.bending_stiffness, tuple(case.carriage[i].position for i in roped)
+    )
+    out = {
+        "carriage[i].rope.slack": max(r.slack for r in ropes),
+        "carriage[i].rope.stiffness": 10 * mg / min(r.spring_rate for r in ropes),
+        "beam.second_moment": 10 * mg * flex,
+    }
+    if case.ground.kind == "compliant":
+        out["ground.stiffness"] = 10 * mg / case.ground.stiffness
+    return out
 
 
 @lru_cache(maxsize=1024)

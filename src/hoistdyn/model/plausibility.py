@@ -14,7 +14,7 @@ import math
 import warnings
 
 from .case import Case, CaseError
-from .crane import lift_off_bound
+from .crane import lift_off_bound, lift_off_stretch
 
 #: oscillation cycles of the fastest mode over the simulated time that a run may cost (the paper
 #: case: ~200; a 20 s run with 12 modes: ~2e4)
@@ -137,12 +137,15 @@ def budget_checks(case: Case, *, output: bool = False) -> dict:
     a = case.analysis
     if not math.isfinite(est["cycles"]) or est["cycles"] > MAX_CYCLES:
         if est["lift_off_time_estimate"] > 10 * a.duration:
+            parts = lift_off_stretch(case)
+            key = max(parts, key=parts.get)  # what makes the stretch long: name it first
+            share = parts[key] / sum(parts.values())
             raise CaseError(
                 f"invalid case:\n  hoist.speed = {_g(case.hoist.speed)} m/s: the hoist would need "
                 f"~{_g(est['lift_off_time_estimate'])} s to wind in the stretch that lifts the load "
                 f"({est['cycles']:.3g} cycles of the fastest vibration; the budget is {MAX_CYCLES:.0e}); "
-                "check hoist.speed (m/s), payload.mass, the rope stiffness and the girder (beam.span, "
-                "beam.second_moment)"
+                f"{100 * share:.0f} % of that stretch comes from {key}: check it first (units: N/m, m, "
+                "m^4), then hoist.speed (m/s) and payload.mass"
             )
         raise CaseError(
             f"invalid case:\n  analysis: this run would follow {est['cycles']:.3g} cycles of its fastest "
@@ -247,11 +250,18 @@ def after_run(summary, case: Case) -> list[str]:
                 "of a crane lies near 1-2)"
             )
     fmin = np.asarray(summary.get("min_rope_force", []), float)
+    # tension-only ropes need the consistent formulation (the case refuses them with "paper")
+    remedy = (
+        'analysis.ropes = "tension-only" lets it go slack'
+        if case.analysis.formulation == "consistent"
+        else 'formulation = "consistent" with analysis.ropes = "tension-only" lets it go slack (the '
+        "paper's printed equations have linear ropes only)"
+    )
     for i, f in zip(case.roped_carriages, fmin):
         if np.isfinite(f) and f < 0:
             out.append(
                 f"carriage[{i}].rope pushes the payload (least force {_g(f / 1e3)} kN after lift-off): "
-                'a wire rope cannot; analysis.ropes = "tension-only" lets it go slack'
+                f"a wire rope cannot; {remedy}"
             )
     # an undamped model's peaks grow with the time simulated: one at the end may not be the largest
     t1, end = summary.get("lift_off_time"), None

@@ -14,7 +14,10 @@ import numpy as np  # noqa: E402
 from ..studies import codes  # noqa: E402
 from ..studies.design import DesignResult  # noqa: E402
 from .plots import png_bytes  # noqa: E402
-from .report import CSS  # noqa: E402
+from .report import (
+    CSS,  # noqa: E402
+    Styled,  # noqa: E402
+)
 from .report import html_table as _table  # noqa: E402
 
 MARKERS = {"HD1": "o", "HD2": "s", "HD3": "^", "HD4": "D", "HD5": "v"}
@@ -136,7 +139,7 @@ def design_html(result: DesignResult, images: dict[str, bytes]) -> str:
                         c["check"],
                         c["simulated"],
                         c["limit"],
-                        ("✓", "ok") if c["ok"] else ("✗", "bad"),
+                        Styled("✓", "ok") if c["ok"] else Styled("✗", "bad"),
                         c["clause"],
                     ]
                     for c in result.checks

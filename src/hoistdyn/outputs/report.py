@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import base64
 import html
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 from ..model import labels
 from .plots import CAPTIONS, run_images
@@ -57,15 +57,36 @@ def _flatten(d, prefix=""):
             yield path, v, UNITS.get(k, "")
 
 
+class Styled(NamedTuple):
+    """A table cell shown in a CSS class (``ok``, ``bad``)."""
+
+    text: str
+    css: str
+
+
+def _text(v) -> str:
+    """A value as a table shows it: numbers to 6 digits, lists and tuples in full, comma-separated."""
+    if isinstance(v, bool | int) or v is None:
+        return str(v)
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    if isinstance(v, list | tuple):
+        return "[" + ", ".join(_text(e) for e in v) + "]"
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{k}: {_text(e)}" for k, e in v.items()) + "}"
+    return str(v)
+
+
 def html_table(header: list[str], rows: list[list]) -> str:
-    """An HTML table: floats to 6 digits, right-aligned; a (text, css class) tuple is a styled cell."""
+    """An HTML table: floats to 6 digits, right-aligned; a :class:`Styled` value is a styled cell;
+    lists, tuples and dicts appear in full."""
 
     def cell(v):
+        if isinstance(v, Styled):
+            return f'<td class="{v.css}">{html.escape(str(v.text))}</td>'
         if isinstance(v, float):
             return f'<td class="n">{v:.6g}</td>'
-        if isinstance(v, tuple):  # (text, css class)
-            return f'<td class="{v[1]}">{html.escape(str(v[0]))}</td>'
-        return f"<td>{html.escape(str(v))}</td>"
+        return f"<td>{html.escape(_text(v))}</td>"
 
     head = "".join(f"<th>{html.escape(h)}</th>" for h in header)
     body = "".join("<tr>" + "".join(cell(v) for v in r) + "</tr>" for r in rows)
@@ -208,7 +229,7 @@ def html_report(
         [
             "rope length change v0 t / l0 (assumption 4, eq. 30)",
             f"{100 * change:.2f} %",
-            ("holds (< 5 %)", "ok") if change < 0.05 else ("violated (≥ 5 %)", "bad"),
+            Styled("holds (< 5 %)", "ok") if change < 0.05 else Styled("violated (≥ 5 %)", "bad"),
         ]
     ]
     for key, label in (("max_beam_deflection", labels.GIRDER), ("max_rope_force_sum", "F")):
@@ -221,7 +242,7 @@ def html_report(
             [
                 f"modal convergence of {label}: {n1} → {n2} modes",
                 f"{100 * rel:.3f} %",
-                ("converged (< 1 %)", "ok") if rel < 0.01 else ("add modes (≥ 1 %)", "bad"),
+                Styled("converged (< 1 %)", "ok") if rel < 0.01 else Styled("add modes (≥ 1 %)", "bad"),
             ]
         )
     least = min(s["min_rope_force"])
@@ -230,7 +251,7 @@ def html_report(
             [
                 "ropes after lift-off (tension-only)",
                 f"least force {least:.4g} N, {s['slack_events']} slack events",
-                ("a rope goes slack", "bad") if least <= 0 else ("ropes stay taut", "ok"),
+                Styled("a rope goes slack", "bad") if least <= 0 else Styled("ropes stay taut", "ok"),
             ]
         )
     else:
@@ -238,9 +259,13 @@ def html_report(
             [
                 "smallest rope force after lift-off (linear ropes may push)",
                 f"{least:.4g} N",
-                ("a rope would push: use tension-only ropes", "bad")
+                Styled(
+                    "a rope would push: use tension-only ropes"
+                    + (" (with formulation = consistent)" if a.formulation == "paper" else ""),
+                    "bad",
+                )
                 if least < 0
-                else ("ropes stay in tension", "ok"),
+                else Styled("ropes stay in tension", "ok"),
             ]
         )
     parts.append(_table("Assumption checks", ["check", "value", "verdict"], checks))

@@ -273,6 +273,12 @@ def design(case: Case, *, scheduler=None, progress=None) -> DesignResult:
                 progress=progress,
                 quantities="phi2",
             )
+            if df["error"].notna().all():  # nothing to take a percentile of
+                raise CaseError(
+                    f"design.uncertain: all {len(df)} Monte Carlo samples of {dc} {comb} are invalid "
+                    f"cases (the distributions reach values a case cannot have); the first: "
+                    f"{df['error'].iloc[0]}"
+                )
             lc.monte_carlo = _stats(df["phi2"].to_numpy(float), spec.percentile)
             lc.monte_carlo["failed"] = int(df["error"].notna().sum())
         if not row["error"]:
