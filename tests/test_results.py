@@ -174,3 +174,17 @@ def test_run_out_prints_each_warning_once(tmp_path, capsys):
     assert len(lines) == len(set(lines)), lines
     page = (tmp_path / "o" / "report.html").read_text()
     assert page.count("rope length changes by") == 1
+
+
+@pytest.mark.parametrize("name, modes", [("paper", 3), ("paper-on-ground", 6), ("three", 3)])
+def test_the_output_budget_counts_the_values_the_dataset_stores(name, modes):
+    """The thinning budget assumed 100 values per instant; the dataset holds about 190, so a long
+    run wrote a results.nc of 307 MB where the budget is 200 MB."""
+    from hoistdyn.model.plausibility import values_per_instant
+
+    case = hd.loads_case(THREE) if name == "three" else hd.builtin_case(name)
+    case = case.replace(analysis={"modes": modes})
+    ds = hd.simulate(case).to_xarray()
+    stored = sum(v.size for v in ds.data_vars.values() if "time" in v.dims) / ds.sizes["time"]
+    # exact with two roped carriages; an unroped one has no rope series (counted: the estimate errs high)
+    assert stored <= values_per_instant(case) <= 1.05 * stored

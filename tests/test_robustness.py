@@ -463,3 +463,20 @@ def test_a_soft_ground_is_named_when_the_lift_would_take_forever():
     soft_rope = hd.loads_case(hd.paper_case_text().replace("stiffness = 2.5e6", "stiffness = 1.0"))
     with pytest.raises(hd.CaseError, match=r"comes from carriage\[i\].rope.stiffness"):
         preflight(soft_rope)
+
+
+@pytest.mark.parametrize(
+    "modulus, warns",
+    [
+        (1.4e4, True),
+        (1.4e-2, False),
+        (9.0e-3 / 0.0101, False),
+        (9.0e-3 / 0.0099, True),
+        (9.0e-3 / 4.99, False),
+        (9.0e-3 / 5.01, True),
+    ],
+)
+def test_a_section_modulus_in_the_wrong_unit_warns(paper, modulus, warns):
+    """beam.section_modulus = 1.4e4 (cm³ as m³) gave sigma = 5e-5 MPa with no warning."""
+    messages = preflight(paper.replace(beam={"section_modulus": modulus}))
+    assert any("beam.section_modulus" in m for m in messages) == warns, messages

@@ -393,3 +393,21 @@ def test_a_sweep_whose_cases_are_all_invalid_is_an_error_and_draws_nothing(tmp_p
     assert "every one of the" in err and "hoist.speed" in err
     assert not list(tmp_path.glob("*.png"))
     assert pd.read_csv(out)["error"].notna().all()
+
+
+def test_a_sweep_beyond_the_budget_is_refused_before_any_work(paper, capsys):
+    """--vary hoist.speed=0.05:0.5:10000000 ran with no estimate, no refusal and no progress."""
+    assert main(["sweep", "--vary", "hoist.speed=0.05:0.5:10000000", "--out", "never.csv"]) == 2
+    err = capsys.readouterr().err
+    assert "10,000,000 cases" in err and "Dask" in err
+    with pytest.raises(hd.CaseError, match="the budget of a sweep in this process"):
+        hd.sweep(
+            paper, {"hoist.speed": np.linspace(0.05, 0.5, 2000), "payload.centre": np.linspace(3, 5, 1000)}
+        )
+    with pytest.raises(hd.CaseError, match="the budget of a sweep in this process"):
+        hd.sample(paper, {"hoist.speed": ("uniform", 0.1, 0.2)}, 5_000_000)
+
+
+def test_a_sweep_says_its_size_and_estimate_when_it_starts(tmp_path, capsys):
+    assert main(["sweep", "--vary", "hoist.speed=0.1,0.2", "--out", str(tmp_path / "s.csv")]) == 0
+    assert "hoistdyn sweep: 2 cases, about" in capsys.readouterr().err

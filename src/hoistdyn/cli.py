@@ -377,6 +377,14 @@ def _cmd_sweep(args) -> int:
     scheduler, cluster = args.scheduler, None
     if args.workers is not None and not 1 <= args.workers <= 256:
         raise CaseError(f"--workers {args.workers}: the number of Dask worker processes must be 1..256")
+    from .model.plausibility import sweep_estimate
+
+    est = sweep_estimate(case, total, distributed=bool(args.scheduler or args.workers))
+    print(
+        f"hoistdyn sweep: {total:,} cases, about {est['seconds']:.2g} s of solving "
+        "(at this machine's measured rate)",
+        file=sys.stderr,
+    )
     if args.workers:
         from dask.distributed import Client, LocalCluster
 

@@ -21,8 +21,8 @@ from .crane import lift_off_bound, lift_off_stretch
 MAX_CYCLES = 1.0e6
 #: values stored in a run's time histories (--out): 2.5e7 doubles are 200 MB
 MAX_SAMPLES = 2.5e7
-#: values per stored instant: the girder on 81 points and about 20 other series
-VALUES_PER_INSTANT = 100
+#: x points of the girder's stored fields (deflection, moment) besides the carriages' own
+DATASET_POSITIONS = 81
 #: RK4 steps a run may take (the paper's 5e-4 s: ~7,000 steps, ~1 s)
 MAX_RK4_STEPS = 1.0e6
 
@@ -60,6 +60,14 @@ def highest_frequency_hz(case: Case) -> float:
     return f_beam + (f_pay + f_ground) / (2 * math.pi)
 
 
+def values_per_instant(case: Case) -> int:
+    """Values the stored time histories (``to_xarray``) hold per instant: two girder fields on
+    :data:`DATASET_POSITIONS` points and the carriages, one modal coordinate per mode, eight series
+    per carriage (displacement, velocity, ... ) and six of the payload and hoist."""
+    n = len(case.carriage)
+    return 2 * (DATASET_POSITIONS + n) + case.analysis.modes + 8 * n + 6
+
+
 def work_estimate(case: Case) -> dict:
     """The effort of one run: highest frequency, time to lift-off (bound), cycles, output samples."""
     f = highest_frequency_hz(case)
@@ -67,7 +75,7 @@ def work_estimate(case: Case) -> dict:
     t1 = bound / 10  # the bound is ten times the statics' winding time, plus periods
     span = t1 + case.analysis.duration
     steps = span / case.analysis.time_step
-    samples = steps * VALUES_PER_INSTANT
+    samples = steps * values_per_instant(case)
     return {
         "highest_frequency_hz": f,
         "lift_off_time_estimate": t1,
@@ -77,6 +85,29 @@ def work_estimate(case: Case) -> dict:
         "output_samples": samples,
         "memory_bytes": 8 * samples,
     }
+
+
+#: a sweep in this process may follow at most this many cycles in all (~17 min here; Dask: no cap)
+MAX_SWEEP_CYCLES = 3.0e8
+#: measured: paper-on-ground sweeps at ~1,000 cases/s of ~300 cycles each on this project's
+#: 2-core machine (bench/lift_off_throughput.py); the estimate is for the order of magnitude
+SWEEP_CYCLES_PER_SECOND = 3.0e5
+
+
+def sweep_estimate(case: Case, cases: int, *, distributed: bool = False) -> dict:
+    """The effort of a sweep of ``cases`` cases like ``case``: cycles in all and the seconds they take
+    here. Refuses (CaseError) an in-process sweep over :data:`MAX_SWEEP_CYCLES`, before any work."""
+    cycles = cases * work_estimate(case)["cycles"]
+    seconds = cycles / SWEEP_CYCLES_PER_SECOND
+    if not distributed and cycles > MAX_SWEEP_CYCLES:
+        raise CaseError(
+            f"a sweep of {cases:,} cases would follow ~{cycles:.3g} cycles of vibration (~{_g(seconds)} s, "
+            f"{_g(seconds / 3600)} h on 2 cores); the budget of a sweep in this process is "
+            f"{MAX_SWEEP_CYCLES:.0e} (~{MAX_SWEEP_CYCLES / work_estimate(case)['cycles']:,.0f} such cases). "
+            "Coarsen the grid (fewer values per path), split it, or run it on a Dask cluster "
+            "(--scheduler ADDRESS or --workers N; sweep(..., scheduler=...))"
+        )
+    return {"cases": cases, "cycles": cycles, "seconds": seconds}
 
 
 def output_stride(case: Case) -> int:
@@ -170,6 +201,10 @@ def budget_checks(case: Case, *, output: bool = False) -> dict:
     return est
 
 
+#: the distance I / W from a girder's neutral axis to its stressed fibre [m]: 1 cm to 5 m
+MIN_FIBRE, MAX_FIBRE = 0.01, 5.0
+
+
 def crane_checks(case: Case) -> list[str]:
     """Refuse (CaseError) a crane that means nothing and return the warnings on unit slips: its
     statics, periods, masses and ropes. Reads only the sections :data:`CRANE_SECTIONS`."""
@@ -208,6 +243,16 @@ def crane_checks(case: Case) -> list[str]:
             f"beam: first natural frequency ~{_g(f1)} Hz is above 1 kHz; "
             f"beam.second_moment = {_g(second)} m⁴ (mm⁴ entered?)"
         )
+    if b.section_modulus is not None and b.second_moment is not None:
+        # I / W is the distance from the neutral axis to the fibre where sigma = M / W is taken
+        fibre = b.second_moment / b.section_modulus
+        if not MIN_FIBRE <= fibre <= MAX_FIBRE:
+            out.append(
+                f"beam.section_modulus = {_g(b.section_modulus)} m³ puts the stressed fibre at "
+                f"I / W = {_g(fibre)} m from the neutral axis (beam.second_moment = {_g(b.second_moment)} "
+                f"m⁴); a girder's lies within {_g(MIN_FIBRE)}-{_g(MAX_FIBRE)} m "
+                "(cm³ or mm³ entered? 1 cm³ = 1e-6 m³)"
+            )
     ratio = case.payload.mass / b.mass
     if ratio > 100 or ratio <= 1e-3:
         out.append(

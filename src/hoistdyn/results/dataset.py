@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from ..model.plausibility import DATASET_POSITIONS
 from ..model.statics import self_weight_moment
 from .options import OutputGrid
 from .trajectory import Trajectory
@@ -40,7 +41,7 @@ def carriage_coords(case) -> dict:
     }
 
 
-def to_dataset(traj: Trajectory, output: OutputGrid, positions: int = 81) -> xr.Dataset:
+def to_dataset(traj: Trajectory, output: OutputGrid, positions: int = DATASET_POSITIONS) -> xr.Dataset:
     case = traj.case
     t1 = traj.lift_off_time
     t = output_times(t1, traj.end_time, output.step, [a for a, _, _ in traj.regimes])

@@ -7,6 +7,7 @@ from functools import cached_property
 
 from ..model.case import Case, CaseError
 from ..model.modes import BeamModes
+from ..model.plausibility import DATASET_POSITIONS
 from .dataset import to_dataset
 from .envelopes import girder_envelopes
 from .metrics import column_row, summary_columns
@@ -57,7 +58,7 @@ class SimulationResult:
         (:func:`hoistdyn.results.envelopes.girder_envelopes`), an :class:`xarray.Dataset`."""
         return girder_envelopes(self.trajectory)
 
-    def to_xarray(self, positions: int = 81):
+    def to_xarray(self, positions: int = DATASET_POSITIONS):
         return to_dataset(self.trajectory, self.output, positions)
 
 

@@ -8,6 +8,7 @@ carriage indices: ``"hoist.speed"``, ``"payload.centre"``, ``"carriage[1].positi
 from __future__ import annotations
 
 import itertools
+import math
 import os
 import re
 import types
@@ -272,8 +273,12 @@ def sweep(
     """
     if not vary:
         raise ValueError("sweep(vary): give at least one path -> values")
+    from ..model.plausibility import sweep_estimate
+
     paths = list(vary)
-    combos = list(itertools.product(*[_values(p, vary[p]) for p in paths]))
+    values = [_values(p, vary[p]) for p in paths]
+    sweep_estimate(case, math.prod(len(v) for v in values), distributed=scheduler is not None)
+    combos = list(itertools.product(*values))
     return _run(case, paths, combos, scheduler, progress)
 
 
@@ -312,8 +317,10 @@ def sample(
     ``quantities = "phi2"`` reports only the hoist load (lift_off_time, max_rope_force_sum, phi2).
     """
     from ..model.numbers import count
+    from ..model.plausibility import sweep_estimate
 
     n = count("sample(n)", n, 1, 10**7)
+    sweep_estimate(case, n, distributed=scheduler is not None)
     if not ranges:
         raise ValueError("sample(ranges): give at least one path -> (distribution, a, b)")
     rng = np.random.default_rng(seed)
@@ -377,13 +384,13 @@ def parse_vary(text: str) -> tuple[str, np.ndarray]:
     try:
         if ":" in spec:
             a, b, n = spec.split(":")
-            if int(n) < 1:
+            if not 1 <= int(n) <= 10**7:
                 raise ValueError
             return path.strip(), np.linspace(float(a), float(b), int(n))
         return path.strip(), np.array([float(v) for v in spec.split(",")])
     except ValueError:
         raise ValueError(
-            f"--vary '{text}': values must be start:stop:num (num >= 1) or a comma list"
+            f"--vary '{text}': values must be start:stop:num (1 <= num <= 10^7) or a comma list"
         ) from None
 
 
