@@ -74,3 +74,17 @@ def test_modes_and_case(capsys):
     assert main(["case", "paper"]) == 0
     assert 'formulation = "consistent"' in capsys.readouterr().out
     assert main(["modes", "-n", "0"]) == 2
+
+
+def test_the_first_run_says_it_compiles(tmp_path, monkeypatch, capsys):
+    """The first run after installing compiled for ~25 s and printed nothing."""
+    import hoistdyn.cli as cli
+
+    assert not cli._kernels_cached(tmp_path)
+    (tmp_path / "kernels._point-37.py311.nbi").write_bytes(b"")
+    assert cli._kernels_cached(tmp_path)
+    monkeypatch.setattr(cli, "_kernels_cached", lambda directory=None: False)
+    assert cli.main(["modes", "-n", "2"]) == 0
+    assert "compiling the numerical kernels" in capsys.readouterr().err
+    assert cli.main(["case", "paper"]) == 0
+    assert "compiling" not in capsys.readouterr().err

@@ -170,6 +170,9 @@ def test_cli_design_json_and_note(tmp_path, capsys):
     d = json.loads(capsys.readouterr().out)
     assert d["drive_class"] == "HD2" and len(d["load_cases"]) == 10
     assert d["load_cases"][0]["monte_carlo"]["valid"] == 8
+    # the sampled distributions and the seed are recorded (the envelope can be reproduced)
+    mc = d["load_cases"][0]["monte_carlo"]
+    assert mc["distributions"] == {"beam.damping_ratio": ["uniform", 0.0, 0.03]} and mc["seed"] == 0
     assert d["other_codes_at_rated_speed"]["FEM 1.001 psi"] == 1.15
     assert main(["design", str(f), "--out", str(tmp_path / "o")]) == 0
     out = capsys.readouterr().out
@@ -177,6 +180,7 @@ def test_cli_design_json_and_note(tmp_path, capsys):
     page = (tmp_path / "o" / "design.html").read_text()
     assert page.count("data:image/png;base64,") == 2 and "Provenance" in page and "input_sha256" in page
     assert "http" not in page  # self-contained
+    assert "beam.damping_ratio" in page and "seed 0" in page
 
 
 @pytest.mark.parametrize(

@@ -135,3 +135,17 @@ def test_every_summary_key_is_documented(paper_result):
     text = (ROOT / "docs" / "results.md").read_text()
     missing = [k for k in paper_result.summary if f"`{k}`" not in text]
     assert not missing, missing
+
+
+def test_outputs_speak_of_the_standards_and_physics_not_of_how_the_project_was_made(tmp_path):
+    """design.html said "the issue that asked for this note"; codes.py "the search tool holds only ..."."""
+    import re
+
+    src = Path(hd.__file__).parent
+    words = re.compile(r"\bthe issue\b|\bissue \d+\b|search tool", re.I)
+    for p in src.rglob("*.py"):
+        assert not words.search(p.read_text()), p
+    case = tmp_path / "c.toml"
+    case.write_text(hd.builtin_case_text("paper-on-ground") + '\n[design]\ndrive_class = "HD2"\n')
+    assert main(["design", str(case), "--out", str(tmp_path / "o"), "--json"]) == 0
+    assert not words.search((tmp_path / "o" / "design.html").read_text())

@@ -639,8 +639,27 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def _kernels_cached(directory: Path | None = None) -> bool:
+    """Whether Numba's cache of the engine's compiled kernels exists (next to the modules, or in
+    NUMBA_CACHE_DIR): without it the first run compiles them, which takes about half a minute."""
+    if directory is None:
+        if os.environ.get("NUMBA_CACHE_DIR"):
+            directory = Path(os.environ["NUMBA_CACHE_DIR"])
+        else:
+            from . import engine
+
+            directory = Path(engine.__file__).parent / "__pycache__"
+    return directory.is_dir() and any(directory.rglob("kernels.*.nbi"))
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    if args.command != "case" and not _kernels_cached():
+        print(
+            "hoistdyn: compiling the numerical kernels for this machine (once after installing, "
+            "about 30 s; later runs load them in about a second)",
+            file=sys.stderr,
+        )
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:

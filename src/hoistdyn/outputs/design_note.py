@@ -243,6 +243,15 @@ def design_html(result: DesignResult, images: dict[str, bytes]) -> str:
                 ],
             )
         )
+        mc = mcs[0].monte_carlo
+        parts.append(
+            f"<p>Sampled (seed {mc['seed']}, {mc['requested']} samples per load combination):</p>"
+            + _table(
+                ["case path", "distribution", "a", "b"],
+                [[p, d[0], float(d[1]), float(d[2])] for p, d in mc["distributions"].items()],
+            )
+            + "<p>uniform: a = low, b = high; normal: a = mean, b = standard deviation.</p>"
+        )
     if result.phi3:
         p3 = result.phi3
         parts += [
@@ -268,8 +277,8 @@ def design_html(result: DesignResult, images: dict[str, bytes]) -> str:
             [[k, v, _source(k)] for k, v in result.other_codes.items()],
         ),
         "<p>The standards' texts could not be checked from here; the numbers and clauses are as in "
-        "wide use. EN 13001-2 Table 2B's C1 speed for HD3 is taken as v_h,max (the creep lost), where "
-        "the issue that asked for this note lists v_h,cs.</p>",
+        "wide use. EN 13001-2 Table 2B's C1 speed for HD3 is taken as v_h,max (the creep lost); some "
+        "readings of the table give v_h,cs there.</p>",
     ]
     if result.errors:
         parts.append(

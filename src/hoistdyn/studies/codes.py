@@ -1,10 +1,11 @@
 """Dynamic factors of the crane codes, as their formulas give them (no simulation here).
 
-Every number carries its source. None of the texts could be checked here: the search tool holds
-only the title pages of EN 13001-2:2014 and no text of ISO 8686-1, FEM 1.001, DIN 15018-1 or
-CMAA 70. The values are the ones in wide use (and in issue 11), and they agree with its hand
-calculations. Where the issue and the standard's table as we know it differ, the text says which
-one is used and why (:data:`CHARACTERISTIC_SPEED`).
+Every number carries its source. None of the standards' full texts could be checked against:
+of EN 13001-2:2014 only the title pages were at hand, and no text of ISO 8686-1, FEM 1.001,
+DIN 15018-1 or CMAA 70. The values are the ones in wide use in the crane literature, and they agree
+with published hand calculations. Where two readings of a table differ, the text says which one is
+used and why (:data:`CHARACTERISTIC_SPEED`); every output that shows these numbers says that the
+texts could not be checked.
 
 Speeds are in m/s everywhere; the DIN and CMAA formulas are written in m/min and ft/min and
 converted here.
@@ -55,7 +56,7 @@ _MAX, _HALF, _CS, _ZERO = (
     CharacteristicSpeed("zero"),
 )
 #: EN 13001-2:2014 Table 2B: drive class -> {load combination: characteristic speed v_h}.
-#: Issue 11 lists HD3 as v_h,cs for both combinations. C1 is the exceptional combination in which
+#: Some readings list HD3 as v_h,cs for both combinations. C1 is the exceptional combination in which
 #: the creep is lost (a fault of the control): as we know Table 2B it takes v_h,max for HD3, the
 #: conservative reading, which is used here. HD1 has no separate C1 in Table 2B; it is shown with
 #: v_h,max (the same as A1/B1).

@@ -281,6 +281,10 @@ def design(case: Case, *, scheduler=None, progress=None) -> DesignResult:
                 )
             lc.monte_carlo = _stats(df["phi2"].to_numpy(float), spec.percentile)
             lc.monte_carlo["failed"] = int(df["error"].notna().sum())
+            # what was sampled, so that the envelope can be reproduced from the note alone
+            lc.monte_carlo["distributions"] = {p: list(d) for p, d in spec.uncertain.items()}
+            lc.monte_carlo["seed"] = spec.seed
+            lc.monte_carlo["requested"] = spec.samples
         if not row["error"]:
             lc.reached_class = codes.hoisting_class_of(lc.phi2, vh, dc, comb)
         load_cases.append(lc)
