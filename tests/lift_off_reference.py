@@ -316,8 +316,10 @@ def reference(d: dict, dt: float = 2e-5) -> dict:
             for i in range(2):
                 if mode["contact"][i]:
                     mk(lambda t, s, i=i: -accel(t, s, mode)[3][i], f"support{i}")
-                else:
+                elif mode["armed"][i]:
                     mk(lambda t, s, i=i: -(s[2 * n] + ds[i] * s[2 * n + 1]), f"support{i}")
+                else:  # just bounced: its landing is watched again from the top of the bounce
+                    mk(lambda t, s, i=i: -(s[2 * n + 2] + ds[i] * s[2 * n + 3]), f"arm{i}")
         if compliant:
             for i in range(2):
                 if mode["contact"][i]:
@@ -335,6 +337,7 @@ def reference(d: dict, dt: float = 2e-5) -> dict:
         "hold": ground == "release",
         "contact": [ground == "supports"] * 2,
         "taut": list(slack <= 0),
+        "armed": [True, True],
         "m": m,
         "J": J,
     }
@@ -376,6 +379,8 @@ def reference(d: dict, dt: float = 2e-5) -> dict:
         for name in names:
             if name == "hold":
                 mode["hold"] = False
+            elif name.startswith("arm"):
+                mode["armed"][int(name[-1])] = True
             elif name.startswith("rope"):
                 i = int(name[-1])
                 if mode["taut"][i]:
@@ -393,9 +398,16 @@ def reference(d: dict, dt: float = 2e-5) -> dict:
                         landings += 1
                         first_landing = t if first_landing is None else first_landing
                     if rigid:
-                        s = _impact(s, n, mode["m"], mode["J"], ds, mode, i, d["e"])
-                        # a landing support that is pulled off at once stays open
-                        if accel(t, s, mode)[3][i] < 0:
+                        s = _impact(s, n, mode["m"], mode["J"], ds, mode, i, d["e"], d["span"])
+                        # a support that rises after the impulse (a bounce, or one the impulse
+                        # pulls off) leaves the ground; a landing one pulled off at once stays open
+                        vy, vth = s[2 * n + 2], s[2 * n + 3]
+                        scale = max(abs(vy) + abs(vth) * max(abs(ds)), 1e-300)
+                        for j in range(2):
+                            if mode["contact"][j] and vy + ds[j] * vth > 1e-9 * scale:
+                                mode["contact"][j] = False
+                                mode["armed"][j] = False
+                        if mode["contact"][i] and accel(t, s, mode)[3][i] < 0:
                             mode["contact"][i] = False
         on_ground = mode["hold"] or any(mode["contact"])
         if t1 is None and not on_ground:
@@ -433,13 +445,20 @@ def reference(d: dict, dt: float = 2e-5) -> dict:
     )
 
 
-def _impact(s, n, m, J, ds, mode, i, e):
-    """Plastic (or restitution e) impact at support i, the other support kept if closed."""
+def _impact(s, n, m, J, ds, mode, i, e, span):
+    """Plastic (or restitution e) impact at support i, the other support kept if closed.
+
+    A bounce whose approach rate has fallen below 1e-6 of the payload's rates (in span lengths per
+    second and radians per second) lands plastically: the bounces of a rigid body on rigid ground
+    are infinitely many in a finite time (their heights fall as e^2)."""
     v = s[2 * n + 2 : 2 * n + 4].copy()
     Minv = np.diag([1 / m, 1 / J])
     rows = [i] + [j for j in range(2) if j != i and mode["contact"][j]]
     G = np.array([[1.0, ds[j]] for j in rows])
-    target = np.array([-e * (G[0] @ v)] + [0.0] * (len(rows) - 1))
+    approach = G[0] @ v
+    if abs(approach) / span < 1e-6 * max(abs(v[0]) / span, abs(v[1]), 1e-300):
+        e = 0.0
+    target = np.array([-e * approach] + [0.0] * (len(rows) - 1))
     lam = np.linalg.solve(G @ Minv @ G.T, target - G @ v)
     if len(rows) == 2 and lam[1] < 0:  # the other support would be pulled down: it lets go
         G, target = G[:1], target[:1]

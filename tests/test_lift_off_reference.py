@@ -4,7 +4,8 @@ Cases other than the paper's, each feature alone and combined: rigid supports wi
 drive on a three-carriage girder; slack ropes with dashpots, a damped girder on a damped compliant
 ground and a creep until lift-off (HD3); a fast hoist whose slack rope lets the payload come down
 onto the ground again (plastic landing); the release model with a timed creep (HD2) and damping;
-a grab that lets 65 % of its load go 0.6 s after lift-off (the phi3 event), so that a rope slackens.
+a grab that lets 65 % of its load go 0.6 s after lift-off (the phi3 event), so that a rope slackens;
+the fast hoist's payload bouncing on the ground (restitution 0.6) and landing on a compliant ground.
 
 Asked: frequencies 1e-6, every summary quantity 1e-4 relative. The reference's own resolution: its
 Hermite FE girder (12 elements/m) errs by ~1e-8 on the frequencies; its peaks come from a sample at
@@ -153,6 +154,18 @@ duration = 2.0
 """,
 }
 
+# the fast hoist's payload bounces on the ground (restitution 0.6, 21 landings) or lands on a
+# compliant, damped ground (re-contacts of a spring-dashpot support)
+CASES["fast_hoist_bouncing_landing"] = (
+    CASES["fast_hoist_plastic_landing"]
+    .replace("supports = [2.0, 5.7]", "supports = [2.0, 5.7]\nrestitution = 0.6")
+    .replace("plastic landing", "bouncing landing")
+)
+CASES["fast_hoist_compliant_landings"] = (
+    CASES["fast_hoist_plastic_landing"]
+    .replace("supports = [2.0, 5.7]", "supports = [2.0, 5.7]\nstiffness = 1.0e8\ndamping = 1.0e3")
+    .replace("plastic landing", "landings on a compliant ground")
+)
 CASES["grab_release_slack"] = """name = "grab lets 65 % go after lift-off"
 [beam]
 span = 20.0
@@ -257,6 +270,10 @@ def test_the_cases_exercise_what_they_are_named_for(pair):
     name, ours, _ = pair
     if name == "fast_hoist_plastic_landing":
         assert ours["landings"] >= 1 and ours["slack_events"] >= 1
+    if name == "fast_hoist_bouncing_landing":
+        assert ours["landings"] >= 10  # a sequence of bounces, not one plastic landing
+    if name == "fast_hoist_compliant_landings":
+        assert ours["landings"] >= 2
     if name == "slack_dashpots_compliant_creep":
         a, b = ours["support_lift_off_times"]
         assert a != b and ours["lift_off_time"] == pytest.approx(max(a, b))

@@ -27,6 +27,8 @@ TIE_ORDER = 4
 TIE_RTOL = 1e-9
 MAX_SEGMENTS = 5000
 MAX_ZERO_SEGMENTS = 20
+#: a landing whose approach rate is below this fraction of the payload's rates is plastic
+BOUNCE_CUTOFF = 1e-6
 
 
 class EngineError(RuntimeError):
@@ -235,19 +237,26 @@ def run(
             for e, name in enumerate(names):
                 tie[:, ELEMENTS.index(name)] |= fired[:, e]
             tie[brk, 3:5] = True
-            # rigid ground: a support that comes down lands with an impulse
+            # a support that comes down touches the ground: a landing after lift-off (every ground
+            # model; LIFT-OFF-PHYSICS "Ground")
+            landing = tie[:, 1:3] & ~cur[:, 1:3]
+            touched = np.flatnonzero(landing.any(axis=1) & (live | brk) & lifted[rows])
+            landings[rows[touched]] += landing[touched].sum(axis=1)
+            new_first = np.isnan(first_landing[rows[touched]])
+            first_landing[rows[touched[new_first]]] = t_new[touched[new_first]]
+            # rigid ground: it lands with an impulse; a support that bounces (restitution) or is
+            # pulled off by the impulse leaves the ground at once, whatever the forces then
             if model.ground == "rigid":
-                landing = tie[:, 1:3] & ~cur[:, 1:3]
                 hit = np.flatnonzero(landing.any(axis=1) & (live | brk))
                 if len(hit):
-                    zd_h, loss = impact_velocities(sub[hit], zd[rows[hit]], cur[hit, 1:3], landing[hit])
+                    zd_h, loss, parting = impact_velocities(
+                        sub[hit], zd[rows[hit]], cur[hit, 1:3], landing[hit]
+                    )
                     zd[rows[hit]] = zd_h
                     impact[rows[hit]] += loss
                     tie[hit, 1:3] |= cur[hit, 1:3]
-                    after = lifted[rows[hit]]
-                    landings[rows[hit]] += np.where(after, landing[hit].sum(axis=1), 0)
-                    new_first = after & np.isnan(first_landing[rows[hit]])
-                    first_landing[rows[hit[new_first]]] = t_new[hit[new_first]]
+                    reg[rows[hit], 1:3] &= ~parting
+                    tie[hit, 1:3] &= ~parting
             moving = np.flatnonzero(live | brk)
             if not len(moving):
                 continue
@@ -261,6 +270,28 @@ def run(
                 opened = old[:, 1 + s] & ~new[:, 1 + s] & np.isnan(sup_open[gm, s])
                 sup_open[gm[opened], s] = t[gm[opened]]
             off = np.flatnonzero(~lifted[gm] & ~(new[:, 0] | new[:, 1] | new[:, 2]))
+            # a creep until lift-off ends now: the drive's rate jumps, which may press a support
+            # that has just opened back onto the ground at this same instant (then the load has not
+            # left it: the support stays, and lift-off comes when it opens again)
+            creep = [k for k in off if drives[gm[k]].creeps_until_lift_off and switch[gm[k]] is None]
+            if creep:
+                kc = np.array(creep)
+                for k in kc:
+                    switch[gm[k]] = t[gm[k]]
+                    pieces.update(gm[k], switch[gm[k]])
+                Dc, _ = drive_coeffs(gm[kc])
+                tie_c = np.zeros((len(kc), 5), bool)
+                tie_c[:, 1:3] = old[kc, 1:3] & ~new[kc, 1:3]  # the supports that opened now
+                tie_c[:, 3:5] = True  # the ropes' rates jump with the drive
+                again = settle(model, gm[kc], reg, z, zd, Dc, lifted, tie_c)
+                slack_events[gm[kc]] += np.sum(reg[gm[kc], 3:5] & ~again[:, 3:5], axis=1)
+                reg[gm[kc]] = again
+                stays = again[:, 1:3].any(axis=1)
+                for k, back in zip(kc, again[:, 1:3]):
+                    for s in np.flatnonzero(back & old[k, 1:3]):  # it did not open after all
+                        if sup_open[gm[k], s] == t[gm[k]]:
+                            sup_open[gm[k], s] = np.nan
+                off = np.setdiff1d(off, kc[stays])
             for k in off:
                 b = gm[k]
                 lifted[b] = True
@@ -271,9 +302,6 @@ def run(
                 state_t1[b] = (z[b], zd[b])
                 if model.ground == "release":
                     sup_open[b] = t[b]
-                if drives[b].creeps_until_lift_off:
-                    switch[b] = t[b]
-                    pieces.update(b, switch[b])
                 if model.formulation == "paper":  # eq. 27-28 restart the stretch at lift-off
                     offset[b] = drives[b].wound_in(np.array([t[b]]))[0]
     return Run(
@@ -308,11 +336,14 @@ def impact_velocities(model: CraneModel, zd: NDArray, closed: NDArray, landing: 
 
     Newton's restitution at every support that lands (approach rate times -e, e = 0 plastic), a
     closed support kept from sinking; impulses >= 0 (linear complementarity, solved by trying the
-    active sets). Only the payload's rates change: the ropes transmit no impulse.
+    active sets). Only the payload's rates change: the ropes transmit no impulse. Also returns which
+    supports part from the ground after the impulse (B, 2): their rate is upward (a bounce, or a
+    closed support that the impulse pulls off).
     """
     B, n = model.B, model.n
     out = zd.copy()
     loss = np.zeros(B)
+    parting = np.zeros((B, 2), bool)
     G = model.support_rows[:, :, n:]  # (B, 2, 2)
     mp = np.stack([model.M, model.J], axis=1)
     for b in range(B):
@@ -324,8 +355,10 @@ def impact_velocities(model: CraneModel, zd: NDArray, closed: NDArray, landing: 
         e = model.restitution[b] if model.restitution is not None else 0.0
         involved = np.flatnonzero(landing[b] | closed[b])
         target = np.where(landing[b], -e * pm, 0.0)
-        # tiny approach rates (a bounce that has died out) land plastically: no Zeno sequence
-        target = np.where(np.abs(pm) < 1e-9 * np.maximum(np.abs(v).max(), 1e-300), 0.0, target)
+        # tiny approach rates (a bounce that has died out) land plastically: no Zeno sequence (a
+        # rigid body's bounces are infinitely many in a finite time), and no bounce too short for
+        # the event search to resolve
+        target = np.where(np.abs(pm) < BOUNCE_CUTOFF * np.maximum(np.abs(v).max(), 1e-300), 0.0, target)
         chosen = None
         for k in range(1 << len(involved)):
             A = [involved[i] for i in range(len(involved)) if k >> i & 1]
@@ -342,9 +375,13 @@ def impact_velocities(model: CraneModel, zd: NDArray, closed: NDArray, landing: 
             chosen = np.zeros(2)
         vn = v + inv_W.T @ chosen
         out[b, n:] = vn
+        rate = G[b] @ vn  # each support point's rate after the impulse, up +
+        # (relative to the payload's own rates, as the plastic cut-off above: a bounce's roundoff
+        # is no bounce)
+        parting[b, involved] = rate[involved] > 1e-9 * max(np.abs(v).max(), 1e-300)
         scale = model.force[b] * model.length[b]  # energy unit rho A l_b^3 (1/s^2) ... in J
         loss[b] = 0.5 * scale * (np.sum(mp[b] * v**2) - np.sum(mp[b] * vn**2))
-    return out, loss
+    return out, loss, parting
 
 
 def settle(

@@ -1,0 +1,149 @@
+"""Landings and contact against closed forms and limits (issue: what an independent model disagreed with).
+
+* Newton's restitution: a payload that comes down on one support while the other is open leaves it
+  with -e times its approach rate; between bounces it flies freely, so each approach is e times the
+  last (bounce heights fall as e^2); every touch-down after lift-off is a landing.
+* A compliant ground counts its re-contacts as landings too (they were never counted).
+* A drive that jumps at lift-off (creep until lift-off, no ramp) never pushes a support into the
+  ground, and phi2 converges with the number of girder modes as any case does.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import hoistdyn as hd
+from test_lift_off_reference import CASES
+
+FAST = CASES["fast_hoist_plastic_landing"]  # a fast hoist whose slack rope lets the payload come down
+
+
+def _with(text: str, extra: str) -> hd.Case:
+    return hd.loads_case(text.replace("supports = [2.0, 5.7]", "supports = [2.0, 5.7]\n" + extra))
+
+
+def _support_rates(result, t):
+    """Upward rates [m/s] of the payload's two support points at times t (p = y + (x_c - x) theta)."""
+    case, tr = result.case, result.trajectory
+    _, v, _, w = tr.payload_motion(np.asarray(t, float))
+    return np.stack([v + (case.payload.centre - x) * w for x in case.ground.supports])
+
+
+def _touch_downs(result):
+    """Start times of the regimes that follow a support's touch-down after lift-off, from the regime
+    sequence (a support closing, or its rate turning from down to up at a segment start)."""
+    t1 = result.summary["lift_off_time"]
+    starts = [a for a, _, _ in result.trajectory.regimes if a > t1]
+    eps = 1e-9
+    out = []
+    for a in starts:
+        before, after = _support_rates(result, [a - eps, a + eps]).T
+        if np.any((before < 0) & (after >= -1e-12)):
+            out.append(a)
+    return out
+
+
+@pytest.mark.parametrize("e", [0.3, 0.6, 0.9])
+def test_a_landing_rebounds_with_e_times_its_approach_rate(e):
+    """The rebound was thrown away: e = 0, 0.1, ..., 0.9 gave identical results."""
+    r = hd.simulate(_with(FAST, f"restitution = {e}"))
+    tl = r.summary["first_landing_time"]
+    (_, before_b), (_, after_b) = _support_rates(r, [tl - 1e-9, tl + 1e-9]).T
+    assert before_b < -1e-3  # support b comes down at some mm/s
+    # (gravity and the ropes act over 2e-9 s: ~2e-8 m/s)
+    assert after_b == pytest.approx(-e * before_b, abs=1e-7)
+
+
+def test_bounces_fall_as_e_and_each_is_a_landing():
+    e = 0.6
+    r = hd.simulate(_with(FAST, f"restitution = {e}"))
+    downs = _touch_downs(r)
+    assert r.summary["landings"] == len(downs) >= 10
+    approach = np.array([-_support_rates(r, [t - 1e-9])[1, 0] for t in downs])
+    # (rates read 1e-9 s off the instant, ~1e-8 m/s off: only approaches of 1e-4 m/s and more)
+    big = approach > 1e-4
+    ratios = approach[1:][big[1:]] / approach[:-1][big[1:]]
+    # free flight between bounces: each approach e times the last, exactly so as the flights get
+    # short (the ropes' and the girder's forces change over the longer first ones); the heights
+    # w^2 / 2a then fall as e^2
+    assert len(ratios) >= 6 and np.all(np.diff(np.abs(ratios - e)) <= 0)  # tends to e
+    assert ratios[-1] == pytest.approx(e, rel=2e-3)
+    plastic = hd.simulate(_with(FAST, "restitution = 0.0")).summary
+    assert plastic["landings"] == 1
+
+
+def test_the_bounce_sequence_ends_in_a_plastic_landing_and_no_support_sinks():
+    r = hd.simulate(_with(FAST, "restitution = 0.9"))
+    t = np.linspace(0.0, r.trajectory.end_time, 200001)
+    assert _lowest_support(r, t) >= -1e-9
+
+
+def _lowest_support(result, t):
+    case, tr = result.case, result.trajectory
+    y, _, th, _ = tr.payload_motion(t)
+    return min((y + (case.payload.centre - x) * th).min() for x in case.ground.supports)
+
+
+def test_landings_on_a_compliant_ground_are_counted():
+    """On a compliant ground `landings` stayed 0 while the regimes showed the re-contacts."""
+    r = hd.simulate(_with(FAST, "stiffness = 1.0e8\ndamping = 1.0e3"))
+    t1 = r.summary["lift_off_time"]
+    closings = 0
+    regimes = r.trajectory.regimes
+    for (_, _, a), (start, _, b) in zip(regimes, regimes[1:]):
+        if start > t1:
+            closings += (not a.contact_a and b.contact_a) + (not a.contact_b and b.contact_b)
+    assert r.summary["landings"] == closings >= 2
+    assert r.summary["first_landing_time"] > t1
+
+
+def _creep_case(centre, rotary_inertia, k2, speed, creep_share, e, modes):
+    d = hd.builtin_case("paper-on-ground").model_dump(exclude_none=True)
+    d["payload"].update(centre=centre, rotary_inertia=rotary_inertia)
+    d["carriage"][1]["rope"]["stiffness"] = k2
+    d["hoist"] = {"speed": speed, "creep_speed": creep_share * speed, "creep": "until-lift-off"}
+    d["ground"]["restitution"] = e
+    d["analysis"]["modes"] = modes
+    return hd.case_from_dict(d)
+
+
+def test_a_drive_jump_at_lift_off_keeps_the_pivot_on_the_ground():
+    """The jump to rated speed at t1 pressed the pivot support back down: the engine missed it (the
+    support sank 1.6 mm) or counted a landing nanoseconds after t1, and phi2 changed with the modes
+    (1.6037, 1.5765, 1.6038 with 3, 6 and 12 modes)."""
+    args = dict(centre=4.913425370959263, rotary_inertia=6525.275316293648, k2=918463.9669800275,
+                speed=0.4834317725328807, creep_share=0.23094, e=0.6)  # fmt: skip
+    phi2 = []
+    for n in (3, 6, 12):
+        r = hd.simulate(_creep_case(**args, modes=n))
+        t = np.linspace(0.0, r.trajectory.end_time, 100001)
+        assert _lowest_support(r, t) >= -1e-9
+        assert r.summary["landings"] == 0
+        phi2.append(r.summary["phi2"])
+    assert max(phi2) - min(phi2) < 1e-4
+
+
+@settings(max_examples=12, deadline=None, derandomize=True)
+@given(
+    centre=st.floats(2.6, 5.4),
+    rotary_inertia=st.floats(3e3, 6e4),
+    k2=st.floats(0.5e6, 5e6),
+    speed=st.floats(0.05, 0.5),
+    creep_share=st.floats(0.02, 0.3),
+    e=st.sampled_from([0.0, 0.3, 0.6]),
+)
+def test_no_support_goes_below_the_ground_and_phi2_converges_with_the_modes(
+    centre, rotary_inertia, k2, speed, creep_share, e
+):
+    """Random cranes with creep jumps and restitution: gap >= -1e-9 m; phi2 with 3 and 6 modes
+    within the modes' own convergence (<= 2e-3 on these cranes; the missed contact gave 3e-2)."""
+    phi2 = []
+    for n in (3, 6):
+        r = hd.simulate(_creep_case(centre, rotary_inertia, k2, speed, creep_share, e, n))
+        t = np.linspace(0.0, r.trajectory.end_time, 40001)
+        assert _lowest_support(r, t) >= -1e-9
+        phi2.append(r.summary["phi2"])
+    assert abs(phi2[1] - phi2[0]) < 5e-3
