@@ -273,3 +273,36 @@ def test_design_check_exits_1_when_a_check_fails(tmp_path, capsys):
     passing.write_text(slow + '\n[design]\ndrive_class = "HD2"\nhoisting_class = "HC4"\n')
     assert main(["design", str(passing), "--json", "--check"]) == 0
     assert all(c["ok"] for c in json.loads(capsys.readouterr().out)["checks"])
+
+
+def test_the_whole_drive_profile_peak_beside_phi2(tmp_path, capsys):
+    """The paper's crane on the ground with a 0.3 m/s² drive: the whole HD3 profile (creep until
+    lift-off, then the ramp to rated speed) peaks at 1.0697 (an independent regime-switching model),
+    above EN 13001-2's HC2 value 1.0545, while phi2 with the creep held is 1.0284."""
+    f = tmp_path / "hd3.toml"
+    f.write_text(
+        hd.builtin_case_text("paper-on-ground").replace("# acceleration = 0.3", "acceleration = 0.3")
+        + '\n[design]\ndrive_class = "HD3"\nhoisting_class = "HC2"\ncreep_speed = 0.0133\n'
+    )
+    assert main(["design", str(f), "--json", "--out", str(tmp_path / "o")]) == 0
+    d = json.loads(capsys.readouterr().out)
+    hd3 = next(
+        lc for lc in d["load_cases"] if (lc["drive_class"], lc["load_combination"]) == ("HD3", "A1/B1")
+    )
+    assert hd3["design_phi2"] == pytest.approx(1.0284, abs=5e-5)
+    assert hd3["en13001_phi2"]["HC2"] == pytest.approx(1.0545, abs=5e-5)
+    assert hd3["profile_phi2"] == pytest.approx(1.0697, abs=5e-5)
+    assert "until lift-off, then ramps to 0.133 m/s" in hd3["profile"]
+    # a profile that lifts off at the rated speed: its phi2 is the whole profile's peak
+    hd1 = next(lc for lc in d["load_cases"] if lc["drive_class"] == "HD1")
+    assert hd1["profile_phi2"] == hd1["simulated"]["phi2"]
+    page = (tmp_path / "o" / "design.html").read_text()
+    assert "φ5 (EN 13001-2:2014 4.2.3.1)" in page and "whole profile peaks at 1.0697" in page
+
+
+def test_without_an_acceleration_the_note_says_why_there_is_no_profile_value():
+    case = hd.builtin_case("paper-on-ground").replace(
+        design={"drive_class": "HD3", "hoisting_class": "HC2", "creep_speed": 0.0133}
+    )
+    hd3 = next(lc for lc in design(case).load_cases if lc.drive_class == "HD3")
+    assert hd3.profile_phi2 is None and "give hoist.acceleration" in hd3.profile

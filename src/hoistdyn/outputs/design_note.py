@@ -62,6 +62,27 @@ def phi2_classes_figure(result: DesignResult):
     return fig
 
 
+def _profile_warning(result: DesignResult) -> str:
+    """Where the whole profile's peak exceeds the assumed class's phi2: say so, and what covers it."""
+    hc = result.inputs.hoisting_class
+    if hc is None:
+        return ""
+    over = [
+        lc
+        for lc in result.load_cases
+        if lc.profile_phi2 is not None
+        and lc.profile_phi2 > lc.en_phi2[hc]
+        and lc.summary["phi2"] <= lc.en_phi2[hc]
+    ]
+    items = "".join(
+        f"<li>{lc.drive_class} {lc.combination}: the whole profile peaks at {lc.profile_phi2:.4f}, above "
+        f"{hc}'s φ2 = {lc.en_phi2[hc]:.4f} (the lift-off alone: {lc.summary['phi2']:.4f}); the "
+        "acceleration after lift-off must be covered by φ5 (EN 13001-2:2014 4.2.3.1)</li>"
+        for lc in over
+    )
+    return f"<ul class='bad'>{items}</ul>" if items else ""
+
+
 def monte_carlo_figure(result: DesignResult):
     """Histogram of the Monte Carlo phi2 of the chosen class, with its percentiles and the code."""
     mcs = [lc for lc in result.load_cases if lc.monte_carlo]
@@ -176,6 +197,20 @@ def design_html(result: DesignResult, images: dict[str, bytes]) -> str:
                 for lc in result.load_cases
             ],
         ),
+        "<h2>The hoist load over the whole drive profile</h2>"
+        "<p>φ2 is the hoist load of the lift-off at the class's characteristic speed. A drive that "
+        "lifts off slowly and then accelerates the hanging load to the rated speed loads the hoist "
+        "again: that is EN 13001-2:2014's φ5 (4.2.3.1, loads from the acceleration of drives), not "
+        "φ2. The peak over the whole profile, beside φ2:</p>",
+        _table(
+            ["class", "combination", "φ2 simulated", "peak over the whole profile / m g", "profile"],
+            [
+                [lc.drive_class, lc.combination, lc.summary["phi2"], lc.profile_phi2, lc.profile]
+                for lc in result.load_cases
+                if not lc.summary["error"]
+            ],
+        ),
+        _profile_warning(result),
         "<p>The girder: the paper's deflection amplification (eq. 32, dynamic over static deflection "
         "under the hanging payload) is not EN 13001-2's φ1 (the self-weight excitation factor).</p>",
         _table(

@@ -107,6 +107,31 @@ def drive_profile(inputs: DesignInputs, drive_class: str, combination: str) -> t
     return {"speed": speed, **ramp}, start.format(speed) + why
 
 
+#: why a load case has no peak over the whole drive profile
+NO_PROFILE_WITHOUT_RAMP = (
+    "no [hoist] acceleration: the change from the lift-off speed to the rated speed would be a jump "
+    "(an infinite acceleration), which the model cannot size; give hoist.acceleration"
+)
+
+
+def whole_profile(inputs: DesignInputs, hoist: dict) -> tuple[dict | None, str]:
+    """The ``[hoist]`` table of the whole drive profile of a load case: its lift-off speed held until
+    lift-off, then the ramp to the rated speed (EN 13001-2 HD2/HD3: the creep, then full speed).
+    Returns (None, why) where there is none: no acceleration given, or a profile already at the
+    rated speed (then its phi2 is the whole profile's peak)."""
+    v, a = inputs.rated_speed, inputs.acceleration
+    lift = hoist.get("creep_speed", hoist["speed"]) if "creep" in hoist else hoist["speed"]
+    if "creep" in hoist and not isinstance(hoist["creep"], str):  # HD2 with a creep time: as given
+        return None, "the profile switches to the rated speed at the operator's time: phi2 is its peak"
+    if lift >= v:
+        return None, "the drive lifts off at the rated speed: phi2 is the peak of the whole profile"
+    if a is None:
+        return None, NO_PROFILE_WITHOUT_RAMP
+    return {"speed": v, "acceleration": a, "creep_speed": lift, "creep": "until-lift-off"}, (
+        f"{lift:.4g} m/s until lift-off, then ramps to {v:.4g} m/s at {a:g} m/s²"
+    )
+
+
 def profile_case(case: Case, hoist: dict, release: dict | None = None) -> Case:
     """``case`` with the drive ``hoist`` (and a payload release), without its ``[design]`` table."""
     data = case.model_dump(exclude_none=True)
@@ -130,6 +155,10 @@ class LoadCase:
     en_phi2: dict[str, float]  # hoisting class -> EN 13001-2 phi2 at v_h
     reached_class: str
     monte_carlo: dict | None = None
+    #: peak hoist load / (m g) over the whole drive profile (lift-off speed, then the ramp to the
+    #: rated speed), and the profile in words or why there is no such value
+    profile_phi2: float | None = None
+    profile: str = ""
 
     @property
     def phi2(self) -> float:
@@ -161,6 +190,8 @@ class LoadCase:
             "design_phi2": self.phi2,
             "en13001_phi2": self.en_phi2,
             "hoisting_class_reached": self.reached_class,
+            "profile_phi2": self.profile_phi2,
+            "profile": self.profile,
             "monte_carlo": None
             if self.monte_carlo is None
             else {k: v for k, v in self.monte_carlo.items() if k != "samples"},
@@ -255,7 +286,15 @@ def design(case: Case, *, scheduler=None, progress=None) -> DesignResult:
     warn(preflight(cases[0]))  # the budget and the unit slips, before any work
     for pc in cases[1:]:
         preflight(pc)
-    rows = summaries(cases)
+    # the whole drive profile of each load case that lifts off below the rated speed: the ramp after
+    # lift-off raises the hoist load, which phi2 (the lift-off alone) does not see; same engine batch
+    wholes = [whole_profile(inputs, hoist) for _, _, hoist, _ in plan]
+    ramps = {j: profile_case(case, h) for j, (h, _) in enumerate(wholes) if h is not None}
+    for j, pc in ramps.items():  # time to reach the rated speed, then the case's own duration
+        ramp_time = (inputs.rated_speed - wholes[j][0]["creep_speed"]) / inputs.acceleration
+        ramps[j] = pc.replace(analysis={"duration": pc.analysis.duration + ramp_time})
+    all_rows = summaries(cases + list(ramps.values()))
+    rows, profile_rows = all_rows[: len(cases)], dict(zip(ramps, all_rows[len(cases) :]))
     errors = [f"{dc} {comb}: {r['error']}" for (dc, comb, _, _), r in zip(plan, rows) if r["error"]]
     load_cases = []
     for (dc, comb, _, text), pc, row in zip(plan, cases, rows):
@@ -263,6 +302,16 @@ def design(case: Case, *, scheduler=None, progress=None) -> DesignResult:
         vh = rule.speed(inputs.rated_speed, inputs.creep_speed)
         en = {hc: float(codes.en13001_phi2(vh, hc, dc, comb)) for hc in codes.HOISTING_CLASSES}
         lc = LoadCase(dc, comb, vh, str(rule), text, row, en, "")
+        j = len(load_cases)
+        lc.profile = wholes[j][1]
+        if j in profile_rows:
+            pr = profile_rows[j]
+            if pr["error"]:
+                lc.profile = f"{lc.profile}: {pr['error']}"
+            else:
+                lc.profile_phi2 = pr["phi2"]
+        elif wholes[j][1] != NO_PROFILE_WITHOUT_RAMP and not row["error"]:
+            lc.profile_phi2 = row["phi2"]  # the run is the whole profile already
         if dc == inputs.drive_class and spec.uncertain and not row["error"]:
             df = sample(
                 pc,
