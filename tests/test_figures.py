@@ -183,3 +183,31 @@ def test_the_check_finds_what_the_issue_reported():
     with pytest.raises(AssertionError, match="not in the legend"):
         check(fig, "unexplained mark")
     plt.close("all")
+
+
+def test_sweep_figures_label_their_axes_with_units(paper):
+    """Sweep figures labelled axes with bare case paths (`hoist.speed`) and no units."""
+    import matplotlib.pyplot as plt
+
+    df = hd.sweep(paper, {"hoist.speed": [0.1, 0.2], "payload.centre": [3.5, 4.3]})
+    fig = plots.sweep_map_figure(df, "hoist.speed", "payload.centre")
+    assert (
+        fig.axes[0].get_xlabel() == "hoist.speed (m/s)" and fig.axes[0].get_ylabel() == "payload.centre (m)"
+    )
+    plt.close(fig)
+    fig = plots.sweep_line_figure(df[df["payload.centre"] == 3.5], "hoist.speed")
+    assert fig.axes[0].get_xlabel() == "hoist.speed (m/s)"
+    plt.close(fig)
+    fig = plots.phi2_speed_figure(df, "hoist.speed", ["payload.centre"])
+    legend = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert "payload.centre = 3.5 m" in legend
+    plt.close(fig)
+
+
+def test_the_payload_figures_give_the_time_mean_a_unit(paper_result):
+    import matplotlib.pyplot as plt
+
+    fig = plots.payload_lifting_figure(paper_result.to_xarray(), "payload_angle")
+    legend = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert any(t.startswith("time mean") and t.endswith("deg") for t in legend), legend
+    plt.close(fig)

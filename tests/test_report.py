@@ -230,6 +230,9 @@ def test_the_case_inputs_table_shows_every_input_in_full(tmp_path):
     assert cells["ground.supports"] == "[2, 5.7]"
     assert cells["design.uncertain.hoist.speed"] == "[uniform, 0.1, 0.15]"
     assert cells["carriage[1].position"] == "5.7"
+    units = {r[0]: r[2] for r in p.rows if len(r) >= 3}
+    assert units["bending_stiffness_EI"] == "N m²" and units["rope_stiffness"] == "N/m"  # derived inputs
+    assert units["hoist.speed"] == "m/s" and units["ground.supports"] == "m"
     dumped = dict(_flatten_inputs(case.model_dump(exclude_none=True)))
     assert set(dumped) <= set(cells)  # every input has its row
 

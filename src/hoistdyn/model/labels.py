@@ -25,3 +25,46 @@ def carriage_peak(i: int) -> str:
 def rope(i: int) -> str:
     """ "rope 1 (left)" for the ropes in the model's order, left to right."""
     return f"rope {i + 1} ({('left', 'right')[i]})"
+
+
+#: the SI unit of each case-file key (the last part of a path: beam.span, carriage[0].rope.stiffness)
+UNITS = {
+    "span": "m",
+    "mass": "kg",
+    "elastic_modulus": "Pa",
+    "second_moment": "m⁴",
+    "position": "m",
+    "stiffness": "N/m",
+    "length": "m",
+    "diameter": "m",
+    "rotary_inertia": "kg m²",
+    "centre": "m",
+    "speed": "m/s",
+    "time_step": "s",
+    "duration": "s",
+    "gravity": "m/s²",
+    "wire_lay_angle": "deg",
+    "strand_lay_angle": "deg",
+    "mass_per_length": "kg/m",
+    "h": "m",
+    "h1": "m",
+    "h2": "m",
+    "h3": "m",
+    "h4": "m",
+    "b": "m",
+    "acceleration": "m/s²",
+    "creep_speed": "m/s",
+    "slack": "m",
+    "damping": "N s/m",
+    "supports": "m",
+    "section_modulus": "m³",
+    "release_time": "s",
+    "creep_time": "s",
+}
+
+
+def path_label(path: str) -> str:
+    """An axis label for a case path: the path and its unit, e.g. "hoist.speed (m/s)"."""
+    key = path.split(".")[-1].split("[")[0]
+    unit = UNITS.get(key)
+    return f"{path} ({unit})" if unit else path

@@ -118,7 +118,7 @@ def payload_lifting_figure(ds: xr.Dataset, var: str):
     if var != "payload_displacement":
         _peak(ax, t, y, ".4g", unit, lowest=True, color="C2", what="min", since_lift_off=True)
         mean = float(np.trapezoid(lift[var], lift.lifting_time) / float(lift.lifting_time[-1]))
-        ax.axhline(mean * scale, color="C3", lw=0.8, ls=":", label=f"time mean {mean * scale:.3g}")
+        ax.axhline(mean * scale, color="C3", lw=0.8, ls=":", label=f"time mean {mean * scale:.3g} {unit}")
     _style(
         ax, "time since lift-off (s)", "payload " + label, f"{title} ({ds.attrs['formulation']} formulation)"
     )
@@ -419,7 +419,12 @@ def phi2_speed_figure(df, speed: str = "hoist.speed", group_by: list[str] | None
         for key, g in groups:
             g = g.sort_values(speed)
             label = (
-                ", ".join(f"{p} = {k:.4g}" for p, k in zip(group_by or [], np.atleast_1d(key))) or "hoistdyn"
+                ", ".join(
+                    f"{p} = {k:.4g}"
+                    + (f" {labels.UNITS[p.split('.')[-1]]}" if p.split(".")[-1] in labels.UNITS else "")
+                    for p, k in zip(group_by or [], np.atleast_1d(key))
+                )
+                or "hoistdyn"
             )
             ax.plot(g[speed], g["phi2"], "o-", ms=3, lw=1.2, label=label)
     else:
@@ -458,7 +463,7 @@ def sweep_map_figure(df, x: str, y: str):
             ax.legend(
                 loc="lower right", bbox_to_anchor=(1.0, 1.0), fontsize=8, frameon=False, borderaxespad=0.2
             )
-        _style(ax, x, y)
+        _style(ax, labels.path_label(x), labels.path_label(y))
         ax.set_title(label.split(" (")[0], fontsize=10, pad=30 if len(bad) else 12)
     fig.tight_layout()
     return fig
@@ -470,6 +475,6 @@ def sweep_line_figure(df, x: str):
     fig, axes = plt.subplots(1, 2, figsize=(11, 3.8))
     for ax, (key, label, scale) in zip(axes, (("phi2", "dynamic factor φ2", 1.0), _girder_output(ok))):
         ax.plot(ok[x], ok[key] * scale, "o-", ms=3, lw=1.2)
-        _style(ax, x, label, label.split(" (")[0])
+        _style(ax, labels.path_label(x), label, label.split(" (")[0])
     fig.tight_layout()
     return fig

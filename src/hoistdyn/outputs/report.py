@@ -12,32 +12,6 @@ from .plots import CAPTIONS, run_images
 if TYPE_CHECKING:
     from ..results.simulate import SimulationResult
 
-UNITS = {
-    "span": "m",
-    "mass": "kg",
-    "elastic_modulus": "Pa",
-    "second_moment": "m⁴",
-    "position": "m",
-    "stiffness": "N/m",
-    "length": "m",
-    "diameter": "m",
-    "rotary_inertia": "kg m²",
-    "centre": "m",
-    "speed": "m/s",
-    "time_step": "s",
-    "duration": "s",
-    "gravity": "m/s²",
-    "wire_lay_angle": "deg",
-    "strand_lay_angle": "deg",
-    "mass_per_length": "kg/m",
-    "h": "m",
-    "h1": "m",
-    "h2": "m",
-    "h3": "m",
-    "h4": "m",
-    "b": "m",
-}
-
 CSS = """body{font-family:system-ui,sans-serif;max-width:60em;margin:2em auto;color:#222}
 table{border-collapse:collapse;margin:0.5em 0 1.5em}td,th{border:1px solid #bbb;padding:0.25em 0.6em}
 th{background:#eee}td.n{text-align:right;font-variant-numeric:tabular-nums}.bad{color:#b00;font-weight:bold}
@@ -54,7 +28,7 @@ def _flatten(d, prefix=""):
             for i, item in enumerate(v):
                 yield from _flatten(item, f"{path}[{i}].")
         else:
-            yield path, v, UNITS.get(k, "")
+            yield path, v, labels.UNITS.get(k, "")
 
 
 class Styled(NamedTuple):
@@ -277,15 +251,17 @@ def html_report(
             f"<figcaption>{html.escape(CAPTIONS.get(name, ''))} <code>{html.escape(name)}</code>"
             "</figcaption></figure>"
         )
-    from ..results.provenance import derived_inputs, provenance
+    from ..results.provenance import DERIVED_UNITS, derived_inputs, provenance
 
     derived = [
-        [k, ", ".join(f"{x:.6g}" for x in v) if isinstance(v, list) else float(v), ""]
+        [k, ", ".join(f"{x:.6g}" for x in v) if isinstance(v, list) else float(v), DERIVED_UNITS[k]]
         for k, v in derived_inputs(case).items()
     ]
     parts.append(
         _table(
-            "Derived inputs (EI eq. 29, rho A eq. 2, k eq. 31, l1, l2)", ["quantity", "value", ""], derived
+            "Derived inputs (EI eq. 29, rho A eq. 2, k eq. 31, l1, l2)",
+            ["quantity", "value", "unit"],
+            derived,
         )
     )
     parts.append(_table("Provenance", ["", "value"], [[k, v] for k, v in provenance(case).items()]))

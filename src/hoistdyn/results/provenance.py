@@ -18,6 +18,17 @@ except PackageNotFoundError:  # pragma: no cover - run from a source tree withou
     __version__ = "0+unknown"
 
 
+#: the SI unit of each derived input
+DERIVED_UNITS = {
+    "bending_stiffness_EI": "N m²",
+    "mass_per_length_rhoA": "kg/m",
+    "rope_stiffness": "N/m",
+    "arm_l1": "m",
+    "arm_l2": "m",
+    "carriage_positions": "m",
+}
+
+
 def derived_inputs(case: Case) -> dict[str, float | list[float]]:
     """The inputs the model computes from the case file, in SI units (eq. 2, 29, 31)."""
     l1, l2 = case.arms
