@@ -306,3 +306,39 @@ def test_without_an_acceleration_the_note_says_why_there_is_no_profile_value():
     )
     hd3 = next(lc for lc in design(case).load_cases if lc.drive_class == "HD3")
     assert hd3.profile_phi2 is None and "give hoist.acceleration" in hd3.profile
+
+
+def test_the_design_figure_footnote_clears_the_axis_label_and_the_checked_class_is_on_top():
+    """The footnote overlapped the x-axis label; the checked class's marker hid under another's."""
+    import matplotlib.pyplot as plt
+
+    from hoistdyn.outputs.design_note import phi2_classes_figure
+
+    case = hd.builtin_case("paper-on-ground").replace(
+        design={"drive_class": "HD3", "hoisting_class": "HC2", "creep_speed": 0.0133}
+    )
+    fig = phi2_classes_figure(design(case))
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    ax = fig.axes[0]
+    label = ax.xaxis.label.get_window_extent(renderer)
+    notes = [t.get_window_extent(renderer) for t in fig.texts]
+    assert notes and not any(label.overlaps(n) for n in notes)
+    assert all(n.y1 < label.y0 for n in notes)  # below it
+    lines = {ln.get_label(): ln for ln in ax.get_lines()}
+    top = max(ln.get_zorder() for ln in ax.get_lines())
+    assert lines["HD3 A1/B1 (simulated, checked)"].get_zorder() == top
+    assert (
+        lines["HD3 A1/B1 (simulated, checked)"].get_markersize()
+        > lines["HD2 A1/B1 (simulated)"].get_markersize()
+    )
+    plt.close(fig)
+
+
+def test_the_checks_carry_their_units():
+    """The checks table had no units: a deflection in m and a moment in N m beside factors."""
+    case = hd.builtin_case("paper-on-ground").replace(design={"drive_class": "HD2", "hoisting_class": "HC2"})
+    checks = design(case).to_dict()["checks"]
+    units = {c["check"].split(": ", 1)[1].split(" <=")[0]: c["unit"] for c in checks}
+    assert units["simulated phi2"] == "1" and units["girder deflection with self-weight"] == "m"
+    assert units["girder bending moment with self-weight"] == "N m"

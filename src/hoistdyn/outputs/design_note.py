@@ -25,24 +25,28 @@ MARKERS = {"HD1": "o", "HD2": "s", "HD3": "^", "HD4": "D", "HD5": "v"}
 
 def phi2_classes_figure(result: DesignResult):
     """Simulated phi2 of every drive class and load combination against v_h, with the HC lines."""
-    fig, ax = plt.subplots(figsize=(8.2, 4.4))
+    fig, ax = plt.subplots(figsize=(8.2, 4.9))
     vmax = result.inputs.rated_speed
     v = np.linspace(0.0, 1.05 * vmax, 50)
     for hc, ls in zip(codes.HOISTING_CLASSES, ["-", "--", "-.", ":"]):
         ax.plot(v, codes.en13001_phi2(v, hc), color="0.35", ls=ls, lw=0.9, label=f"EN 13001-2 {hc}")
+    checked = result.inputs.drive_class
     for lc in result.load_cases:
         if lc.summary["error"]:
             continue
         filled = lc.combination == "A1/B1"
+        mine = lc.drive_class == checked  # the checked class on top, larger, edged in black
         ax.plot(
             lc.characteristic_speed,
             lc.phi2,
             MARKERS[lc.drive_class],
-            ms=7,
+            ms=10 if mine else 6,
             mfc=f"C{int(lc.drive_class[2]) - 1}" if filled else "none",
-            mec=f"C{int(lc.drive_class[2]) - 1}",
+            mec="k" if mine else f"C{int(lc.drive_class[2]) - 1}",
+            mew=1.4 if mine else 1.0,
+            zorder=5 if mine else 3,
             ls="none",
-            label=f"{lc.drive_class} {lc.combination} (simulated)",
+            label=f"{lc.drive_class} {lc.combination} (simulated{', checked' if mine else ''})",
         )
     ax.set_xlabel("characteristic hoisting speed v_h (m/s)")
     ax.set_ylabel("φ2 = max hoist load / (m g)")
@@ -58,7 +62,8 @@ def phi2_classes_figure(result: DesignResult):
         fontsize=8,
         color="0.3",
     )
-    fig.tight_layout(rect=(0, 0.08, 1, 1))
+    # fixed margins: the legend right of the axes, the footnote below the x-axis label
+    fig.subplots_adjust(left=0.09, right=0.7, top=0.92, bottom=0.2)
     return fig
 
 
@@ -119,7 +124,7 @@ def design_images(result: DesignResult) -> dict[str, bytes]:
     ):
         fig = maker(result)
         if fig is not None:
-            out[name] = png_bytes(fig)
+            out[name] = png_bytes(fig, tight=name != "design_phi2_classes.png")
             plt.close(fig)
     return out
 
@@ -154,12 +159,13 @@ def design_html(result: DesignResult, images: dict[str, bytes]) -> str:
         parts += [
             "<h2>Checks</h2>",
             _table(
-                ["check", "simulated", "limit", "ok", "clause"],
+                ["check", "simulated", "limit", "unit", "ok", "clause"],
                 [
                     [
                         c["check"],
                         c["simulated"],
                         c["limit"],
+                        "— (a factor)" if c["unit"] == "1" else c["unit"],
                         Styled("✓", "ok") if c["ok"] else Styled("✗", "bad"),
                         c["clause"],
                     ]
@@ -189,7 +195,7 @@ def design_html(result: DesignResult, images: dict[str, bytes]) -> str:
                     lc.combination,
                     lc.speed_rule,
                     lc.characteristic_speed,
-                    lc.drive,
+                    Styled(lc.drive, "drive"),
                     lc.phi2 if not lc.summary["error"] else lc.summary["error"],
                     *[lc.en_phi2[h] for h in codes.HOISTING_CLASSES],
                     lc.reached_class,
@@ -205,7 +211,13 @@ def design_html(result: DesignResult, images: dict[str, bytes]) -> str:
         _table(
             ["class", "combination", "φ2 simulated", "peak over the whole profile / m g", "profile"],
             [
-                [lc.drive_class, lc.combination, lc.summary["phi2"], lc.profile_phi2, lc.profile]
+                [
+                    lc.drive_class,
+                    lc.combination,
+                    lc.summary["phi2"],
+                    "—" if lc.profile_phi2 is None else lc.profile_phi2,
+                    lc.profile,
+                ]
                 for lc in result.load_cases
                 if not lc.summary["error"]
             ],

@@ -335,12 +335,13 @@ def mode_shape_figure(result: SimulationResult, n: int | None = None):
     return fig
 
 
-def png_bytes(fig, dpi: int = 110) -> bytes:
-    """The figure as PNG (and closed)."""
+def png_bytes(fig, dpi: int = 110, *, tight: bool = True) -> bytes:
+    """The figure as PNG (and closed); ``tight=False`` keeps the figure's own margins."""
     import io
 
     buf = io.BytesIO()
-    fig.tight_layout()
+    if tight:
+        fig.tight_layout()
     fig.savefig(buf, format="png", dpi=dpi)
     plt.close(fig)
     return buf.getvalue()

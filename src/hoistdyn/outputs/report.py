@@ -12,11 +12,11 @@ from .plots import CAPTIONS, run_images
 if TYPE_CHECKING:
     from ..results.simulate import SimulationResult
 
-CSS = """body{font-family:system-ui,sans-serif;max-width:60em;margin:2em auto;color:#222}
+CSS = """body{font-family:system-ui,sans-serif;max-width:75em;margin:2em auto;color:#222}
 table{border-collapse:collapse;margin:0.5em 0 1.5em}td,th{border:1px solid #bbb;padding:0.25em 0.6em}
 th{background:#eee}td.n{text-align:right;font-variant-numeric:tabular-nums}.bad{color:#b00;font-weight:bold}
 .ok{color:#070}img{max-width:100%;border:1px solid #ddd;margin:0.3em 0}
-figure{margin:1em 0 2em}figcaption{font-size:0.9em;color:#444}"""
+figure{margin:1em 0 2em}figcaption{font-size:0.9em;color:#444}td.drive{min-width:16em}"""
 
 
 def _flatten(d, prefix=""):

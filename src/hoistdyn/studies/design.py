@@ -353,12 +353,13 @@ def design(case: Case, *, scheduler=None, progress=None) -> DesignResult:
     return result
 
 
-def _check(check: str, simulated: float, limit: float, clause: str) -> dict:
-    """One verdict of the design note: the simulated value against its limit, with the clause."""
+def _check(check: str, simulated: float, limit: float, clause: str, unit: str = "1") -> dict:
+    """One verdict of the design note: the simulated value against its limit [unit], with the clause."""
     return {
         "check": check,
         "simulated": simulated,
         "limit": limit,
+        "unit": unit,
         "ok": bool(simulated <= limit),
         "clause": clause,
     }
@@ -390,12 +391,14 @@ def _checks(result: DesignResult) -> list[dict]:
                 s["total_max_beam_deflection"],
                 _design_deflection(result.case, code),
                 f"{tag}; self-weight with phi1 = 1",
+                "m",
             ),
             _check(
                 f"{name}: girder bending moment with self-weight {static}",
                 s["total_max_bending_moment"],
                 static_design_moment(result.case, code),
                 f"{tag}; self-weight with phi1 = 1",
+                "N m",
             ),
         ]
     return out
@@ -433,6 +436,7 @@ def _phi3_checks(phi3: dict) -> list[dict]:
             "check": "least hoist load after the release >= EN 13001-2 phi3 x m g",
             "simulated": phi3["simulated"],
             "limit": phi3["en13001_phi3"],
+            "unit": "1",
             "ok": bool(phi3["simulated"] >= phi3["en13001_phi3"]),
             "clause": f"{codes.EN13001} 4.2.2.3",
         }
