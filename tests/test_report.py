@@ -246,3 +246,18 @@ def _flatten_inputs(d, prefix=""):
                 yield from _flatten_inputs(item, f"{prefix}{k}[{i}].")
         else:
             yield f"{prefix}{k}", v
+
+
+def test_the_report_and_the_terminal_use_the_same_units(paper_result, capsys):
+    """The CLI printed kN and kN m, the report N and N m."""
+    p = _Cells()
+    p.feed(html_report(paper_result, None, {}))
+    rows = {r[0]: r for r in p.rows if len(r) == 3}
+    s = paper_result.summary
+    f = rows["F, max (F1 + F2)"]
+    assert f[2] == "kN" and float(f[1]) == pytest.approx(s["max_rope_force_sum"] / 1e3, rel=1e-5)
+    m = rows["max bending moment with self-weight"]
+    assert m[2] == "kN m" and float(m[1]) == pytest.approx(s["total_max_bending_moment"] / 1e3, rel=1e-5)
+    assert main(["run", "paper"]) == 0
+    out = capsys.readouterr().out
+    assert "max rope force sum F (kN)" in out and "with self-weight (kN m)" in out

@@ -153,35 +153,33 @@ def html_report(
         ],
         [f"y_s, static deflection at x of {G}", float(s["static_deflection"]), "m"],
         ["max |girder deflection| with self-weight", float(s["total_max_beam_deflection"]), "m"],
-        [f"{labels.MOMENT}, max bending moment of the ropes' loads", float(s["max_bending_moment"]), "N m"],
+        [f"{labels.MOMENT}, max bending moment of the ropes' loads", s["max_bending_moment"] / 1e3, "kN m"],
         [
             f"x, t of {labels.MOMENT}",
             f"{s['max_bending_moment_position']:.4g} m, {s['max_bending_moment_time']:.4g} s",
             "",
         ],
-        ["max bending moment, payload hanging at rest", float(s["static_bending_moment"]), "N m"],
+        ["max bending moment, payload hanging at rest", s["static_bending_moment"] / 1e3, "kN m"],
         [
             "max bending moment of the self-weight (girder, carriages)",
-            float(s["self_weight_bending_moment"]),
-            "N m",
+            s["self_weight_bending_moment"] / 1e3,
+            "kN m",
         ],
-        ["max bending moment with self-weight", float(s["total_max_bending_moment"]), "N m"],
+        ["max bending moment with self-weight", s["total_max_bending_moment"] / 1e3, "kN m"],
         [
             "max bending stress with self-weight (M / W)",
-            float(s["max_bending_stress"])
-            if s["max_bending_stress"] is not None
-            else "no section modulus given",
-            "Pa",
+            "no section modulus given" if s["max_bending_stress"] is None else s["max_bending_stress"] / 1e6,
+            "MPa",
         ],
-        ["F, max (F1 + F2)", float(s["max_rope_force_sum"]), "N"],
-        ["max F1, F2 (left, right rope)", " / ".join(f"{v:.6g}" for v in s["max_rope_force"]), "N"],
-        ["min F1, F2 after lift-off", " / ".join(f"{v:.6g}" for v in s["min_rope_force"]), "N"],
+        ["F, max (F1 + F2)", s["max_rope_force_sum"] / 1e3, "kN"],
+        ["max F1, F2 (left, right rope)", " / ".join(f"{v / 1e3:.6g}" for v in s["max_rope_force"]), "kN"],
+        ["min F1, F2 after lift-off", " / ".join(f"{v / 1e3:.6g}" for v in s["min_rope_force"]), "kN"],
         [
             "supports leave the ground (a / b)",
             " / ".join(f"{v:.6g}" for v in s["support_lift_off_times"]),
             "s",
         ],
-        ["max support reaction", float(s["max_support_reaction"]), "N"],
+        ["max support reaction", s["max_support_reaction"] / 1e3, "kN"],
         ["rope slack events / landings", f"{s['slack_events']} / {s['landings']}", ""],
         [f"φ1 = {G} / y_s (eq. 32)", float(s["phi1"]), ""],
         ["φ2 = F / (m g) (eq. 33)", float(s["phi2"]), ""],
@@ -224,7 +222,7 @@ def html_report(
         checks.append(
             [
                 "ropes after lift-off (tension-only)",
-                f"least force {least:.4g} N, {s['slack_events']} slack events",
+                f"least force {least / 1e3:.4g} kN, {s['slack_events']} slack events",
                 Styled("a rope goes slack", "bad") if least <= 0 else Styled("ropes stay taut", "ok"),
             ]
         )
@@ -232,7 +230,7 @@ def html_report(
         checks.append(
             [
                 "smallest rope force after lift-off (linear ropes may push)",
-                f"{least:.4g} N",
+                f"{least / 1e3:.4g} kN",
                 Styled(
                     "a rope would push: use tension-only ropes"
                     + (" (with formulation = consistent)" if a.formulation == "paper" else ""),
