@@ -365,7 +365,8 @@ def reference(d: dict, dt: float = 2e-5) -> dict:
             dense_output=True,
         )
         seg_mode = {k_: list(v) if isinstance(v, list) else v for k_, v in mode.items()}
-        hit = [(e.name, te[0]) for e, te in zip(ev, sol.t_events) if len(te)]
+        # (no events at all, e.g. linear ropes after the release: solve_ivp gives None)
+        hit = [(e.name, te[0]) for e, te in zip(ev, sol.t_events or []) if len(te)]
         t_new = sol.t[-1]
         segments.append((t, t_new, sol.sol, seg_mode))
         s = sol.y[:, -1].copy()

@@ -24,6 +24,7 @@ import sys
 import numpy as np
 import pytest
 
+import hoistdyn as hd
 from lift_off_reference import read_case, reference
 
 CASES = {
@@ -165,6 +166,11 @@ CASES["fast_hoist_compliant_landings"] = (
     CASES["fast_hoist_plastic_landing"]
     .replace("supports = [2.0, 5.7]", "supports = [2.0, 5.7]\nstiffness = 1.0e8\ndamping = 1.0e3")
     .replace("plastic landing", "landings on a compliant ground")
+)
+# the paper's crane with its linear ropes (no event after the release: the reference's path without
+# events)
+CASES["release_linear_ropes"] = hd.paper_case_text().replace(
+    'formulation = "consistent"', 'formulation = "consistent"\nropes = "linear"'
 )
 CASES["grab_release_slack"] = """name = "grab lets 65 % go after lift-off"
 [beam]

@@ -398,7 +398,20 @@ def test_ctrl_c_stops_a_sweep_at_once(tmp_path):
         stderr=subprocess.PIPE,
         text=True,
     )
-    time.sleep(6.0)  # imported and inside the first chunk
+    # wait for the line that says the sweep starts (the import and any compiling come before it;
+    # a fixed sleep flaked under load), then let it enter its first chunk
+    import select
+
+    deadline = time.monotonic() + 120
+    started = False
+    while not started and time.monotonic() < deadline:
+        if select.select([p.stderr], [], [], 1.0)[0]:
+            line = p.stderr.readline()
+            if not line:
+                break
+            started = line.startswith("hoistdyn sweep: 1,000 cases")
+    assert started, "the sweep did not say that it started"
+    time.sleep(1.0)
     assert p.poll() is None, p.stderr.read()
     sent = time.monotonic()
     p.send_signal(signal.SIGINT)
@@ -480,3 +493,32 @@ def test_a_section_modulus_in_the_wrong_unit_warns(paper, modulus, warns):
     """beam.section_modulus = 1.4e4 (cm³ as m³) gave sigma = 5e-5 MPa with no warning."""
     messages = preflight(paper.replace(beam={"section_modulus": modulus}))
     assert any("beam.section_modulus" in m for m in messages) == warns, messages
+
+
+def _warned(case, text: str) -> bool:
+    return any(text in m for m in preflight(case))
+
+
+@pytest.mark.parametrize("side, factor", [("above", 1.01), ("below", 0.99)])
+def test_a_girder_above_1_khz_warns_just_outside_and_not_just_inside(paper, side, factor):
+    """The f1 > 1 kHz warning never fired in a test. f1 by Rayleigh (closed form): the mid-span
+    flexibility L^3 / 48 EI carrying half the girder and the carriages."""
+    moving = 0.5 * paper.beam.mass + sum(c.mass for c in paper.carriage)
+    ei = (2 * np.pi * 1000.0 * factor) ** 2 * paper.beam.span**3 * moving / 48
+    case = paper.replace(beam={"second_moment": ei / paper.beam.elastic_modulus})
+    assert _warned(case, "above 1 kHz") == (side == "above")
+
+
+@pytest.mark.parametrize("ratio, warns", [(100.5, True), (99.5, False), (1.0e-3, True), (1.01e-3, False)])
+def test_a_payload_far_from_the_girder_mass_warns(paper, ratio, warns):
+    """payload.mass over 100 girder masses (tonnes as kg) or at most 1/1000 (kg as g)."""
+    case = paper.replace(payload={"mass": ratio * paper.beam.mass})
+    assert _warned(case, "times the girder's") == warns
+
+
+@pytest.mark.parametrize("diameter, warns", [(0.201, True), (0.199, False)])
+def test_a_rope_diameter_over_20_cm_warns(diameter, warns):
+    rope = f"diameter = {diameter}, elastic_modulus = 1.0e11, wire_lay_angle = 15.0, strand_lay_angle = 15.0"
+    text = hd.paper_case_text().replace("stiffness = 2.5e6", rope, 1)
+    assert "diameter" in text
+    assert _warned(hd.loads_case(text), "rope.diameter") == warns
