@@ -293,6 +293,7 @@ def test_the_whole_drive_profile_peak_beside_phi2(tmp_path, capsys):
     assert hd3["en13001_phi2"]["HC2"] == pytest.approx(1.0545, abs=5e-5)
     assert hd3["profile_phi2"] == pytest.approx(1.0697, abs=5e-5)
     assert "until lift-off, then ramps to 0.133 m/s" in hd3["profile"]
+    assert "HD3 A1/B1" in d["profile_exceeds_class"]  # the designer sees it in the JSON too
     # a profile that lifts off at the rated speed: its phi2 is the whole profile's peak
     hd1 = next(lc for lc in d["load_cases"] if lc["drive_class"] == "HD1")
     assert hd1["profile_phi2"] == hd1["simulated"]["phi2"]

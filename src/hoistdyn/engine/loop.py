@@ -359,7 +359,7 @@ def impact_velocities(model: CraneModel, zd: NDArray, closed: NDArray, landing: 
         # rigid body's bounces are infinitely many in a finite time), and no bounce too short for
         # the event search to resolve
         target = np.where(np.abs(pm) < BOUNCE_CUTOFF * np.maximum(np.abs(v).max(), 1e-300), 0.0, target)
-        chosen = None
+        chosen, rate = None, pm
         for k in range(1 << len(involved)):
             A = [involved[i] for i in range(len(involved)) if k >> i & 1]
             lam = np.zeros(2)
@@ -369,13 +369,12 @@ def impact_velocities(model: CraneModel, zd: NDArray, closed: NDArray, landing: 
             if np.all(lam >= -1e-12 * max(np.abs(lam).max(), 1e-300)) and np.all(
                 pp[involved] >= target[involved] - 1e-12 * max(np.abs(pm).max(), 1e-300)
             ):
-                chosen = lam
+                chosen, rate = lam, pp  # pp: each support point's rate after the impulse, up +
                 break
         if chosen is None:  # pragma: no cover - the LCP of a positive definite W always has a solution
             chosen = np.zeros(2)
         vn = v + inv_W.T @ chosen
         out[b, n:] = vn
-        rate = G[b] @ vn  # each support point's rate after the impulse, up +
         # (relative to the payload's own rates, as the plastic cut-off above: a bounce's roundoff
         # is no bounce)
         parting[b, involved] = rate[involved] > 1e-9 * max(np.abs(v).max(), 1e-300)

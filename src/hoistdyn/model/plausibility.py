@@ -97,13 +97,14 @@ SWEEP_CYCLES_PER_SECOND = 3.0e5
 def sweep_estimate(case: Case, cases: int, *, distributed: bool = False) -> dict:
     """The effort of a sweep of ``cases`` cases like ``case``: cycles in all and the seconds they take
     here. Refuses (CaseError) an in-process sweep over :data:`MAX_SWEEP_CYCLES`, before any work."""
-    cycles = cases * work_estimate(case)["cycles"]
+    per_case = work_estimate(case)["cycles"]
+    cycles = cases * per_case
     seconds = cycles / SWEEP_CYCLES_PER_SECOND
     if not distributed and cycles > MAX_SWEEP_CYCLES:
         raise CaseError(
             f"a sweep of {cases:,} cases would follow ~{cycles:.3g} cycles of vibration (~{_g(seconds)} s, "
             f"{_g(seconds / 3600)} h on 2 cores); the budget of a sweep in this process is "
-            f"{MAX_SWEEP_CYCLES:.0e} (~{MAX_SWEEP_CYCLES / work_estimate(case)['cycles']:,.0f} such cases). "
+            f"{MAX_SWEEP_CYCLES:.0e} (~{MAX_SWEEP_CYCLES / per_case:,.0f} such cases). "
             "Coarsen the grid (fewer values per path), split it, or run it on a Dask cluster "
             "(--scheduler ADDRESS or --workers N; sweep(..., scheduler=...))"
         )

@@ -70,20 +70,11 @@ def phi2_classes_figure(result: DesignResult):
 def _profile_warning(result: DesignResult) -> str:
     """Where the whole profile's peak exceeds the assumed class's phi2: say so, and what covers it."""
     hc = result.inputs.hoisting_class
-    if hc is None:
-        return ""
-    over = [
-        lc
-        for lc in result.load_cases
-        if lc.profile_phi2 is not None
-        and lc.profile_phi2 > lc.en_phi2[hc]
-        and lc.summary["phi2"] <= lc.en_phi2[hc]
-    ]
     items = "".join(
         f"<li>{lc.drive_class} {lc.combination}: the whole profile peaks at {lc.profile_phi2:.4f}, above "
         f"{hc}'s φ2 = {lc.en_phi2[hc]:.4f} (the lift-off alone: {lc.summary['phi2']:.4f}); the "
         "acceleration after lift-off must be covered by φ5 (EN 13001-2:2014 4.2.3.1)</li>"
-        for lc in over
+        for lc in result.profile_exceeds_class
     )
     return f"<ul class='bad'>{items}</ul>" if items else ""
 

@@ -214,6 +214,22 @@ class DesignResult:
     def of_class(self, drive_class: str) -> list[LoadCase]:
         return [lc for lc in self.load_cases if lc.drive_class == drive_class]
 
+    @property
+    def profile_exceeds_class(self) -> list[LoadCase]:
+        """The load cases whose lift-off stays within the assumed hoisting class's phi2 but whose
+        whole drive profile does not: the acceleration after lift-off is EN 13001-2:2014's phi5
+        (4.2.3.1), which must cover it."""
+        hc = self.inputs.hoisting_class
+        if hc is None:
+            return []
+        return [
+            lc
+            for lc in self.load_cases
+            if lc.profile_phi2 is not None
+            and lc.profile_phi2 > lc.en_phi2[hc]
+            and lc.summary["phi2"] <= lc.en_phi2[hc]
+        ]
+
     def to_dict(self) -> dict:
         return {
             "case": self.case.name,
@@ -225,6 +241,9 @@ class DesignResult:
             "assumptions": list(self.inputs.assumptions),
             "load_cases": [lc.to_dict() for lc in self.load_cases],
             "checks": self.checks,
+            "profile_exceeds_class": [
+                f"{lc.drive_class} {lc.combination}" for lc in self.profile_exceeds_class
+            ],
             "phi3": self.phi3,
             "other_codes_at_rated_speed": self.other_codes,
             "errors": self.errors,
