@@ -349,6 +349,21 @@ def reference(d: dict, dt: float = 2e-5) -> dict:
     segments = []  # (t0, t1, dense solution, mode copy)
     opened = [None, None]
     landings, first_landing, slack_events = 0, None, 0
+
+    def pull_off():
+        """A closed rigid support pulled on now opens now: a rope's dashpot pulls c s' at once when
+        it takes load (at t = 0, or taut after its slack), which may exceed a light support's share."""
+        while rigid:
+            R = accel(t, s, mode)[3]
+            pulled = [i for i in range(2) if mode["contact"][i] and R[i] < -1e-9 * m * g]
+            if not pulled:
+                return
+            i = min(pulled, key=lambda j: R[j])
+            mode["contact"][i] = False
+            mode["armed"][i] = False  # watched for a landing again from its apex
+            opened[i] = t if opened[i] is None else opened[i]
+
+    pull_off()
     while t < t_end - 1e-12:
         limit = t_end if t1 is not None else 200.0
         pending = [t_rel] if t_rel is not None and t_rel > t + 1e-12 else []
@@ -410,6 +425,8 @@ def reference(d: dict, dt: float = 2e-5) -> dict:
                                 mode["armed"][j] = False
                         if mode["contact"][i] and accel(t, s, mode)[3][i] < 0:
                             mode["contact"][i] = False
+        if any(name.startswith("rope") for name in names):
+            pull_off()
         on_ground = mode["hold"] or any(mode["contact"])
         if t1 is None and not on_ground:
             t1 = t
@@ -523,7 +540,9 @@ def _summary(
         ]
     )
     eta = S[:n]
-    after = T >= t1 - 1e-12
+    # after lift-off: the segments from t1 on (the one that ends at t1 holds the values before the
+    # instant, e.g. a rope still slack whose taking load is the lift-off)
+    after = np.concatenate([np.full(len(ts), a >= t1 - 1e-12) for (ts, _, _), (a, *_) in zip(rows, segments)])
     car = np.array([W[node[p]] @ eta for p, _ in d["carriages"]])
     # D3 and the total deflection over the FE nodes, in chunks
     best, best_tot = (0.0, 0, 0), (0.0, 0, 0)

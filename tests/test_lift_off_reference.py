@@ -172,6 +172,19 @@ CASES["fast_hoist_compliant_landings"] = (
 CASES["release_linear_ropes"] = hd.paper_case_text().replace(
     'formulation = "consistent"', 'formulation = "consistent"\nropes = "linear"'
 )
+# a light load off centre on rigid supports, hung from ropes with dashpots: at t = 0 the dashpots
+# pull c v at once, more than the far support's share, which leaves the ground at t = 0; with slack
+# in that rope it leaves at the instant the rope takes up its slack
+_LIGHT = (
+    hd.builtin_case_text("paper-on-ground")
+    .replace("mass = 1.0e4\nrotary_inertia = 3.0e4\ncentre = 4.3", "mass = 1.0e3\nrotary_inertia = 3.0e3\ncentre = 2.5")
+    .replace("damping = 0.0, slack = 0.0", "damping = 1.5e4, slack = 0.0")
+    .replace("duration = 3.0", "duration = 1.0")
+)
+CASES["light_load_dashpot_pulls_support_off"] = _LIGHT
+# (the second rope is the right one, at 5.7 m)
+_AT = _LIGHT.rindex("slack = 0.0")
+CASES["light_load_dashpot_pulls_support_off_at_taut"] = _LIGHT[:_AT] + "slack = 0.004" + _LIGHT[_AT + 11 :]
 CASES["grab_release_slack"] = """name = "grab lets 65 % go after lift-off"
 [beam]
 span = 20.0
@@ -286,6 +299,15 @@ def test_the_cases_exercise_what_they_are_named_for(pair):
     if name == "grab_release_slack":
         # the release is what brings a rope to slack: phi3 well below the code's rapid release
         assert ours["slack_events"] >= 1 and ours["phi3"] < 1 - 0.65 * 1.5
+    if name == "light_load_dashpot_pulls_support_off":
+        assert ours["support_lift_off_times"][1] == 0.0  # the far support, at once
+    if name == "light_load_dashpot_pulls_support_off_at_taut":
+        # support b leaves the ground at the instant the right rope takes up its slack, after a
+        a, b = ours["support_lift_off_times"]
+        assert a < b == ours["lift_off_time"]
+        regimes = hd.simulate(hd.loads_case(CASES[name])).trajectory.regimes
+        taut = next(start for start, _, r in regimes if r.taut_2)
+        assert taut == b and not any(r.contact_b for start, _, r in regimes if start >= b)
     if name == "supports_ramp_three_carriages":
         a, b = ours["support_lift_off_times"]
         assert abs(a - b) > 0.1  # the supports leave the ground one after the other

@@ -159,10 +159,14 @@ def run(
     # settle the regime at t = 0 (ropes with no slack are tied: their stretch starts at 0)
     rows = np.arange(B)
     D0, _ = drive_coeffs(rows)
-    # (the supports carry the lever-rule shares of the weight at t = 0: in contact, not tied)
+    # rigid supports are tied too: a rope's dashpot pulls c du/dt at once, which may take a light
+    # support's whole share (an off-centre load); the lever-rule shares keep the others closed
     tied = np.zeros((B, 5), bool)
     tied[:, 3:5] = True
+    tied[:, 1:3] = reg[:, 1:3] & (model.ground == "rigid")
+    start = reg[rows, 1:3].copy()
     reg[rows] = settle(model, rows, reg, z, zd, D0, lifted, tied)
+    sup_open[start & ~reg[rows, 1:3]] = 0.0  # a support the ropes take off the ground at once
 
     while not done.all():
         act = np.flatnonzero(~done)
@@ -237,6 +241,10 @@ def run(
             for e, name in enumerate(names):
                 tie[:, ELEMENTS.index(name)] |= fired[:, e]
             tie[brk, 3:5] = True
+            if model.ground == "rigid":
+                # a rope that takes load (or a drive's speed step) jumps its dashpot's force, and so
+                # a closed rigid support's reaction: it may open at this instant
+                tie[:, 1:3] |= tie[:, 3:5].any(axis=1)[:, None] & cur[:, 1:3]
             # a support that comes down touches the ground: a landing after lift-off (every ground
             # model; LIFT-OFF-PHYSICS "Ground")
             landing = tie[:, 1:3] & ~cur[:, 1:3]
@@ -255,6 +263,7 @@ def run(
                     zd[rows[hit]] = zd_h
                     impact[rows[hit]] += loss
                     tie[hit, 1:3] |= cur[hit, 1:3]
+                    tie[hit, 3:5] |= cur[hit, 3:5]  # the impulse jumps the taut ropes' dashpot forces
                     reg[rows[hit], 1:3] &= ~parting
                     tie[hit, 1:3] &= ~parting
             moving = np.flatnonzero(live | brk)
