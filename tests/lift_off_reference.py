@@ -363,7 +363,21 @@ def reference(d: dict, dt: float = 2e-5) -> dict:
             mode["armed"][i] = False  # watched for a landing again from its apex
             opened[i] = t if opened[i] is None else opened[i]
 
+    def check_lift_off():
+        nonlocal t1, t_end, t_rel, opened
+        on_ground = mode["hold"] or any(mode["contact"])
+        if t1 is None and not on_ground:
+            t1 = t
+            t_end = t1 + d["T"]
+            if d["release"] is not None:
+                t_rel = t1 + d["release"]["at"]
+            if ground == "release":
+                opened = [t, t]
+            if drive.creep == "until-lift-off":
+                drive.switch = t
+
     pull_off()
+    check_lift_off()  # (a light load the dashpots take off both supports at once)
     while t < t_end - 1e-12:
         limit = t_end if t1 is not None else 200.0
         pending = [t_rel] if t_rel is not None and t_rel > t + 1e-12 else []
@@ -427,16 +441,7 @@ def reference(d: dict, dt: float = 2e-5) -> dict:
                             mode["contact"][i] = False
         if any(name.startswith("rope") for name in names):
             pull_off()
-        on_ground = mode["hold"] or any(mode["contact"])
-        if t1 is None and not on_ground:
-            t1 = t
-            t_end = t1 + d["T"]
-            if d["release"] is not None:
-                t_rel = t1 + d["release"]["at"]
-            if ground == "release":
-                opened = [t, t]
-            if drive.creep == "until-lift-off":
-                drive.switch = t
+        check_lift_off()
     return _summary(
         d,
         x,

@@ -177,7 +177,10 @@ CASES["release_linear_ropes"] = hd.paper_case_text().replace(
 # in that rope it leaves at the instant the rope takes up its slack
 _LIGHT = (
     hd.builtin_case_text("paper-on-ground")
-    .replace("mass = 1.0e4\nrotary_inertia = 3.0e4\ncentre = 4.3", "mass = 1.0e3\nrotary_inertia = 3.0e3\ncentre = 2.5")
+    .replace(
+        "mass = 1.0e4\nrotary_inertia = 3.0e4\ncentre = 4.3",
+        "mass = 1.0e3\nrotary_inertia = 3.0e3\ncentre = 2.5",
+    )
     .replace("damping = 0.0, slack = 0.0", "damping = 1.5e4, slack = 0.0")
     .replace("duration = 3.0", "duration = 1.0")
 )
@@ -185,6 +188,12 @@ CASES["light_load_dashpot_pulls_support_off"] = _LIGHT
 # (the second rope is the right one, at 5.7 m)
 _AT = _LIGHT.rindex("slack = 0.0")
 CASES["light_load_dashpot_pulls_support_off_at_taut"] = _LIGHT[:_AT] + "slack = 0.004" + _LIGHT[_AT + 11 :]
+# lighter still and faster: the dashpots' pull c v exceeds both supports' shares at t = 0 and the
+# load leaves the ground at once (t1 = 0)
+CASES["dashpots_lift_the_load_at_once"] = _LIGHT.replace(
+    "mass = 1.0e3\nrotary_inertia = 3.0e3\ncentre = 2.5",
+    "mass = 500.0\nrotary_inertia = 1500.0\ncentre = 3.0",
+).replace("speed = 0.133", "speed = 0.25")
 CASES["grab_release_slack"] = """name = "grab lets 65 % go after lift-off"
 [beam]
 span = 20.0
@@ -299,6 +308,8 @@ def test_the_cases_exercise_what_they_are_named_for(pair):
     if name == "grab_release_slack":
         # the release is what brings a rope to slack: phi3 well below the code's rapid release
         assert ours["slack_events"] >= 1 and ours["phi3"] < 1 - 0.65 * 1.5
+    if name == "dashpots_lift_the_load_at_once":
+        assert ours["lift_off_time"] == 0.0 and ours["support_lift_off_times"] == [0.0, 0.0]
     if name == "light_load_dashpot_pulls_support_off":
         assert ours["support_lift_off_times"][1] == 0.0  # the far support, at once
     if name == "light_load_dashpot_pulls_support_off_at_taut":

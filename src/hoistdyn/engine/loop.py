@@ -164,9 +164,36 @@ def run(
     tied = np.zeros((B, 5), bool)
     tied[:, 3:5] = True
     tied[:, 1:3] = reg[:, 1:3] & (model.ground == "rigid")
+
+    def lift_off(b: int) -> None:
+        """Case b leaves the ground now (t1)."""
+        lifted[b] = True
+        t1[b] = t[b]
+        t_end[b] = t[b] + durations[b]
+        if releases is not None and np.isfinite(releases[b, 0]):
+            release_at[b] = t[b] + releases[b, 0]
+        state_t1[b] = (z[b], zd[b])
+        if model.ground == "release":
+            sup_open[b] = t[b]
+        if model.formulation == "paper":  # eq. 27-28 restart the stretch at lift-off
+            offset[b] = drives[b].wound_in(np.array([t[b]]))[0]
+
     start = reg[rows, 1:3].copy()
     reg[rows] = settle(model, rows, reg, z, zd, D0, lifted, tied)
     sup_open[start & ~reg[rows, 1:3]] = 0.0  # a support the ropes take off the ground at once
+    # a light load that the dashpots take off both supports at once lifts off at t = 0 (a creep
+    # until lift-off ends there: the ropes settle again at the drive's next speed)
+    at_once = np.flatnonzero(~(reg[:, 0] | reg[:, 1] | reg[:, 2]))
+    for b in at_once:
+        lift_off(b)
+        if drives[b].creeps_until_lift_off and switch[b] is None:
+            switch[b] = 0.0
+            pieces.update(b, 0.0)
+    if len(at_once):
+        Da, _ = drive_coeffs(at_once)
+        tie0 = np.zeros((len(at_once), 5), bool)
+        tie0[:, 3:5] = True
+        reg[at_once] = settle(model, at_once, reg, z, zd, Da, lifted, tie0)
 
     while not done.all():
         act = np.flatnonzero(~done)
@@ -302,17 +329,7 @@ def run(
                             sup_open[gm[k], s] = np.nan
                 off = np.setdiff1d(off, kc[stays])
             for k in off:
-                b = gm[k]
-                lifted[b] = True
-                t1[b] = t[b]
-                t_end[b] = t[b] + durations[b]
-                if releases is not None and np.isfinite(releases[b, 0]):
-                    release_at[b] = t[b] + releases[b, 0]
-                state_t1[b] = (z[b], zd[b])
-                if model.ground == "release":
-                    sup_open[b] = t[b]
-                if model.formulation == "paper":  # eq. 27-28 restart the stretch at lift-off
-                    offset[b] = drives[b].wound_in(np.array([t[b]]))[0]
+                lift_off(gm[k])
     return Run(
         run_model,
         list(drives),
