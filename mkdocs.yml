@@ -11,6 +11,7 @@ nav:
   - Independent checks: checks.md
   - Comparison with the paper: paper.md
   - Design studies: design.md
+  - Fatigue: fatigue.md
   - Input checks: robustness.md
   - Speed: speed.md
   - Layout: layout.md

@@ -109,6 +109,8 @@ def test_toml_examples_are_valid(page):
             hd.loads_case(text)
         elif "design" in data:
             Design(**data["design"])
+        elif "fatigue" in data:  # a [fatigue] table, on the crane of the built-in paper-fatigue case
+            hd.loads_case(hd.builtin_case_text("paper-fatigue").split("[fatigue]")[0] + text)
 
 
 def _paths(model, prefix=""):

@@ -21,8 +21,8 @@ STAGES = ["_compiled", "model", "engine", "results", "checks", "studies", "outpu
 
 PUBLIC = {
     "BUILTIN_CASES", "AssumptionWarning", "BeamModes", "Case", "CaseError", "DesignResult", "Exact",
-    "OutputGrid", "ParameterPathError", "RK4", "SimulationError", "SimulationResult", "beam_modes",
-    "builtin_case", "builtin_case_text", "case_from_dict", "design", "load_case", "loads_case",
+    "FatigueResult", "OutputGrid", "ParameterPathError", "RK4", "SimulationError", "SimulationResult", "beam_modes",
+    "builtin_case", "builtin_case_text", "case_from_dict", "design", "fatigue", "load_case", "loads_case",
     "paper_case", "paper_case_text", "sample", "sensitivity", "simulate", "sweep",
 }  # fmt: skip
 
@@ -125,5 +125,13 @@ def test_the_outputs_run_no_simulation():
         if _stage(m) == "outputs":
             assert not {i for i in GRAPH[m] if _stage(i) == "engine"}, m
             text = p.read_text()
-            for call in ("simulate(", "solve_group(", "summaries(", "sweep(", "sample(", "design("):
+            for call in (
+                "simulate(",
+                "solve_group(",
+                "summaries(",
+                "sweep(",
+                "sample(",
+                "design(",
+                "fatigue(",
+            ):
                 assert call not in text, (m, call)

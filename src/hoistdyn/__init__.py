@@ -17,6 +17,7 @@ from .results.options import RK4, Exact, OutputGrid
 from .results.provenance import __version__ as __version__
 from .results.simulate import AssumptionWarning, SimulationError, SimulationResult, simulate
 from .studies.design import DesignResult, design
+from .studies.fatigue import FatigueResult, fatigue
 from .studies.sweeps import ParameterPathError, sample, sensitivity, sweep
 
 __all__ = [
@@ -27,6 +28,7 @@ __all__ = [
     "CaseError",
     "DesignResult",
     "Exact",
+    "FatigueResult",
     "OutputGrid",
     "ParameterPathError",
     "RK4",
@@ -37,6 +39,7 @@ __all__ = [
     "builtin_case_text",
     "case_from_dict",
     "design",
+    "fatigue",
     "load_case",
     "loads_case",
     "paper_case",

@@ -562,6 +562,97 @@ def _cmd_design(args) -> int:
     return code
 
 
+def _print_fatigue(d: dict) -> None:
+    lc = f" (class {d['lift_class']})" if d["lift_class"] else ""
+    print(f"hoistdyn fatigue: case '{d['case']}', {d['total_lifts']:.4g} lifts over the design life{lc}")
+    _table(
+        "lift types (each simulated through lift-off and its hanging oscillation)",
+        ("", "mass kg", "share", "lifts", "centre m", "speed m/s", "t1 s", "followed s", "phi2 code"),
+        [
+            (
+                i + 1,
+                f"{t['mass']:.4g}",
+                f"{t['share']:.4g}",
+                f"{t['lifts']:.4g}",
+                f"{t['centre']:.4g}",
+                f"{t['speed']:.4g}",
+                f"{t['lift_off_time']:.4g}",
+                f"{t['followed']:.4g}" + ("" if t["settled"] else " (not settled)"),
+                f"{t['code_phi2']:.4f}",
+            )
+            for i, t in enumerate(d["lift_types"])
+        ],
+    )
+    rows = []
+    for x in d["details"]:
+        rd = x["limit_stress_range"]
+        rows.append(
+            (
+                "ok" if x["ok"] else "FAIL",
+                x["name"],
+                f"{x['category'] / 1e6:.4g}",
+                f"{x['slope']:g}",
+                f"{x['partial_factor']:g}",
+                f"{x['s_m']:.4g} ({x['S_class']})",
+                f"{x['max_stress_range'] / 1e6:.4g}",
+                "inf" if rd is None else f"{rd / 1e6:.4g}",
+                f"{x['utilisation']:.4f}",
+                f"{x['damage']:.4g}",
+                f"{x['code_damage']['phi2']['ratio']:.3g}" if x["code_damage"]["phi2"]["ratio"] else "-",
+                f"{x['code_damage']['phi_fat']['ratio']:.3g}"
+                if x["code_damage"]["phi_fat"]["ratio"]
+                else "-",
+            )
+        )
+    _table(
+        "EN 13001-3-1 proof per detail (stresses in MPa)",
+        (
+            "",
+            "detail",
+            "Δσ_c",
+            "m",
+            "γ_mf",
+            "s_m (S)",
+            "Δσ̂_Sd",
+            "Δσ_Rd",
+            "Δσ̂/Δσ_Rd",
+            "D",
+            "D/D φ2",
+            "D/D φ_fat",
+        ),
+        rows,
+    )
+    cls = d["code_classes"]
+    print(
+        f"  D/D φ2: the simulated damage over the codes' one range per lift, φ2 Δσ_static "
+        f"(EN 13001-2, {cls['hoisting_class']} {cls['drive_class']}); D/D φ_fat: over EN 1991-3's "
+        "(1 + φ2)/2 Δσ_static"
+    )
+    for a in d["assumptions"]:
+        print(f"  assumed: {a}")
+    print(f"  note: {d['unchecked']}")
+
+
+def _cmd_fatigue(args) -> int:
+    from .studies.fatigue import fatigue
+
+    case = _case(args.case or "paper-fatigue")
+    out = _out_dir(args.out)
+    result = fatigue(case)
+    for w in result.warnings:
+        warnings.warn(w, stacklevel=1)
+    d = result.to_dict()
+    if out is not None:
+        from .outputs.fatigue_note import fatigue_html, fatigue_images
+
+        images = fatigue_images(result)
+        for name, png in images.items():
+            (out / name).write_bytes(png)
+        (out / "fatigue.html").write_text(fatigue_html(result, images), encoding="utf-8")
+        (out / "fatigue.json").write_text(json.dumps(d, indent=2) + "\n")
+    return _emit(args, d, _print_fatigue, "fatigue.html, fatigue.json and figures")
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="hoistdyn", description="Uprising dynamics of double-carriage overhead cranes."
@@ -633,6 +724,19 @@ def build_parser() -> argparse.ArgumentParser:
     de.add_argument("--samples", type=int, metavar="N", help="Monte Carlo samples (overrides design.samples)")
     de.add_argument("--scheduler", metavar="ADDRESS", help="run the Monte Carlo on a Dask scheduler")
     de.set_defaults(func=_cmd_design)
+    fa = sub.add_parser(
+        "fatigue",
+        help="girder fatigue over the crane's duty: rainflow of every simulated lift, EN 13001-3-1 proof",
+    )
+    fa.add_argument(
+        "case",
+        nargs="?",
+        help="TOML case file with a [fatigue] table, or a built-in case (default: paper-fatigue)",
+    )
+    fa.add_argument("--out", metavar="DIR", help="write fatigue.html, fatigue.json and the figures")
+    fa.add_argument("--json", action="store_true", help="print only the results as JSON")
+    fa.set_defaults(func=_cmd_fatigue)
+
     c = sub.add_parser("case", help="print a built-in case file to copy and edit")
     c.add_argument("name", choices=list(BUILTIN_CASES))
     c.set_defaults(func=_cmd_case)

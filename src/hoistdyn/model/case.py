@@ -14,7 +14,9 @@ from importlib import resources
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, model_validator
+from pydantic import AliasChoices, BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, model_validator
+
+from .duty import Fatigue
 
 Positive = Annotated[float, Field(gt=0, allow_inf_nan=False, strict=True)]
 NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False, strict=True)]
@@ -330,6 +332,7 @@ class Case(_Strict):
     ground: Ground = Ground()
     analysis: Analysis = Analysis()
     design: Design | None = None
+    fatigue: Fatigue | None = None
     #: (where the case was read from, SHA-256 of that text); None when built in code
     _origin: tuple[str, str] | None = PrivateAttr(default=None)
 
@@ -348,11 +351,7 @@ class Case(_Strict):
     def _geometry(self) -> Case:
         span = self.beam.span
         for i, c in enumerate(self.carriage):
-            if not 0 < c.position < span:
-                raise ValueError(
-                    f"carriage[{i}].position = {c.position:g} m must lie strictly inside "
-                    f"the span (0, {span:g})"
-                )
+            _inside_span(f"carriage[{i}].position", c.position, span)
         xs = sorted(c.position for c in self.carriage)
         for a, b in zip(xs, xs[1:]):
             if b - a <= 1e-7 + 1e-12 * span:  # below 0.1 um (or 1e-12 of the span) they are one
@@ -378,6 +377,7 @@ class Case(_Strict):
                 )
         self._physics_fits_formulation()
         self._design_fits()
+        self._fatigue_fits()
         rel = self.payload.release
         if rel is not None and not rel.at < self.analysis.duration:
             raise ValueError(
@@ -419,6 +419,30 @@ class Case(_Strict):
         if self.analysis.formulation == "paper":
             raise ValueError(
                 'design: the design study runs the lift-off physics; use formulation = "consistent"'
+            )
+
+    def _fatigue_fits(self) -> None:
+        f = self.fatigue
+        if f is None:
+            return
+        span = self.beam.span
+        for i, d in enumerate(f.detail):
+            _inside_span(f"fatigue.detail[{i}].position", d.position, span)
+            if d.section_modulus is None and self.beam.elastic_section_modulus is None:
+                raise ValueError(
+                    f"fatigue.detail[{i}] ({d.name!r}) needs its section_modulus (m^3), or the beam's "
+                    "(beam.section_modulus or [beam.section])"
+                )
+        left, right = (self.carriage[i].position for i in self.roped_carriages)
+        for i, e in enumerate(f.spectrum):
+            if e.centre is not None and not left < e.centre < right:
+                raise ValueError(
+                    f"fatigue.spectrum[{i}].centre = {e.centre:g} m must lie strictly between the roped "
+                    f"carriages at {left:g} m and {right:g} m"
+                )
+        if self.analysis.formulation == "paper":
+            raise ValueError(
+                'fatigue: the fatigue study runs the lift-off physics; use formulation = "consistent"'
             )
 
     def _physics_fits_formulation(self) -> None:
@@ -474,6 +498,11 @@ class Case(_Strict):
         return case_from_dict(data)
 
 
+def _inside_span(key: str, x: float, span: float) -> None:
+    if not 0 < x < span:
+        raise ValueError(f"{key} = {x:g} m must lie strictly inside the span (0, {span:g})")
+
+
 def _merged(old: dict, new: dict) -> dict:
     out = dict(old)
     for k, v in new.items():
@@ -505,7 +534,13 @@ def _allowed_keys(model: type[BaseModel], loc: tuple) -> list[str]:
             continue
         ann = model.model_fields[part].annotation
         model = _model_in(ann)
-    return list(model.model_fields)
+    return [_key(name, f) for name, f in model.model_fields.items()]
+
+
+def _key(name: str, field) -> str:
+    """The key a case file uses for a field (its first validation alias, e.g. fatigue.class)."""
+    alias = field.validation_alias
+    return alias.choices[0] if isinstance(alias, AliasChoices) else name
 
 
 def _model_in(ann: Any) -> type[BaseModel]:
@@ -556,7 +591,7 @@ def loads_case(text: str, source: str = "<string>") -> Case:
 
 
 #: the case files that ship with hoistdyn (``hoistdyn case NAME``)
-BUILTIN_CASES = ("paper", "paper-on-ground")
+BUILTIN_CASES = ("paper", "paper-on-ground", "paper-fatigue")
 
 
 def builtin_case_text(name: str) -> str:
@@ -567,7 +602,8 @@ def builtin_case_text(name: str) -> str:
 
 
 def builtin_case(name: str) -> Case:
-    """A built-in case: "paper" (Section 6) or "paper-on-ground" (the same crane, load on two supports)."""
+    """A built-in case: "paper" (Section 6), "paper-on-ground" (the same crane, load on two supports)
+    or "paper-fatigue" (that crane damped, with a duty for `hoistdyn fatigue`)."""
     return loads_case(builtin_case_text(name), source=f"built-in case {name}")
 
 

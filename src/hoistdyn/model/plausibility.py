@@ -282,6 +282,69 @@ def crane_checks(case: Case) -> list[str]:
     return out
 
 
+#: lifts over a design life beyond which the number looks like a slip (1e8: 3,000 a day for 90 years)
+MAX_PLAUSIBLE_LIFTS = 1.0e8
+
+
+#: stress samples a fatigue study may take (lift types x samples of each lift: about 15 min here)
+MAX_FATIGUE_SAMPLES = 1.0e8
+
+
+def fatigue_estimate(case: Case) -> dict:
+    """The effort of ``hoistdyn fatigue`` before it starts: each lift type is sampled at 24 points
+    per period of the fastest mode over its lift (the oscillation followed first for
+    analysis.duration; a damped one may be followed longer)."""
+    f = case.fatigue
+    est = work_estimate(case)
+    per_lift = 24 * est["cycles"]
+    details = len(f.detail) if f is not None else 0
+    lift_types = len(f.spectrum) if f is not None else 0
+    return {"lift_types": lift_types, "details": details, "samples": per_lift * lift_types * max(details, 1)}
+
+
+def fatigue_checks(case: Case) -> list[str]:
+    """Warnings on the ``[fatigue]`` table's unit slips: a detail category that looks like MPa, a
+    detail's section modulus in cm³, a number of lifts beyond any crane's life."""
+    f = case.fatigue
+    if f is None:
+        return []
+    est = fatigue_estimate(case)
+    if est["samples"] > MAX_FATIGUE_SAMPLES:
+        raise CaseError(
+            f"invalid case:\n  fatigue: {est['lift_types']} lift types x {est['details']} details would "
+            f"take ~{_g(est['samples'])} stress samples (the limit is {_g(MAX_FATIGUE_SAMPLES)}, about 15 "
+            "minutes); use fewer lift types in fatigue.spectrum (a spectrum of 10-100 types describes "
+            "a duty), fewer details, or a shorter analysis.duration"
+        )
+    out = []
+    for i, d in enumerate(f.detail):
+        if d.category < 1.0e6:
+            out.append(
+                f"fatigue.detail[{i}].category = {_g(d.category)} Pa: a detail category is 36e6-180e6 Pa "
+                f"(MPa entered? {_g(d.category)} MPa is {_g(d.category * 1e6)} Pa)"
+            )
+        elif d.category > 1.0e9:
+            out.append(
+                f"fatigue.detail[{i}].category = {_g(d.category)} Pa is above any steel's detail category "
+                "(kPa or N/m² mixed up?)"
+            )
+        second = case.beam.second_moment
+        if d.section_modulus is not None and second is not None:
+            fibre = second / d.section_modulus
+            if not MIN_FIBRE <= fibre <= MAX_FIBRE:
+                out.append(
+                    f"fatigue.detail[{i}].section_modulus = {_g(d.section_modulus)} m³ puts the detail at "
+                    f"I / W = {_g(fibre)} m from the neutral axis; a girder's fibres lie within "
+                    f"{_g(MIN_FIBRE)}-{_g(MAX_FIBRE)} m (cm³ entered? 1 cm³ = 1e-6 m³)"
+                )
+    if f.total_lifts > MAX_PLAUSIBLE_LIFTS:
+        out.append(
+            f"fatigue.lifts = {_g(f.total_lifts)}: more than {_g(MAX_PLAUSIBLE_LIFTS)} lifts (3,000 a day "
+            "for 90 years); the lifts are those of the whole design life"
+        )
+    return out
+
+
 def after_run(summary, case: Case) -> list[str]:
     """Warnings on a run's results: factors so large that an input is suspect, and physics that
     leaves the model's validity (a rope that pushes, a payload through the ground)."""

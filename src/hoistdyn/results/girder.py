@@ -20,15 +20,17 @@ from ..model.modes import BeamModes
 from ..model.statics import point_load_moment
 
 
-def moment_field(modes: BeamModes, case: Case, mode_shapes=None):
+def moment_field(modes: BeamModes, case: Case, mode_shapes=None, norms: bool = True):
     """The shapes and sup norms of M(x, t) = Z(x)^T [q(t), F_1(t), F_2(t)] for :func:`maximize_field`.
 
     Columns: the n modal moments EI y_j''(x) and one static correction per roped carriage (see the
     module). Returns (shapes, norms) in the form of :func:`field_shapes`, whose result for ``modes``
-    may be passed as ``mode_shapes``.
+    may be passed as ``mode_shapes``; ``norms=False``: (shapes, None), without the norms' grids.
     """
     L, ei = modes.span, case.beam.bending_stiffness
-    shapes, (s0, s1, s2, s3, s4) = field_shapes(modes) if mode_shapes is None else mode_shapes
+    if mode_shapes is None:
+        mode_shapes = field_shapes(modes) if norms else (_physical_shapes(modes), None)
+    shapes, sup = mode_shapes
     beta4 = (modes.beta / L) ** 4
     roped = list(case.roped_carriages)
     a = modes.carriage_positions[roped]
@@ -46,6 +48,9 @@ def moment_field(modes: BeamModes, case: Case, mode_shapes=None):
             out.append(np.concatenate([m, g - m @ w.T], axis=-1))
         return out
 
+    if not norms:
+        return field, None
+    s0, s1, s2, s3, s4 = sup
     # sup |EI y_j^(k+2)|, k = 0..4 (y^(k+4) = beta^4 y^(k) between the masses)
     m0, m1, m2, m3, m4 = ei * s2, ei * s3, ei * s4, ei * beta4 * s1, ei * beta4 * s2
     # the corrections' g' is a unit load's shear, at most 1; g'' = g''' = g'''' = 0 off the loads
@@ -54,6 +59,17 @@ def moment_field(modes: BeamModes, case: Case, mode_shapes=None):
     h = float(np.max(np.diff(grid)))
     c0 = np.abs(field(grid)[0][:, len(m0) :]).max(axis=0) + h**2 / 8 * c2
     return field, tuple(np.r_[m, c] for m, c in ((m0, c0), (m1, c1), (m2, c2), (m3, c3), (m4, c4)))
+
+
+def _physical_shapes(modes: BeamModes):
+    """x -> [l_b Y_j^(k)(x / l_b) / l_b^k for k in orders]: the physical mode shapes' derivatives."""
+    L = modes.span
+
+    def shapes(x, orders=(0,)):
+        parts = modes.shapes(np.asarray(x, float), tuple(orders))
+        return [L * Y / L**k for Y, k in zip(parts, orders)]
+
+    return shapes
 
 
 def field_shapes(modes: BeamModes):
@@ -65,11 +81,7 @@ def field_shapes(modes: BeamModes):
     rigorous. Y''' jumps at a carriage: the grid holds both of its one-sided values there.
     """
     L = modes.span
-
-    def shapes(x, orders=(0,)):
-        parts = modes.shapes(np.asarray(x, float), tuple(orders))
-        return [L * Y / L**k for Y, k in zip(parts, orders)]
-
+    shapes = _physical_shapes(modes)
     a = modes.carriage_positions
     eps = 1e-12 * L
     grid = np.union1d(np.linspace(0, L, 2001), a)

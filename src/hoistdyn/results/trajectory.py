@@ -52,13 +52,14 @@ class Trajectory:
             if sel.any():
                 yield seg, row, sel, np.clip(t[sel] - seg.t0[row], 0.0, seg.duration[row])
 
-    def read(self, t: ArrayLike, readout) -> NDArray:
-        """Values (nt, F) of ``readout(system) -> Functional`` at the times t."""
+    def read(self, t: ArrayLike, readout, order: int = 0) -> NDArray:
+        """Values (nt, F) of ``readout(system) -> Functional`` at the times t (its ``order``-th time
+        derivative; at a regime change, the one-sided value of the later regime)."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
         out = None
         for seg, row, sel, tau in self._pieces(t):
             fn = readout(seg.system).rows([row])
-            v = seg.solution.subset([row]).family(fn).values(tau[None, :], 0)[0].T
+            v = seg.solution.subset([row]).family(fn).values(tau[None, :], order)[0].T
             if out is None:
                 out = np.zeros((len(t), v.shape[1]))
             out[sel] = v
@@ -66,14 +67,15 @@ class Trajectory:
 
     def generalized(self, t: ArrayLike) -> tuple[NDArray, NDArray]:
         """Non-dimensional (q, eta, theta) and rates, shape (nt, n + 2); payload zero while held."""
+        return self._states(t, 0), self._states(t, 1)
+
+    def _states(self, t: ArrayLike, order: int) -> NDArray:
+        """The ``order``-th time derivative of the non-dimensional (q, eta, theta), (nt, n + 2)."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
-        nz = self.modes.n + 2
-        z, v = np.zeros((len(t), nz)), np.zeros((len(t), nz))
+        z = np.zeros((len(t), self.modes.n + 2))
         for seg, row, sel, tau in self._pieces(t):
-            sol = seg.solution.subset([row])
-            z[sel] = sol.states(tau[None, :], 0)[0]
-            v[sel] = sol.states(tau[None, :], 1)[0]
-        return z, v
+            z[sel] = seg.solution.subset([row]).states(tau[None, :], order)[0]
+        return z
 
     def carriage_displacement(self, t: ArrayLike) -> tuple[NDArray, NDArray]:
         """Vertical displacement and velocity of each carriage (case order) [m, m/s]; up is positive."""
@@ -86,22 +88,60 @@ class Trajectory:
         z, _ = self.generalized(t)
         return self.case.beam.span * z[:, : self.modes.n] @ self.modes.shape(np.atleast_1d(x)).T
 
-    def bending_moment(self, x: ArrayLike, t: ArrayLike) -> NDArray:
+    def bending_moment(self, x: ArrayLike, t: ArrayLike, order: int = 0) -> NDArray:
         """M(x, t) of the ropes' loads [N m], sagging positive, shape (nt, nx); no self-weight.
+        ``order``: its time derivative instead [N m / s^order].
 
         The modal moment EI y'' plus the static share of the modes left out (:mod:`hoistdyn.results.girder`).
         """
-        z, _ = self.generalized(t)
-        loads = self.read(t, RegimeSystem.girder_load)
-        return (
-            np.concatenate([z[:, : self.modes.n], loads], axis=1) @ self._moment_field(np.atleast_1d(x))[0].T
-        )
+        return self.bending_moment_rates(x, t, (order,))[0]
+
+    def bending_moment_rates(self, x: ArrayLike, t: ArrayLike, orders=(0,)) -> list[NDArray]:
+        """:meth:`bending_moment` and its time derivatives of ``orders`` together, each (nt, nx)."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        n = self.modes.n
+        field = self._field_at(np.atleast_1d(np.asarray(x, float)))
+        parts = [np.zeros((len(t), n + 2)) for _ in orders]
+        for j, sel, tau in self._piece_index(t):
+            sol, loads = self._moment_parts(j)
+            for k, o in enumerate(orders):
+                parts[k][sel, :n] = sol.states(tau[None, :], o)[0][:, :n]
+                parts[k][sel, n:] = loads.values(tau[None, :], o)[0].T
+        return [p @ field for p in parts]
+
+    def _piece_index(self, t: NDArray):
+        """(segment index, mask, tau) for the times t that fall in each segment."""
+        k = np.clip(np.searchsorted(self._t0, t, side="right") - 1, 0, len(self._t0) - 1)
+        for j in np.unique(k):
+            seg, row = self._segments[j]
+            sel = k == j
+            yield j, sel, np.clip(t[sel] - seg.t0[row], 0.0, seg.duration[row])
+
+    def _moment_parts(self, j: int):
+        """Segment j's solution of this case and the closed form of its girder loads (cached: a
+        fatigue count reads the moment many times)."""
+        cache = self.__dict__.setdefault("_moment_cache", {})
+        if j not in cache:
+            seg, row = self._segments[j]
+            sol = seg.solution.subset([row])
+            cache[j] = (sol, sol.family(RegimeSystem.girder_load(seg.system).rows([row])))
+        return cache[j]
 
     @cached_property
     def _moment_field(self):
         from .girder import moment_field
 
-        return moment_field(self.modes, self.case)[0]
+        return moment_field(self.modes, self.case, norms=False)[0]
+
+    def _field_at(self, x: NDArray) -> NDArray:
+        """Z(x)^T (n + 2, nx) of the moment field, cached per x (a fatigue count reads few x often)."""
+        cache = self.__dict__.setdefault("_field_cache", {})
+        key = x.tobytes()
+        if key not in cache:
+            if len(cache) > 64:
+                cache.clear()
+            cache[key] = self._moment_field(x)[0].T
+        return cache[key]
 
     def rope_forces(self, t: ArrayLike) -> NDArray:
         """Rope forces F_1, F_2 (left, right roped carriage) [N], tension positive, 0 while slack."""
