@@ -4,6 +4,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 import xarray as xr
 
@@ -45,6 +46,26 @@ def test_run_table_and_out(tmp_path, capsys):
     assert ds.attrs["lift_off_time"] == pytest.approx(s["lift_off_time"])
     assert float(ds.rope_force_sum.max()) <= s["max_rope_force_sum"] * (1 + 1e-12)
     assert ds.beam_deflection.dims == ("time", "position")
+    # histories.csv: the same histories as a flat table, full precision, the channels by name
+    import pandas as pd
+
+    h = pd.read_csv(tmp_path / "histories.csv")
+    np.testing.assert_array_equal(h["time"].to_numpy(), ds["time"].values)
+    np.testing.assert_array_equal(h["rope_force_2"].to_numpy(), ds["rope_force"].sel(rope=2).values)
+    np.testing.assert_array_equal(h["rope_force_sum"].to_numpy(), ds["rope_force_sum"].values)
+    np.testing.assert_array_equal(
+        h["carriage_displacement_1"].to_numpy(), ds["carriage_displacement"].sel(carriage=1).values
+    )
+    np.testing.assert_array_equal(
+        h["support_reaction_2"].to_numpy(), ds["support_reaction"].sel(support="b").values
+    )
+    # the carriages at 2.0 and 5.7 m and the quarter, mid and three-quarter span of 19.5 m
+    for x in ("2", "4.875", "5.7", "9.75", "14.625"):
+        np.testing.assert_array_equal(
+            h[f"bending_moment@{x}"].to_numpy(), ds["bending_moment"].sel(position=float(x)).values
+        )
+        assert f"beam_deflection@{x}" in h
+    assert len(h.columns) == 1 + 3 + 2 + 2 + 2 * 5
 
 
 def test_bad_file_exits_2_with_one_message(tmp_path):

@@ -193,6 +193,9 @@ def _cmd_run(args) -> int:
             (out / "summary.json").write_text(json.dumps(s, indent=2) + "\n")
             ds = result.to_xarray()
             ds.to_netcdf(out / "results.nc", engine="scipy")
+            from .results.dataset import histories_table
+
+            histories_table(ds).to_csv(out / "histories.csv", index=False)
             bar.update()
             conv = modal_convergence(result)
             bar.update()
@@ -203,7 +206,7 @@ def _cmd_run(args) -> int:
             report = html_report(result, conv, images, warnings=s["warnings"])
             (out / "report.html").write_text(report, encoding="utf-8")
             bar.update()
-    return _emit(args, s, _print_summary, "summary.json, results.nc, report.html and figures")
+    return _emit(args, s, _print_summary, "summary.json, results.nc, histories.csv, report.html and figures")
 
 
 def _cmd_paper(args) -> int:

@@ -139,3 +139,34 @@ def to_dataset(traj: Trajectory, output: OutputGrid, positions: int = DATASET_PO
     ds.attrs.update(derived_inputs(case))
     ds.attrs["case_json"] = case.model_dump_json(exclude_none=True)  # the whole case, to rebuild it
     return ds
+
+
+#: the girder positions of ``histories.csv`` besides the carriages': quarter, mid and three-quarter span
+HISTORY_SPAN_FRACTIONS = (0.25, 0.5, 0.75)
+
+
+def histories_table(ds: xr.Dataset):
+    """The run's time histories as one flat table (a :class:`pandas.DataFrame`), one row per stored
+    instant, SI units: ``time`` (s from the start of hoisting), ``rope_force_1/2`` and
+    ``rope_force_sum`` (N, tension +), ``carriage_displacement_K`` (m, up +, case order),
+    ``support_reaction_1/2`` (N), and ``beam_deflection@X`` (m) and ``bending_moment@X`` (N m) at
+    each carriage and at the quarter, mid and three-quarter span (X in m as stored). The columns are
+    the channels a measured record may hold (``histories.csv``)."""
+    import pandas as pd
+
+    cols = {"time": ds["time"].values}
+    for r in ds["rope"].values:
+        cols[f"rope_force_{r}"] = ds["rope_force"].sel(rope=r).values
+    cols["rope_force_sum"] = ds["rope_force_sum"].values
+    for c in ds["carriage"].values:
+        cols[f"carriage_displacement_{c}"] = ds["carriage_displacement"].sel(carriage=c).values
+    for k, s in enumerate(ds["support"].values):
+        cols[f"support_reaction_{k + 1}"] = ds["support_reaction"].sel(support=s).values
+    x = ds["position"].values
+    span = float(x[-1])
+    wanted = [*ds["carriage_position"].values, *(f * span for f in HISTORY_SPAN_FRACTIONS)]
+    at = sorted({float(x[np.argmin(np.abs(x - w))]) for w in wanted})
+    for name in ("beam_deflection", "bending_moment"):
+        for xi in at:
+            cols[f"{name}@{xi:g}"] = ds[name].sel(position=xi).values
+    return pd.DataFrame(cols)
