@@ -496,6 +496,18 @@ def test_cli_fatigue_json_and_note(tmp_path):
     }
 
 
+def test_cli_prints_each_warning_once(tmp_path):
+    text = hd.builtin_case_text("paper-fatigue").replace("damping_ratio = 0.03 ", "damping_ratio = 0.0 ")
+    f = tmp_path / "undamped.toml"
+    f.write_text(text.replace("damping = 1.5e4", "damping = 0.0"))
+    p = subprocess.run(
+        [sys.executable, "-m", "hoistdyn.cli", "fatigue", str(f)], capture_output=True, text=True
+    )
+    assert p.returncode == 0
+    lines = [ln for ln in p.stderr.splitlines() if "nothing damps" in ln]
+    assert len(lines) == 3 and len(set(lines)) == 3  # one per lift type
+
+
 def test_cli_fatigue_without_a_table(tmp_path):
     p = subprocess.run(
         [sys.executable, "-m", "hoistdyn.cli", "fatigue", "paper"], capture_output=True, text=True

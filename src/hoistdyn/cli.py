@@ -641,9 +641,7 @@ def _cmd_fatigue(args) -> int:
 
     case = _case(args.case or "paper-fatigue")
     out = _out_dir(args.out)
-    result = fatigue(case)
-    for w in result.warnings:
-        warnings.warn(w, stacklevel=1)
+    result = fatigue(case)  # (its warnings reach main(), which prints them once)
     d = result.to_dict()
     if out is not None:
         from .outputs.fatigue_note import fatigue_html, fatigue_images
