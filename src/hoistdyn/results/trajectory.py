@@ -45,12 +45,9 @@ class Trajectory:
 
     def _pieces(self, t: ArrayLike):
         """(segment, row, mask, tau) for the times t that fall in each segment."""
-        t = np.atleast_1d(np.asarray(t, dtype=float))
-        k = np.clip(np.searchsorted(self._t0, t, side="right") - 1, 0, len(self._t0) - 1)
-        for j, (seg, row) in enumerate(self._segments):
-            sel = k == j
-            if sel.any():
-                yield seg, row, sel, np.clip(t[sel] - seg.t0[row], 0.0, seg.duration[row])
+        for j, sel, tau in self._piece_index(np.atleast_1d(np.asarray(t, dtype=float))):
+            seg, row = self._segments[j]
+            yield seg, row, sel, tau
 
     def read(self, t: ArrayLike, readout, order: int = 0) -> NDArray:
         """Values (nt, F) of ``readout(system) -> Functional`` at the times t (its ``order``-th time

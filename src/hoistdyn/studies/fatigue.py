@@ -272,8 +272,8 @@ def fatigue(case: Case) -> FatigueResult:
 
     # the codes' phi2 for each lift type: the design check's EN 13001-2 value
     spec = case.design
-    hc = (spec.hoisting_class if spec and spec.hoisting_class else None) or DEFAULT_CLASSES[0]
-    dc_case = (spec.drive_class if spec and spec.drive_class else None) or DEFAULT_CLASSES[1]
+    hc = (spec and spec.hoisting_class) or DEFAULT_CLASSES[0]
+    dc_case = (spec and spec.drive_class) or DEFAULT_CLASSES[1]
     inputs = design_inputs(case)
     lifts: list[LiftResult] = []
     for i, (c, text) in enumerate(pairs):
