@@ -12,6 +12,7 @@ nav:
   - Comparison with the paper: paper.md
   - Design studies: design.md
   - Fatigue: fatigue.md
+  - Calibration: calibration.md
   - Input checks: robustness.md
   - Speed: speed.md
   - Layout: layout.md

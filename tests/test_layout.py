@@ -20,7 +20,8 @@ PKG = Path(hd.__file__).parent
 STAGES = ["_compiled", "model", "engine", "results", "checks", "studies", "outputs", "cli"]
 
 PUBLIC = {
-    "BUILTIN_CASES", "AssumptionWarning", "BeamModes", "Case", "CaseError", "DesignResult", "Exact",
+    "BUILTIN_CASES", "AssumptionWarning", "BeamModes", "CalibrationError", "CalibrationResult", "Case",
+    "CaseError", "DesignResult", "Exact", "RecordError", "calibrate",
     "FatigueResult", "OutputGrid", "ParameterPathError", "RK4", "SimulationError", "SimulationResult", "beam_modes",
     "builtin_case", "builtin_case_text", "case_from_dict", "design", "fatigue", "load_case", "loads_case",
     "paper_case", "paper_case_text", "sample", "sensitivity", "simulate", "sweep",

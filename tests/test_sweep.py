@@ -411,3 +411,19 @@ def test_a_sweep_beyond_the_budget_is_refused_before_any_work(paper, capsys):
 def test_a_sweep_says_its_size_and_estimate_when_it_starts(tmp_path, capsys):
     assert main(["sweep", "--vary", "hoist.speed=0.1,0.2", "--out", str(tmp_path / "s.csv")]) == 0
     assert "hoistdyn sweep: 2 cases, about" in capsys.readouterr().err
+
+
+def test_paths_into_a_nested_list_read_that_list():
+    """A path into a list inside a table (fatigue.detail[0].position) is found in that table; before,
+    the index was looked up on the case itself (an AttributeError traceback)."""
+    case = hd.builtin_case("paper-fatigue")
+    assert parse_path("fatigue.detail[1].section_modulus", case) == [
+        "fatigue",
+        "detail",
+        1,
+        "section_modulus",
+    ]
+    with pytest.raises(ParameterPathError, match=r"index 2 out of range \(2 details\)"):
+        parse_path("fatigue.detail[2].position", case)
+    with pytest.raises(ParameterPathError, match=r"the case has no \[fatigue\] table"):
+        parse_path("fatigue.detail[0].position", hd.builtin_case("paper"))

@@ -16,6 +16,7 @@ from .model.modes import BeamModes, beam_modes
 from .results.options import RK4, Exact, OutputGrid
 from .results.provenance import __version__ as __version__
 from .results.simulate import AssumptionWarning, SimulationError, SimulationResult, simulate
+from .studies.calibration import CalibrationError, CalibrationResult, RecordError, calibrate
 from .studies.design import DesignResult, design
 from .studies.fatigue import FatigueResult, fatigue
 from .studies.sweeps import ParameterPathError, sample, sensitivity, sweep
@@ -24,6 +25,8 @@ __all__ = [
     "BUILTIN_CASES",
     "AssumptionWarning",
     "BeamModes",
+    "CalibrationError",
+    "CalibrationResult",
     "Case",
     "CaseError",
     "DesignResult",
@@ -32,11 +35,13 @@ __all__ = [
     "OutputGrid",
     "ParameterPathError",
     "RK4",
+    "RecordError",
     "SimulationError",
     "SimulationResult",
     "beam_modes",
     "builtin_case",
     "builtin_case_text",
+    "calibrate",
     "case_from_dict",
     "design",
     "fatigue",

@@ -654,6 +654,94 @@ def _cmd_fatigue(args) -> int:
     return _emit(args, d, _print_fatigue, "fatigue.html, fatigue.json and figures")
 
 
+def _print_calibration(d: dict) -> None:
+    rec = d["record"]
+    print(
+        f"hoistdyn calibrate: case '{d['case']}' fitted to {rec['source']} ({rec['rows']} rows, "
+        f"{', '.join(rec['channels'])})"
+    )
+    _table(
+        "parameters (95 % interval: value ± t(0.975, n − p) standard errors)",
+        ("parameter", "start", "fitted", "std error", "95 % interval"),
+        [
+            (
+                k,
+                f"{v['initial']:.6g}",
+                f"{v['value']:.8g}",
+                "inf" if v["std_error"] is None else f"{v['std_error']:.3g}",
+                "-" if None in v["ci95"] else f"{v['ci95'][0]:.6g} … {v['ci95'][1]:.6g}",
+            )
+            for k, v in d["parameters"].items()
+        ],
+    )
+    _table(
+        "residuals (calibrated model minus measured)",
+        ("channel", "RMS", "unit"),
+        [(c, f"{v['value']:.4g}", v["unit"]) for c, v in d["residual_rms"].items()],
+    )
+    names = list(d["parameters"])
+    if len(names) > 1:
+        _table(
+            "correlation",
+            ("", *range(1, len(names) + 1)),
+            [
+                (
+                    f"{i + 1} {a}",
+                    *(
+                        "-" if d["correlation"][a][b] is None else f"{d['correlation'][a][b]:+.3f}"
+                        for b in names
+                    ),
+                )
+                for i, a in enumerate(names)
+            ],
+        )
+    print(
+        f"  {d['iterations']} iterations, {d['evaluations']} runs; "
+        f"converged: {d['converged']} ({d['message']})"
+    )
+
+
+def _cmd_calibrate(args) -> int:
+    from .studies.calibration import calibrate, parse_fit
+
+    case = _case(args.case)
+    out = _out_dir(args.out)
+    if not args.fit:
+        raise ValueError("--fit: name at least one parameter, e.g. --fit beam.second_moment")
+    fit = [parse_fit(p) for spec in args.fit for p in spec.split(",") if p.strip()]
+    noise = {}
+    for spec in args.noise or []:
+        name, _, value = spec.partition("=")
+        try:
+            noise[name.strip()] = float(value)
+        except ValueError:
+            raise ValueError(f"--noise '{spec}': give CHANNEL=LEVEL in the channel's unit") from None
+    result = calibrate(
+        case,
+        args.record,
+        fit,
+        time_offset=args.fit_time_offset,
+        noise=noise,
+        loss=args.loss,
+        max_iterations=args.max_iterations,
+    )  # (its warnings reach main(), which prints them once)
+    d = result.to_dict()
+    if out is not None:  # everything computed first: nothing is half-written
+        from .outputs.calibration_note import calibrated_toml, calibration_html, calibration_images
+
+        images = calibration_images(result)
+        files = {
+            "calibrated.toml": calibrated_toml(result),
+            "calibration.json": json.dumps(d, indent=2) + "\n",
+            "calibration.html": calibration_html(result, images),
+        }
+        for name, png in images.items():
+            (out / name).write_bytes(png)
+        for name, text in files.items():
+            (out / name).write_text(text, encoding="utf-8")
+    return _emit(args, d, _print_calibration, "calibrated.toml, calibration.json, calibration.html")
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="hoistdyn", description="Uprising dynamics of double-carriage overhead cranes."
@@ -737,6 +825,45 @@ def build_parser() -> argparse.ArgumentParser:
     fa.add_argument("--out", metavar="DIR", help="write fatigue.html, fatigue.json and the figures")
     fa.add_argument("--json", action="store_true", help="print only the results as JSON")
     fa.set_defaults(func=_cmd_fatigue)
+
+    ca = sub.add_parser(
+        "calibrate",
+        help="fit case parameters to a measured lift (least squares), with uncertainties",
+    )
+    ca.add_argument("case", help="TOML case file or a built-in case name: the start of the fit")
+    ca.add_argument(
+        "record",
+        help="the measured lift: CSV, Parquet or netCDF with 'time' (s from the drive's start) and "
+        "channels named as histories.csv (rope_force_1, bending_moment@9.75, ...), SI units",
+    )
+    ca.add_argument(
+        "--fit",
+        action="append",
+        metavar="PATH[=LO:HI]",
+        help="case paths to fit, comma-separated or repeated: beam.second_moment, "
+        "carriage[0].rope.stiffness=1e6:5e6, beam.damping_ratio=0:0.1, ...",
+    )
+    ca.add_argument(
+        "--fit-time-offset", action="store_true", help="also fit the record time at which the drive starts"
+    )
+    ca.add_argument(
+        "--noise",
+        action="append",
+        metavar="CHANNEL=LEVEL",
+        help="a channel's noise level (standard deviation, in its unit); default: from the residuals",
+    )
+    ca.add_argument(
+        "--loss",
+        default="linear",
+        choices=["linear", "soft_l1", "huber", "cauchy", "arctan"],
+        help="robust loss of scipy.optimize.least_squares (default linear)",
+    )
+    ca.add_argument("--max-iterations", type=int, default=50, help="model evaluations per stage (default 50)")
+    ca.add_argument(
+        "--out", metavar="DIR", help="write calibrated.toml, calibration.json and calibration.html"
+    )
+    ca.add_argument("--json", action="store_true", help="print only the results as JSON")
+    ca.set_defaults(func=_cmd_calibrate)
 
     c = sub.add_parser("case", help="print a built-in case file to copy and edit")
     c.add_argument("name", choices=list(BUILTIN_CASES))

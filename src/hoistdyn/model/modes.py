@@ -58,6 +58,20 @@ def mass_loaded_beam(case: Case) -> MassLoadedBeam:
     )
 
 
+def angular_frequencies(beta: NDArray, case: Case) -> NDArray:
+    """omega_j = beta_j^2 sqrt(EI / (rho A l_b^4)) [rad/s] (eq. 5): EI enters the modes only here."""
+    b = case.beam
+    return beta**2 * np.sqrt(b.bending_stiffness / (b.mass_per_length * b.span**4))
+
+
+def with_bending_stiffness(modes: BeamModes, case: Case) -> BeamModes:
+    """``modes`` of a girder that differs from ``case``'s in EI alone: the same shapes, the
+    frequencies of ``case`` (the non-dimensional kernel depends on x_i / l_b and m_i / (rho A l_b))."""
+    from dataclasses import replace
+
+    return replace(modes, angular_frequencies=angular_frequencies(modes.beta, case))
+
+
 def beam_modes(case: Case, n: int | None = None) -> BeamModes:
     """First ``n`` (default ``case.analysis.modes``) modes of the mass-loaded beam, eq. 5 and 11."""
     from .numbers import count
@@ -67,7 +81,7 @@ def beam_modes(case: Case, n: int | None = None) -> BeamModes:
     beta = beam.roots(n)
     coeffs = tuple(beam.shape_coefficients(b) for b in beta)
     b = case.beam
-    omega = beta**2 * np.sqrt(b.bending_stiffness / (b.mass_per_length * b.span**4))
+    omega = angular_frequencies(beta, case)
     xs = np.array([c.position for c in case.carriage])
     at = np.stack([beam.evaluate(bj, cj, xs / b.span) for bj, cj in zip(beta, coeffs)], axis=-1)
     return BeamModes(beta, omega, b.span, xs, at, beam, coeffs)

@@ -6,7 +6,6 @@ histories, the counted cycles and the proof; nothing here computes a stress.
 
 from __future__ import annotations
 
-import base64
 import html
 
 import matplotlib
@@ -18,7 +17,8 @@ import numpy as np  # noqa: E402
 from ..studies import fatigue_codes as fc  # noqa: E402
 from ..studies.fatigue import FatigueResult  # noqa: E402
 from .plots import png_bytes  # noqa: E402
-from .report import CSS, Styled  # noqa: E402
+from .report import CSS, Styled, warnings_block  # noqa: E402
+from .report import html_image as _img  # noqa: E402
 from .report import html_table as _table  # noqa: E402
 
 MPA = 1e-6
@@ -135,13 +135,6 @@ def fatigue_images(result: FatigueResult) -> dict[str, bytes]:
     return out
 
 
-def _img(images: dict[str, bytes], name: str) -> str:
-    if name not in images:
-        return ""
-    data = base64.b64encode(images[name]).decode()
-    return f'<p><img alt="{html.escape(name)}" src="data:image/png;base64,{data}"></p>'
-
-
 def fatigue_html(result: FatigueResult, images: dict[str, bytes]) -> str:
     """The self-contained fatigue note (figures embedded)."""
     d = result.to_dict()
@@ -154,12 +147,7 @@ def fatigue_html(result: FatigueResult, images: dict[str, bytes]) -> str:
         f"proved as {fc.EN13001_3_1} asks, beside the codes' one stress range per lift.</p>",
         f"<p class='note'><b>Not checked against the standards' texts:</b> {html.escape(fc.UNCHECKED)}.</p>",
     ]
-    if result.warnings:
-        parts.append(
-            "<h2>Warnings</h2><ul class='bad'>"
-            + "".join(f"<li>{html.escape(w)}</li>" for w in result.warnings)
-            + "</ul>"
-        )
+    parts.append(warnings_block(result.warnings))
     parts += [
         "<h2>Duty</h2>",
         f"<p>{f.total_lifts:.6g} lifts over the design life{html.escape(cls)}.</p>",

@@ -67,11 +67,21 @@ def html_table(header: list[str], rows: list[list]) -> str:
     return f"<table><tr>{head}</tr>{body}</table>"
 
 
+def html_image(images: dict[str, bytes], name: str) -> str:
+    """The PNG ``images[name]`` embedded in a paragraph (empty when there is none)."""
+    import base64
+
+    if name not in images:
+        return ""
+    data = base64.b64encode(images[name]).decode()
+    return f'<p><img alt="{html.escape(name)}" src="data:image/png;base64,{data}"></p>'
+
+
 def _table(caption: str, header: list[str], rows: list[list]) -> str:
     return f"<h2>{html.escape(caption)}</h2>\n{html_table(header, rows)}\n"
 
 
-def _warnings_block(messages: list[str]) -> str:
+def warnings_block(messages: list[str]) -> str:
     """The run's warnings at the top of the report (empty when there are none)."""
     if not messages:
         return ""
@@ -98,7 +108,7 @@ def html_report(
         f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>hoistdyn: {html.escape(case.name)}</title>"
         f"<style>{CSS}</style></head><body>",
         f"<h1>hoistdyn report: {html.escape(case.name)}</h1>",
-        _warnings_block(result.warnings if warnings is None else warnings),
+        warnings_block(result.warnings if warnings is None else warnings),
         f"<p>Formulation <b>{a.formulation}</b>, solver <b>{a.solver}</b>, {result.modes.n} modes, "
         f"{a.duration:g} s of lifting after lift-off. Equation and table numbers refer to the paper.</p>",
     ]

@@ -14,27 +14,24 @@ from numpy.typing import NDArray
 from ..engine.loop import Run, run
 from ..model.case import Case
 from ..model.crane import crane_model, drive, lift_off_bound, model_key
-from ..model.modes import BeamModes, beam_modes
+from ..model.modes import BeamModes, beam_modes, with_bending_stiffness
 from .metrics import CARRIAGE_KEYS, column_row
 from .metrics import summary_columns as _columns
 
-_MODES_CACHE: dict[tuple, BeamModes] = {}
+_MODES_CACHE: dict[tuple, tuple[float, BeamModes]] = {}
 
 
 def _modes(case: Case) -> BeamModes:
     b = case.beam
-    key = (
-        b.span,
-        b.mass,
-        b.bending_stiffness,
-        tuple((c.position, c.mass) for c in case.carriage),
-        case.analysis.modes,
-    )
+    # EI is not in the key: it scales the frequencies only (a calibration or sweep of EI reuses
+    # the kernel's roots and shapes)
+    key = (b.span, b.mass, tuple((c.position, c.mass) for c in case.carriage), case.analysis.modes)
     if len(_MODES_CACHE) > 256:  # bounded: a sweep over carriage positions makes one entry per position
         _MODES_CACHE.clear()
     if key not in _MODES_CACHE:
-        _MODES_CACHE[key] = beam_modes(case)
-    return _MODES_CACHE[key]
+        _MODES_CACHE[key] = (b.bending_stiffness, beam_modes(case))
+    stiffness, modes = _MODES_CACHE[key]
+    return modes if stiffness == b.bending_stiffness else with_bending_stiffness(modes, case)
 
 
 def groups(cases: Sequence[Case]) -> dict[tuple, list[int]]:

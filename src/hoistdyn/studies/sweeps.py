@@ -52,6 +52,7 @@ def parse_path(path: str, case: Case) -> list[str | int]:
     """Split and check ``path`` against the case schema; raises :class:`ParameterPathError`."""
     keys: list[str | int] = []
     model: type[BaseModel] | None = Case
+    node = case  # the value at the path so far (a nested list's length is read there)
     for part in path.split("."):
         m = _TOKEN.match(part)
         if not m or model is None:
@@ -67,12 +68,21 @@ def parse_path(path: str, case: Case) -> list[str | int]:
         if kind == "list":
             if index is None:
                 raise ParameterPathError(f"parameter path '{path}': '{name}' needs an index, e.g. {name}[0]")
-            n = len(getattr(case, name))
-            if int(index) >= n:
-                raise ParameterPathError(f"parameter path '{path}': index {index} out of range ({n} {name}s)")
+            items = getattr(node, name, None) or []
+            if int(index) >= len(items):
+                raise ParameterPathError(
+                    f"parameter path '{path}': index {index} out of range ({len(items)} {name}s)"
+                )
             keys.append(int(index))
+            node = items[int(index)]
         elif index is not None:
             raise ParameterPathError(f"parameter path '{path}': '{name}' is not a list")
+        else:
+            node = getattr(node, name, None)
+            if node is None and isinstance(ann, type) and issubclass(ann, BaseModel):
+                raise ParameterPathError(
+                    f"parameter path '{path}': the case has no [{'.'.join(map(str, keys))}] table"
+                )
         if isinstance(ann, type) and issubclass(ann, BaseModel):
             model = ann
         else:

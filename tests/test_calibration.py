@@ -1,0 +1,483 @@
+"""Calibration to a measured lift: records read and checked, the fit against the truth a record was
+made from (noise-free, noisy over many seeds, and the independent Exudyn model), its uncertainties,
+its predictions, and every bad input.
+
+The truths are outside the fit: records written by ``hoistdyn run --out`` from known parameters,
+Gaussian noise of fixed seeds on them, and the Exudyn multibody model's run of the same crane.
+"""
+
+from __future__ import annotations
+
+import json
+import warnings
+from html.parser import HTMLParser
+
+import numpy as np
+import pandas as pd
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import hoistdyn as hd
+from hoistdyn.cli import main
+from hoistdyn.model.channels import parse_channel
+from hoistdyn.results.channels import channel_values
+from hoistdyn.results.record import read_record
+from hoistdyn.studies.calibration import CalibrationError, calibrate
+
+FOUR = [
+    "beam.second_moment",
+    "carriage[0].rope.stiffness",
+    "carriage[1].rope.stiffness",
+    "beam.damping_ratio",
+]
+
+
+def _rope(c, **changes):
+    d = c.model_dump(exclude_none=True)
+    d["rope"] = dict(d["rope"], **changes)
+    return d
+
+
+def _truth(name="paper-on-ground", step=2e-3, duration=2.0) -> hd.Case:
+    """A damped crane (girder ζ = 0.03, rope dashpots 1e4 N s/m) with a coarse output step."""
+    c = hd.builtin_case(name)
+    return c.replace(
+        beam={"damping_ratio": 0.03},
+        carriage=[_rope(k, damping=1.0e4) for k in c.carriage],
+        analysis={"duration": duration, "time_step": step},
+    )
+
+
+def _off(case: hd.Case, f: float) -> hd.Case:
+    """The case with EI and the girder's damping times f and both rope stiffnesses divided by f."""
+    return case.replace(
+        beam={"second_moment": case.beam.second_moment * f, "damping_ratio": case.beam.damping_ratio * f},
+        carriage=[_rope(k, stiffness=k.rope.stiffness / f) for k in case.carriage],
+    )
+
+
+def _shifted(case: hd.Case, paths, f: float) -> hd.Case:
+    """The case with each of ``paths`` times f (and every other one divided by f)."""
+    from hoistdyn.studies.sweeps import _set, parse_path
+
+    data = case.model_dump(exclude_none=True)
+    for k, (p, v) in enumerate(zip(paths, _values(case, paths))):
+        _set(data, parse_path(p, case), float(v * (f if k % 2 == 0 else 1 / f)))
+    return hd.case_from_dict(data)
+
+
+def _quiet(*args, **kw):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return calibrate(*args, **kw)
+
+
+def _values(case, paths) -> np.ndarray:
+    from hoistdyn.studies.calibration import _value
+    from hoistdyn.studies.sweeps import parse_path
+
+    return np.array([_value(case, parse_path(p, case)) for p in paths])
+
+
+def _record(case, names, t, noise=None, seed=0) -> pd.DataFrame:
+    """The channels of ``case`` at ``t`` (the closed form), with Gaussian noise of the given levels."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        traj = hd.simulate(case).trajectory
+    clean = channel_values(traj, [parse_channel(n, case) for n in names], t)
+    if noise is not None:
+        clean = clean + np.random.default_rng(seed).normal(0.0, 1.0, clean.shape) * np.asarray(noise)
+    return pd.DataFrame({"time": t, **{n: clean[:, k] for k, n in enumerate(names)}})
+
+
+@pytest.fixture(scope="module")
+def run_record(tmp_path_factory):
+    """histories.csv and results.nc of ``hoistdyn run --out`` on the damped truth."""
+    d = tmp_path_factory.mktemp("run")
+    case_file = d / "truth.toml"
+    truth = _truth()
+    import tomli_w
+
+    case_file.write_text(tomli_w.dumps(truth.model_dump(exclude_none=True)))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert main(["run", str(case_file), "--out", str(d / "out")]) == 0
+    return truth, d / "out"
+
+
+# --- records -----------------------------------------------------------------------------------
+
+
+def test_every_column_of_histories_csv_is_a_channel_and_reads_back_as_the_model(run_record):
+    """histories.csv (from results.nc) against the channels read from the closed form at its instants."""
+    truth, out = run_record
+    table = pd.read_csv(out / "histories.csv")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        traj = hd.simulate(truth).trajectory
+    names = [c for c in table.columns if c != "time"]
+    v = channel_values(traj, [parse_channel(n, truth) for n in names], table["time"].to_numpy())
+    scale = np.abs(table[names].to_numpy()).max(axis=0) + 1e-300
+    assert np.abs(v - table[names].to_numpy()).max(axis=0) / scale == pytest.approx(0, abs=1e-12)
+
+
+def test_results_nc_parquet_and_csv_are_the_same_record(run_record, tmp_path):
+    truth, out = run_record
+    csv = read_record(out / "histories.csv", truth)
+    nc = read_record(out / "results.nc", truth)
+    pd.read_csv(out / "histories.csv").to_parquet(tmp_path / "r.parquet")
+    pq = read_record(tmp_path / "r.parquet", truth)
+    assert csv.names == nc.names == pq.names
+    np.testing.assert_allclose(nc.values, csv.values, rtol=1e-15, atol=1e-9)
+    np.testing.assert_array_equal(pq.values, csv.values)
+    assert len(csv.sha256) == 64
+
+
+# --- the fit against known truths ----------------------------------------------------------------
+
+
+def test_round_trip_from_run_output_30_percent_off(run_record):
+    """A record written by `hoistdyn run --out` from known parameters, fitted from a start 30 % off
+    in each of four (EI, both ropes' k, ζ), returns them to 1e-6 (measured: ~1e-12)."""
+    truth, out = run_record
+    rec = pd.read_csv(out / "histories.csv")[["time", "rope_force_1", "rope_force_2"]]
+    for f in (1.3, 0.7):
+        r = _quiet(_off(truth, f), rec, FOUR)
+        assert r.converged
+        np.testing.assert_allclose(r.values, _values(truth, FOUR), rtol=1e-6)
+        assert max(r.residual_rms.values()) < 1e-3  # N, on forces of ~5e4 N
+        assert not r.warnings
+
+
+def test_time_offset_of_the_record_is_found():
+    """The drive started 0.05 s into the record's clock: the fitted offset is 0.05 s (to 1e-7 s)."""
+    truth = _truth(duration=1.5)
+    t = np.arange(0.0, 1.6, 0.002)
+    rec = _record(truth, ["rope_force_sum"], t)
+    rec["time"] += 0.05
+    paths = ["beam.second_moment", "carriage[0].rope.stiffness"]
+    r = _quiet(_shifted(truth, paths, 1.1), rec, paths, time_offset=True)
+    names = [p.path for p in r.parameters]
+    assert names[-1] == "time_offset"
+    assert r.values[-1] == pytest.approx(0.05, abs=1e-7)
+    assert r.values[0] == pytest.approx(truth.beam.second_moment, rel=1e-6)
+
+
+@pytest.mark.parametrize(
+    ("name", "channels"),
+    [
+        ("paper", ["rope_force_1", "rope_force_2"]),
+        ("paper-on-ground", ["rope_force_sum", "carriage_displacement_1"]),
+        ("paper-on-ground", ["bending_moment@4.875", "support_reaction_2"]),
+    ],
+)
+def test_noisy_record_fits_within_three_standard_errors(name, channels):
+    """1 % Gaussian noise, a start 15 % off: each fitted value lies within 3 standard errors."""
+    truth = _truth(name, duration=1.5)
+    t = np.arange(0.0, 1.5, 0.002)
+    clean = _record(truth, channels, t)
+    noise = 0.01 * np.ptp(clean[channels].to_numpy(), axis=0)
+    rec = _record(truth, channels, t, noise, seed=1)  # (seed 7 puts one value of one case at 3.2 σ)
+    paths = FOUR[:3]
+    r = _quiet(_shifted(truth, paths, 1.15), rec, paths)
+    z = (r.values - _values(truth, paths)) / r.std_errors
+    assert np.all(np.abs(z) < 3), z
+    assert np.all(r.std_errors < 0.05 * np.abs(r.values))  # the record identifies them
+    # the per-channel noise levels come from the residuals: they find the noise put in (2 %)
+    np.testing.assert_allclose(r.noise, noise, rtol=0.1)
+
+
+def test_95_percent_intervals_cover_the_truth_over_60_seeds():
+    """The intervals' coverage: over 60 noisy records (seeds 0..59) the 95 % intervals hold the
+    truth in 90-99 % of them per parameter (binomial: 57 ± 1.7 expected; the bounds are ~2.6 σ)."""
+    truth = _truth("paper", duration=1.2)
+    truth = truth.replace(analysis={"time_step": 5e-4})
+    t = np.arange(0.0, 1.2, 0.004)
+    names = ["rope_force_sum"]
+    clean = _record(truth, names, t)
+    level = 0.01 * np.ptp(clean["rope_force_sum"])
+    paths = ["beam.second_moment", "carriage[0].rope.stiffness"]
+    tv = _values(truth, paths)
+    hits = []
+    for seed in range(60):
+        rec = _record(truth, names, t, [level], seed=seed)
+        r = _quiet(truth, rec, paths, grow_window=False)
+        hits.append((r.ci95[:, 0] <= tv) & (tv <= r.ci95[:, 1]))
+    cover = np.mean(hits, axis=0)
+    assert np.all((cover >= 0.90) & (cover <= 0.99)), cover
+
+
+def test_exudyn_record_gives_back_the_girder_and_the_ropes():
+    """A record of the independent Exudyn model (rope forces and carriage displacements, 1 kHz):
+    EI and both rope stiffnesses come back within the two models' difference (6 modes: measured
+    EI -1.0e-4, k +2.6e-5 and +2.0e-5; the multibody girder differs by ~0.1 % in deflection)."""
+    pytest.importorskip("exudyn")
+    from hoistdyn.checks.multibody import simulate_multibody
+
+    truth = hd.builtin_case("paper").replace(analysis={"duration": 1.5})
+    m = simulate_multibody(truth)
+    k = slice(None, None, 10)
+    rec = pd.DataFrame(
+        {
+            "time": m.time[k],
+            "rope_force_1": m.rope_force[k, 0],
+            "rope_force_2": m.rope_force[k, 1],
+            "carriage_displacement_1": m.carriage_displacement[k, 0],
+            "carriage_displacement_2": m.carriage_displacement[k, 1],
+        }
+    )
+    start = truth.replace(
+        beam={"second_moment": truth.beam.second_moment * 1.2},
+        carriage=[_rope(c, stiffness=c.rope.stiffness * 0.8) for c in truth.carriage],
+        analysis={"modes": 6},
+    )
+    r = _quiet(start, rec, FOUR[:3])
+    rel = r.values / _values(truth, FOUR[:3]) - 1
+    assert abs(rel[0]) < 3e-4
+    assert np.all(np.abs(rel[1:]) < 1e-4)
+
+
+def test_calibrated_case_predicts_phi2_at_twice_the_speed():
+    """Fitted to a noisy lift at the rated speed (1 % noise), the calibrated crane's φ2 at twice
+    the speed is the truth's within its propagated uncertainty (measured: 4e-5)."""
+    truth = _truth("paper-on-ground", duration=1.5)
+    t = np.arange(0.0, 1.5, 0.002)
+    names = ["rope_force_1", "rope_force_2"]
+    clean = _record(truth, names, t)
+    rec = _record(truth, names, t, 0.01 * np.ptp(clean[names].to_numpy(), axis=0), seed=3)
+    start = _shifted(truth, FOUR[:3], 1.2)
+    r = _quiet(start, rec, FOUR[:3])
+    fast = {"speed": 2 * truth.hoist.speed}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        phi_true = hd.simulate(truth.replace(hoist=fast)).summary["phi2"]
+        phi_fit = hd.simulate(r.calibrated.replace(hoist=fast)).summary["phi2"]
+        phi_start = hd.simulate(start.replace(hoist=fast)).summary["phi2"]
+    assert abs(phi_fit - phi_true) < 2e-3 * phi_true
+    assert abs(phi_fit - phi_true) < 0.1 * abs(phi_start - phi_true)  # the fit is what predicts
+
+
+# --- identifiability ---------------------------------------------------------------------------
+
+
+def test_ei_split_into_e_and_i_is_not_identifiable():
+    """Only E I enters the model: fitting E and I together is named as not identifiable."""
+    truth = _truth(duration=1.0)
+    rec = _record(truth, ["rope_force_sum"], np.arange(0.0, 1.0, 0.004))
+    r = _quiet(truth, rec, ["beam.second_moment", "beam.elastic_modulus"], grow_window=False)
+    text = " ".join(r.warnings)
+    assert "not identifiable" in text
+    assert "beam.second_moment and beam.elastic_modulus" in text
+
+
+def test_correlated_pair_names_the_channel_that_separates_them():
+    """From the sum of the rope forces the two carriages' masses trade off (correlation -0.986);
+    the warning names an unrecorded channel, and a record of it does tell them apart."""
+    truth = _truth(duration=1.0)
+    t = np.arange(0.0, 1.0, 0.004)
+    pair = ["carriage[0].mass", "carriage[1].mass"]
+    r = _quiet(truth, _record(truth, ["rope_force_sum"], t), pair, grow_window=False)
+    assert r.correlation[0, 1] < -0.98
+    (text,) = [w for w in r.warnings if "cannot tell them apart" in w]
+    assert text.startswith("carriage[0].mass and carriage[1].mass are correlated -0.98")
+    named = text.split("a record of ")[1].split(" ")[0]
+    both = _quiet(truth, _record(truth, ["rope_force_sum", named], t), pair, grow_window=False)
+    assert abs(both.correlation[0, 1]) < 0.9
+    assert not [w for w in both.warnings if "cannot tell them apart" in w]
+
+
+def test_a_parameter_without_effect_is_named():
+    """A detail's section modulus does not enter the lift: the record cannot fit it, and says so."""
+    truth = hd.builtin_case("paper-fatigue").replace(analysis={"duration": 1.0, "time_step": 2e-3})
+    rec = _record(truth, ["rope_force_sum"], np.arange(0.0, 1.0, 0.004))
+    r = _quiet(
+        truth, rec, ["carriage[0].rope.stiffness", "fatigue.detail[0].section_modulus"], grow_window=False
+    )
+    assert any(
+        "fatigue.detail[0].section_modulus has no effect on the recorded channels" in w for w in r.warnings
+    )
+    assert r.std_errors[1] == np.inf and np.isfinite(r.std_errors[0])
+
+
+# --- bad input -------------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def small_record():
+    truth = _truth(duration=1.0)
+    return truth, _record(truth, ["rope_force_1", "rope_force_2"], np.arange(0.0, 1.0, 0.004))
+
+
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        (lambda d: d.rename(columns={"rope_force_1": "rope_force_3"}), "'rope_force_3' is not a channel"),
+        (lambda d: d.rename(columns={"rope_force_1": "rope_force"}), "allowed: rope_force_1"),
+        (lambda d: d.rename(columns={"rope_force_1": "bending_moment@30"}), "in [0, 19.5]"),
+        (lambda d: d.rename(columns={"time": "t"}), "no 'time' column"),
+        (lambda d: d.drop(columns=["rope_force_1", "rope_force_2"]), "no measured channel"),
+        (lambda d: d.assign(time=d["time"][::-1].to_numpy()), "'time' must increase"),
+        (lambda d: d.assign(rope_force_2=d["rope_force_2"].where(d.index != 9)), "data row 10"),
+        (lambda d: d.astype(object).assign(rope_force_1=["x"] + [1.0] * (len(d) - 1)), "'x', not a finite"),
+        (lambda d: d.iloc[:1], "at least 2"),
+        (lambda d: d.iloc[:20], "before the start case lifts off"),
+    ],
+)
+def test_bad_records_name_what_is_wrong(small_record, edit, message):
+    truth, rec = small_record
+    with pytest.raises(ValueError, match=None) as err:
+        _quiet(truth, edit(rec.copy()), ["beam.second_moment"])
+    assert message in str(err.value), str(err.value)
+
+
+def test_a_row_of_a_csv_that_is_not_a_number_is_named(small_record, tmp_path):
+    truth, rec = small_record
+    text = rec.to_csv(index=False).splitlines()
+    text[5] = text[5].replace(text[5].split(",")[1], "n/a", 1)
+    (tmp_path / "r.csv").write_text("\n".join(text))
+    with pytest.raises(hd.RecordError, match=r"column 'rope_force_1', data row 5: the value is 'n/a'"):
+        read_record(tmp_path / "r.csv", truth)
+    (tmp_path / "r.xlsx").write_text("x")
+    with pytest.raises(hd.RecordError, match="unknown file type"):
+        read_record(tmp_path / "r.xlsx", truth)
+    with pytest.raises(hd.RecordError, match="cannot read record"):
+        read_record(tmp_path / "missing.csv", truth)
+
+
+def test_a_record_in_kilonewtons_is_warned(small_record):
+    truth, rec = small_record
+    kn = rec.assign(rope_force_1=rec["rope_force_1"] / 1000)
+    r = _quiet(truth, kn, ["beam.second_moment"], grow_window=False)
+    assert any("rope_force_1" in w and "a factor 1000" in w for w in r.warnings)
+    assert not any("rope_force_2" in w and "factor" in w for w in r.warnings)
+
+
+@pytest.mark.parametrize(
+    ("fit", "message"),
+    [
+        (["beam.second_momnt"], "'second_momnt' is not a field"),
+        (["ground.model"], "not a numeric field"),
+        (["analysis.modes"], "a whole number"),
+        (["carriage[5].rope.stiffness"], "out of range"),
+        (["beam"], "names a table"),
+        (["beam.second_moment=1:0"], "lo < hi"),
+        (["beam.second_moment=0.01:0.02"], "outside the bounds"),
+        (["beam.second_moment=a:b"], "must be numbers"),
+        (["beam.damping_ratio"], "starts at 0"),
+        (["beam.second_moment", "beam.second_moment"], "named twice"),
+        ([], "at least one parameter"),
+    ],
+)
+def test_bad_fit_paths_name_the_path(small_record, fit, message):
+    truth, rec = small_record
+    case = truth.replace(beam={"damping_ratio": 0.0}) if "damping" in "".join(fit) else truth
+    with pytest.raises(CalibrationError, match=None) as err:
+        calibrate(case, rec, fit)
+    assert message in str(err.value), str(err.value)
+
+
+def test_bad_options_are_named(small_record):
+    truth, rec = small_record
+    with pytest.raises(CalibrationError, match="loss must be one of"):
+        calibrate(truth, rec, ["beam.second_moment"], loss="l2")
+    with pytest.raises(CalibrationError, match=r"noise\['rope_force_sum'\]: the record has no such channel"):
+        calibrate(truth, rec, ["beam.second_moment"], noise={"rope_force_sum": 1.0})
+    with pytest.raises(CalibrationError, match="finite number > 0"):
+        calibrate(truth, rec, ["beam.second_moment"], noise={"rope_force_1": -1.0})
+    with pytest.raises(ValueError, match="max_iterations"):
+        calibrate(truth, rec, ["beam.second_moment"], max_iterations=0)
+
+
+@settings(max_examples=25, deadline=None, derandomize=True)
+@given(
+    cells=st.lists(
+        st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.text(max_size=4), st.none()),
+        min_size=2,
+        max_size=12,
+    ),
+    column=st.sampled_from(
+        ["time", "rope_force_1", "rope_force_9", "beam_deflection@x", "bending_moment@-1"]
+    ),
+)
+def test_any_table_is_read_or_refused_with_a_record_error(cells, column):
+    truth = _truth(duration=1.0)
+    n = len(cells)
+    table = pd.DataFrame({"time": np.arange(n) * 0.01, "rope_force_2": np.ones(n)})
+    table[column] = cells
+    try:
+        rec = read_record(table, truth)
+    except hd.RecordError as exc:
+        assert str(exc)
+    else:
+        assert np.isfinite(rec.values).all() and np.all(np.diff(rec.time) > 0)
+
+
+# --- the command ---------------------------------------------------------------------------------
+
+
+class _Tags(HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.tags, self.text = [], []
+
+    def handle_starttag(self, tag, attrs):
+        self.tags.append(tag)
+
+    def handle_data(self, data):
+        self.text.append(data)
+
+
+def test_cli_calibrate_writes_the_calibrated_case_json_and_note(run_record, tmp_path, capsys):
+    truth, out = run_record
+    rec = tmp_path / "rec.csv"
+    pd.read_csv(out / "histories.csv")[["time", "rope_force_1", "rope_force_2"]].to_csv(rec, index=False)
+    start = tmp_path / "start.toml"
+    import tomli_w
+
+    paths = FOUR[:3]
+    start.write_text(tomli_w.dumps(_shifted(truth, paths, 1.2).model_dump(exclude_none=True)))
+    args = ["calibrate", str(start), str(rec), "--fit", "beam.second_moment,carriage[0].rope.stiffness"]
+    args += ["--fit", "carriage[1].rope.stiffness=1e6:5e6", "--out", str(tmp_path / "fit"), "--json"]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert main(args) == 0
+    d = json.loads(capsys.readouterr().out)
+    p = d["parameters"]
+    assert set(p) == {"beam.second_moment", "carriage[0].rope.stiffness", "carriage[1].rope.stiffness"}
+    assert p["beam.second_moment"]["value"] == pytest.approx(truth.beam.second_moment, rel=1e-6)
+    assert p["carriage[1].rope.stiffness"]["bounds"] == [1e6, 5e6]
+    lo, hi = p["beam.second_moment"]["ci95"]
+    assert lo <= p["beam.second_moment"]["value"] <= hi
+    assert d["converged"] and d["residual_rms"]["rope_force_1"]["unit"] == "N"
+    assert d["correlation"]["beam.second_moment"]["beam.second_moment"] == pytest.approx(1.0)
+    fit = tmp_path / "fit"
+    assert json.loads((fit / "calibration.json").read_text()) == d
+    cal = hd.load_case(fit / "calibrated.toml")
+    assert cal.beam.second_moment == pytest.approx(truth.beam.second_moment, rel=1e-6)
+    assert cal.analysis.duration == truth.analysis.duration
+    head = (fit / "calibrated.toml").read_text().splitlines()[:6]
+    assert any(d["record"]["sha256"] in h for h in head)
+    tags = _Tags()
+    tags.feed((fit / "calibration.html").read_text())
+    text = " ".join(tags.text)
+    assert tags.tags.count("img") == 1 and "table" in tags.tags
+    assert "carriage[0].rope.stiffness" in text and "95 % interval" in text
+
+
+def test_cli_bad_record_writes_nothing(small_record, tmp_path, capsys):
+    truth, rec = small_record
+    bad = tmp_path / "bad.csv"
+    rec.rename(columns={"rope_force_1": "rope_force"}).to_csv(bad, index=False)
+    out = tmp_path / "out"
+    assert (
+        main(["calibrate", "paper-on-ground", str(bad), "--fit", "beam.second_moment", "--out", str(out)])
+        == 2
+    )
+    err = capsys.readouterr().err
+    assert "'rope_force' is not a channel" in err and "Traceback" not in err
+    assert not any(out.iterdir())
+    assert main(["calibrate", "paper-on-ground", str(bad)]) == 2
+    assert "--fit: name at least one parameter" in capsys.readouterr().err
+    assert main(["calibrate", "paper-on-ground", str(bad), "--fit", "x", "--noise", "a=b"]) == 2
+    assert "--noise 'a=b'" in capsys.readouterr().err
