@@ -150,6 +150,16 @@ def test_round_trip_from_run_output_30_percent_off(run_record):
         assert not r.warnings
 
 
+def test_a_damping_ratio_that_starts_at_zero_is_fitted_within_its_schema_bounds():
+    """A case file's default ζ = 0 has no scale; the schema's 0 <= ζ < 1 gives it one, and the fit
+    finds the girder's ζ = 0.03 of the record."""
+    truth = _truth(duration=1.5)
+    rec = _record(truth, ["rope_force_1", "rope_force_2"], np.arange(0.0, 1.5, 0.002))
+    r = _quiet(truth.replace(beam={"damping_ratio": 0.0}), rec, ["beam.damping_ratio"])
+    assert (r.parameters[0].lower, r.parameters[0].upper) == (0.0, 1.0)
+    assert r.values[0] == pytest.approx(0.03, rel=1e-6)
+
+
 def test_time_offset_of_the_record_is_found():
     """The drive started 0.05 s into the record's clock: the fitted offset is 0.05 s (to 1e-7 s)."""
     truth = _truth(duration=1.5)
@@ -190,7 +200,8 @@ def test_noisy_record_fits_within_three_standard_errors(name, channels):
 
 def test_95_percent_intervals_cover_the_truth_over_60_seeds():
     """The intervals' coverage: over 60 noisy records (seeds 0..59) the 95 % intervals hold the
-    truth in 90-99 % of them per parameter (binomial: 57 ± 1.7 expected; the bounds are ~2.6 σ)."""
+    truth in 90-99 % of them per parameter (measured 95 % and 92 %; the spread of (fitted - truth) /
+    standard error is 1.06 and 1.05)."""
     truth = _truth("paper", duration=1.2)
     truth = truth.replace(analysis={"time_step": 5e-4})
     t = np.arange(0.0, 1.2, 0.004)
@@ -240,7 +251,7 @@ def test_exudyn_record_gives_back_the_girder_and_the_ropes():
 
 def test_calibrated_case_predicts_phi2_at_twice_the_speed():
     """Fitted to a noisy lift at the rated speed (1 % noise), the calibrated crane's φ2 at twice
-    the speed is the truth's within its propagated uncertainty (measured: 4e-5)."""
+    the speed is the truth's to 2e-4 (measured 1.8e-5; the start case's is 9.4 % off)."""
     truth = _truth("paper-on-ground", duration=1.5)
     t = np.arange(0.0, 1.5, 0.002)
     names = ["rope_force_1", "rope_force_2"]
@@ -254,7 +265,7 @@ def test_calibrated_case_predicts_phi2_at_twice_the_speed():
         phi_true = hd.simulate(truth.replace(hoist=fast)).summary["phi2"]
         phi_fit = hd.simulate(r.calibrated.replace(hoist=fast)).summary["phi2"]
         phi_start = hd.simulate(start.replace(hoist=fast)).summary["phi2"]
-    assert abs(phi_fit - phi_true) < 2e-3 * phi_true
+    assert abs(phi_fit - phi_true) < 2e-4 * phi_true
     assert abs(phi_fit - phi_true) < 0.1 * abs(phi_start - phi_true)  # the fit is what predicts
 
 
@@ -364,16 +375,15 @@ def test_a_record_in_kilonewtons_is_warned(small_record):
         (["beam.second_moment=1:0"], "lo < hi"),
         (["beam.second_moment=0.01:0.02"], "outside the bounds"),
         (["beam.second_moment=a:b"], "must be numbers"),
-        (["beam.damping_ratio"], "starts at 0"),
+        (["carriage[0].rope.slack"], "starts at 0"),
         (["beam.second_moment", "beam.second_moment"], "named twice"),
         ([], "at least one parameter"),
     ],
 )
 def test_bad_fit_paths_name_the_path(small_record, fit, message):
     truth, rec = small_record
-    case = truth.replace(beam={"damping_ratio": 0.0}) if "damping" in "".join(fit) else truth
     with pytest.raises(CalibrationError, match=None) as err:
-        calibrate(case, rec, fit)
+        calibrate(truth, rec, fit)
     assert message in str(err.value), str(err.value)
 
 

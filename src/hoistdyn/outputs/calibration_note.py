@@ -118,12 +118,19 @@ def calibration_html(result: CalibrationResult, images: dict[str, bytes]) -> str
     parts += [
         "<h2>Parameters</h2>",
         _table(
-            ["parameter", "start", "fitted", "standard error", "95 % interval", "bounds"],
+            [
+                "parameter (SI, as in the case file)",
+                "start",
+                "fitted",
+                "standard error",
+                "95 % interval",
+                "bounds",
+            ],
             [
                 [
                     k,
                     v["initial"],
-                    v["value"],
+                    f"{v['value']:.9g}",
                     v["std_error"],
                     _interval(v["ci95"], ".6g"),
                     _interval(v["bounds"], "g"),

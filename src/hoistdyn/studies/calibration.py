@@ -159,6 +159,44 @@ def parse_fit(text: str) -> tuple[str, float | None, float | None]:
         raise CalibrationError(f"--fit '{text}': the bounds must be numbers, PATH=lo:hi") from None
 
 
+def _schema_bounds(keys) -> tuple[float, float]:
+    """The case schema's own limits of the field at ``keys`` (e.g. 0 <= damping_ratio < 1), as
+    (lower, upper); a field without limits: (-inf, inf)."""
+    import typing
+
+    import annotated_types as at
+    from pydantic import BaseModel
+
+    model, info = Case, None
+    for k in keys:
+        if isinstance(k, int):
+            continue
+        info = model.model_fields[k]
+        stack, found = [info.annotation], None
+        while stack:  # the table's model inside Optional[...] or list[...]
+            a = stack.pop()
+            if isinstance(a, type) and issubclass(a, BaseModel):
+                found = a
+            stack += list(typing.get_args(a))
+        model = found or model
+    metadata = list(info.metadata)
+    stack = [info.annotation]
+    while stack:  # limits of an Annotated[float, Field(gt=0)] inside Optional[...]
+        a = stack.pop()
+        for arg in typing.get_args(a):
+            if hasattr(arg, "metadata"):
+                metadata += list(arg.metadata)
+            else:
+                stack.append(arg)
+    lo, hi = -math.inf, math.inf
+    for m in metadata:
+        if isinstance(m, at.Gt | at.Ge):
+            lo = max(lo, float(m.gt if isinstance(m, at.Gt) else m.ge))
+        if isinstance(m, at.Lt | at.Le):
+            hi = min(hi, float(m.lt if isinstance(m, at.Lt) else m.le))
+    return lo, hi
+
+
 def _value(case: Case, keys) -> float:
     node = case
     for k in keys:
@@ -188,9 +226,14 @@ def _parameter(case: Case, spec, time_scale: float) -> Parameter:
             raise CalibrationError(f"--fit '{path}': the case leaves it unset; give it a start value")
         if isinstance(initial, bool | int):
             raise CalibrationError(f"--fit '{path}': a whole number, not a continuous parameter")
-        initial, default_lo, scale = float(initial), 0.0, abs(float(initial))
+        default_lo, default_hi = _schema_bounds(keys)
+        initial, scale = float(initial), abs(float(initial))
+        if not math.isfinite(default_lo) and initial >= 0:
+            default_lo = 0.0  # a physical size the schema leaves unbounded stays non-negative
+    if path == TIME_OFFSET:
+        default_hi = math.inf
     lower = default_lo if lo is None else float(lo)
-    upper = math.inf if hi is None else float(hi)
+    upper = default_hi if hi is None else float(hi)
     if not lower < upper:
         raise CalibrationError(f"--fit '{path}': the bounds need lo < hi (got {lower:g}:{upper:g})")
     if not lower <= initial <= upper:
