@@ -152,9 +152,10 @@ def test_phi3_release(ground):
     r = design(ground.replace(design={"drive_class": "HD1", "release": {"mass": 2000.0, "at": 1.0}}))
     p3 = r.phi3
     assert p3["en13001_phi3"] == pytest.approx(0.6)
-    # a lighter load oscillating from its old equilibrium: well below 1, not below the rigid 1 - 2 dm/m
-    # less the pre-release swing
-    assert 0.4 < p3["simulated"] < 0.8
+    # a lighter load oscillating from its old equilibrium: below the rigid 1 - 2 dm/m = 0.6 by the
+    # pre-release swing. The independent reference (tests/lift_off_reference.py on this profile case
+    # with the release) gives 0.55465558, 2.8e-9 from hoistdyn; 1e-6 leaves room for roundoff
+    assert p3["simulated"] == pytest.approx(0.55465558, rel=1e-6)
     assert p3["release_time"] == pytest.approx(r.of_class("HD1")[0].summary["lift_off_time"] + 1.0)
     assert r.checks[-1]["clause"] == "EN 13001-2:2014 4.2.2.3"
 

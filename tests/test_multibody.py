@@ -129,16 +129,18 @@ duration = 2.0
 def test_lift_off_physics_in_the_multibody_model(name):
     """The Exudyn model with ground contact at the two supports (compression-only penalty springs,
     held horizontally), tension-only ropes with slack and dashpots switched in their force law, the
-    drive profile and the girder's damping: t1 and the supports' lift-off times within 0.5 %, D1-D3,
-    F, phi1, phi2 within 2 % (asked). Measured: 0.1 % on the times, 0.1 % on the responses."""
+    drive profile and the girder's damping. Measured: the times within 0.085 % (t1 0.074 % and
+    0.061 %), the responses within 0.24 % (D1 of damped-slack; the 3-mode girder's own difference
+    from the finite elements, 0.16 % on D2 of the paper case, is of that size); the limits are about
+    twice that: 0.2 % and 0.5 % (the issue asked 0.5 % and 2 %)."""
     case = hd.builtin_case("paper-on-ground") if name == "paper-on-ground" else hd.loads_case(DAMPED_SLACK)
     v = validate(case)
     e = v.relative_error_percent
-    assert e["lift_off_time"] < 0.5
-    assert max(e["support_lift_off_times"]) < 0.5
+    assert e["lift_off_time"] < 0.2
+    assert max(e["support_lift_off_times"]) < 0.2
     for key in ("max_beam_deflection", "max_bending_moment", "max_rope_force_sum", "phi1", "phi2"):
-        assert e[key] < 2, (key, e[key])
-    assert max(e["max_carriage_displacement"]) < 2
+        assert e[key] < 0.5, (key, e[key])
+    assert max(e["max_carriage_displacement"]) < 0.5
     a, m = v.analytical.summary, v.multibody.summary
     assert a["support_lift_off_times"][0] != a["support_lift_off_times"][1]  # one side first
     assert m["slack_events"] == a["slack_events"] and m["landings"] == a["landings"]

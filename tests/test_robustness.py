@@ -193,7 +193,9 @@ centre = 15.0
 speed = 0.01
 """
     s = hd.simulate(hd.loads_case(text)).summary
-    assert 7.0 < s["lift_off_time"] < 8.5  # an independent model lifts off at ~7.6 s
+    # the independent reference (tests/lift_off_reference.py, DOP853 on a finite-element girder)
+    # lifts off at 7.6010718 s, 1.7e-9 from hoistdyn; 1e-6 leaves room for platform roundoff
+    assert s["lift_off_time"] == pytest.approx(7.6010718, rel=1e-6)
 
 
 @pytest.mark.parametrize("gap", [1e-2, 1e-3, 2e-4, 1e-4, 1e-5, 1e-6])
