@@ -211,3 +211,67 @@ def test_the_payload_figures_give_the_time_mean_a_unit(paper_result):
     legend = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
     assert any(t.startswith("time mean") and t.endswith("deg") for t in legend), legend
     plt.close(fig)
+
+
+def _line(ax, prefix: str):
+    (line,) = [ln for ln in ax.lines if ln.get_label().startswith(prefix)]
+    return np.asarray(line.get_xdata(), float), np.asarray(line.get_ydata(), float)
+
+
+def test_the_plotted_data_are_the_summary_and_the_histories_in_the_labelled_units(run_figures):
+    """Each curve is the dataset's history in the unit its axis names (kN, mm, m/s), and each
+    marked peak is the summary's value at the summary's time or place: a figure that plotted metres
+    under a millimetre label, or a peak of another run, fails here. (The rope forces' peaks were
+    the largest samples, up to 5e-5 s and 5e-7 off the summary's certified ones.)"""
+    case, result, figs = run_figures
+    s, ds = result.summary, result.to_xarray()
+    t = ds["time"].values
+    ax = figs["rope_forces.png"].axes[0]
+    assert "kN" in ax.get_ylabel()
+    x, y = _line(ax, "F1 + F2")
+    np.testing.assert_allclose(x, t)
+    np.testing.assert_allclose(y, ds["rope_force_sum"].values / 1e3, rtol=1e-12, atol=1e-12)
+    x, y = _line(ax, "F = max sum")
+    assert (x[0], y[0]) == pytest.approx(
+        (s["max_rope_force_sum_time"], s["max_rope_force_sum"] / 1e3), rel=1e-12
+    )
+    for i in (1, 2):
+        x, y = _line(ax, f"F{i}, rope {i}")
+        np.testing.assert_allclose(y, ds["rope_force"].sel(rope=i).values / 1e3, rtol=1e-12, atol=1e-12)
+        x, y = _line(ax, f"max F{i} ")
+        assert (x[0], y[0]) == pytest.approx(
+            (s["max_rope_force_time"][i - 1], s["max_rope_force"][i - 1] / 1e3), rel=1e-12
+        )
+    ax = figs["carriage_displacement.png"].axes[0]
+    assert "mm" in ax.get_ylabel()
+    for i, c in enumerate(ds["carriage"].values):
+        _, y = _line(ax, f"carriage {c} (")
+        np.testing.assert_allclose(y, ds["carriage_displacement"].sel(carriage=c).values * 1e3, rtol=1e-12)
+        _, y = _line(ax, f"D{c} = ")
+        assert abs(y[0]) == pytest.approx(s["max_carriage_displacement"][i] * 1e3, rel=1e-12)
+    ax = figs["beam_deflection_envelope.png"].axes[0]
+    assert "mm" in ax.get_ylabel()
+    x, y = _line(ax, "D_girder = ")
+    assert (x[0], abs(y[0])) == pytest.approx(
+        (s["max_beam_deflection_position"], s["max_beam_deflection"] * 1e3), rel=1e-12
+    )
+    ax = figs["bending_moment_envelope.png"].axes[0]
+    assert "kN m" in ax.get_ylabel()
+    x, y = _line(ax, "max with self-weight")
+    assert (x[0], y[0]) == pytest.approx(
+        (s["total_max_bending_moment_position"], s["total_max_bending_moment"] / 1e3), rel=1e-12
+    )
+    ax = figs["payload_rise.png"].axes[0]
+    assert "mm" in ax.get_ylabel()
+    lifting = ds["lifting_time"].values
+    x, y = _line(ax, "rise y")
+    keep = ~np.isnan(lifting)
+    np.testing.assert_allclose(x, lifting[keep])
+    np.testing.assert_allclose(y, ds["payload_displacement"].values[keep] * 1e3, rtol=1e-12, atol=1e-12)
+    ax = figs["hoist_speed.png"].axes[0]
+    assert "m/s" in ax.get_ylabel()
+    _, y = _line(ax, "hoist speed")
+    np.testing.assert_allclose(y, ds["hoist_speed"].values, rtol=1e-12)
+    for ax in (figs["rope_forces.png"].axes[0], figs["carriage_displacement.png"].axes[0]):
+        x, _ = _line(ax, "lift-off t1 = ")
+        assert x[0] == pytest.approx(s["lift_off_time"], rel=1e-12)

@@ -98,12 +98,18 @@ def _style(ax, xlabel: str, ylabel: str, title: str | None = None) -> None:
     ax.grid(alpha=0.3)
 
 
-def _peak(ax, t, y, fmt: str, unit: str, lowest=False, color="C3", what="max", since_lift_off=False) -> None:
-    """Mark the largest (or smallest) value of y(t) with its value and time in the legend."""
-    k = int(np.nanargmin(y) if lowest else np.nanargmax(y))
-    when = f"{t[k]:.4g} s after lift-off" if since_lift_off else f"t = {t[k]:.4g} s"
-    label = f"{what} {y[k]:{fmt}} {unit} at {when}"
-    ax.plot([t[k]], [y[k]], "v" if lowest else "^", color=color, ms=6, label=label)
+def _peak(
+    ax, t, y, fmt: str, unit: str, lowest=False, color="C3", what="max", since_lift_off=False, at=None
+) -> None:
+    """Mark the largest (or smallest) value of y(t) with its value and time in the legend; ``at``:
+    the (time, value) of the summary's certified peak instead of the largest sample."""
+    if at is None:
+        k = int(np.nanargmin(y) if lowest else np.nanargmax(y))
+        at = (t[k], y[k])
+    tp, yp = at
+    when = f"{tp:.4g} s after lift-off" if since_lift_off else f"t = {tp:.4g} s"
+    label = f"{what} {yp:{fmt}} {unit} at {when}"
+    ax.plot([tp], [yp], "v" if lowest else "^", color=color, ms=6, label=label)
 
 
 def payload_lifting_figure(ds: xr.Dataset, var: str):
@@ -141,7 +147,9 @@ def payload_full_figure(ds: xr.Dataset):
     return fig
 
 
-def carriage_figure(ds: xr.Dataset):
+def carriage_figure(ds: xr.Dataset, summary: dict | None = None):
+    """Carriage displacements; the peak values marked are the summary's D_i (certified, between
+    samples) when it is given, at the largest sample's time; else the largest samples."""
     fig, ax = plt.subplots(figsize=(9, 3.6))
     t = ds.time.values
     for k, c in enumerate(ds.carriage.values):
@@ -149,13 +157,16 @@ def carriage_figure(ds: xr.Dataset):
         x = float(ds.carriage_position.values[k])
         ax.plot(t, y, lw=1.1, color=f"C{k}", label=labels.carriage(k, x))
         j = int(np.argmax(np.abs(y)))
+        tp, yp = t[j], y[j]
+        if summary is not None:
+            yp = float(np.copysign(summary["max_carriage_displacement"][k] * 1e3, y[j]))
         ax.plot(
-            [t[j]],
-            [y[j]],
-            "v" if y[j] < 0 else "^",
+            [tp],
+            [yp],
+            "v" if yp < 0 else "^",
             color=f"C{k}",
             ms=6,
-            label=f"{labels.carriage_peak(k)} = {abs(y[j]):.4g} mm at t = {t[j]:.4g} s",
+            label=f"{labels.carriage_peak(k)} = {abs(yp):.4g} mm at t = {tp:.4g} s",
         )
     _mark_lift_off(ax, ds.attrs["lift_off_time"])
     _style(
@@ -175,7 +186,9 @@ def _spans(t: np.ndarray, on: np.ndarray) -> list[tuple[float, float]]:
     return [(float(t[a]), float(t[min(b, len(t) - 1)] - t[a])) for a, b in zip(edges[::2], edges[1::2])]
 
 
-def rope_force_figure(ds: xr.Dataset):
+def rope_force_figure(ds: xr.Dataset, summary: dict | None = None):
+    """Rope forces and their sum; the peaks marked are the summary's (certified, between samples)
+    when it is given, else the largest samples."""
     fig, ax = plt.subplots(figsize=(9, 3.6))
     t = ds.time.values
     if "rope_taut" in ds and ds.attrs.get("tension_only_ropes", 1):
@@ -188,10 +201,18 @@ def rope_force_figure(ds: xr.Dataset):
         F = ds.rope_force.sel(rope=r).values / 1e3
         car = int(ds.rope_carriage.values[i])
         ax.plot(t, F, lw=1.0, color=f"C{i}", label=f"F{i + 1}, {labels.rope(i)} from carriage {car}")
-        _peak(ax, t, F, ".4g", "kN", color=f"C{i}", what=f"max F{i + 1}")
+        at = (
+            None
+            if summary is None
+            else (summary["max_rope_force_time"][i], summary["max_rope_force"][i] / 1e3)
+        )
+        _peak(ax, t, F, ".4g", "kN", color=f"C{i}", what=f"max F{i + 1}", at=at)
     Fs = ds.rope_force_sum.values / 1e3
     ax.plot(t, Fs, "k", lw=1.3, label="F1 + F2, hoist load")
-    _peak(ax, t, Fs, ".4g", "kN", color="k", what="F = max sum")
+    at = (
+        None if summary is None else (summary["max_rope_force_sum_time"], summary["max_rope_force_sum"] / 1e3)
+    )
+    _peak(ax, t, Fs, ".4g", "kN", color="k", what="F = max sum", at=at)
     w = ds.attrs["payload_weight"] / 1e3
     ax.axhline(w, color="C3", lw=1.0, ls="-.", label=f"payload weight m g = {w:.4g} kN")
     low = float(ds.rope_force.min()) / 1e3
@@ -357,8 +378,8 @@ def _run_figure_makers(result: SimulationResult, ds: xr.Dataset):
     makers = [(PAYLOAD_FILES[var], lambda var=var: payload_lifting_figure(ds, var)) for var in PAYLOAD]
     makers += [
         ("payload_whole_time.png", lambda: payload_full_figure(ds)),
-        ("carriage_displacement.png", lambda: carriage_figure(ds)),
-        ("rope_forces.png", lambda: rope_force_figure(ds)),
+        ("carriage_displacement.png", lambda: carriage_figure(ds, result.summary)),
+        ("rope_forces.png", lambda: rope_force_figure(ds, result.summary)),
         ("support_reactions.png", lambda: support_reaction_figure(ds)),
         ("hoist_speed.png", lambda: hoist_speed_figure(ds)),
         ("regime_timeline.png", lambda: regime_timeline_figure(ds)),
