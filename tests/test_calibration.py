@@ -269,6 +269,26 @@ def test_calibrated_case_predicts_phi2_at_twice_the_speed():
     assert abs(phi_fit - phi_true) < 0.1 * abs(phi_start - phi_true)  # the fit is what predicts
 
 
+def test_given_noise_levels_are_used_and_an_understated_one_is_named():
+    """Noise levels given for both channels are used as they are (s² ≈ 1 when they are right);
+    ten times too small, the residuals are named as ~10 times the noise; given for one channel, the
+    other's comes from its residuals (within 10 % of the noise put in)."""
+    truth = _truth(duration=1.0)
+    t = np.arange(0.0, 1.0, 0.002)
+    names = ["rope_force_1", "rope_force_2"]
+    level = 0.01 * np.ptp(_record(truth, names, t)[names].to_numpy(), axis=0)
+    rec = _record(truth, names, t, level, seed=5)
+    paths = ["beam.second_moment", "carriage[0].rope.stiffness"]
+    r = _quiet(truth, rec, paths, grow_window=False, noise=dict(zip(names, level)))
+    np.testing.assert_array_equal(r.noise, level)
+    assert 0.85 < r.residual_variance < 1.15 and not r.warnings
+    low = _quiet(truth, rec, paths, grow_window=False, noise=dict(zip(names, level / 10)))
+    (text,) = [w for w in low.warnings if "times the given noise levels" in w]
+    assert float(text.split()[3]) == pytest.approx(10, rel=0.1)
+    one = _quiet(truth, rec, paths, grow_window=False, noise={"rope_force_1": float(level[0])})
+    assert one.noise[0] == level[0] and one.noise[1] == pytest.approx(level[1], rel=0.1)
+
+
 # --- identifiability ---------------------------------------------------------------------------
 
 
@@ -389,6 +409,9 @@ def test_bad_fit_paths_name_the_path(small_record, fit, message):
 
 def test_bad_options_are_named(small_record):
     truth, rec = small_record
+    # a single path as a string is one path, not its characters
+    r = _quiet(truth, rec, "beam.second_moment", grow_window=False)
+    assert [p.path for p in r.parameters] == ["beam.second_moment"]
     with pytest.raises(CalibrationError, match="loss must be one of"):
         calibrate(truth, rec, ["beam.second_moment"], loss="l2")
     with pytest.raises(CalibrationError, match=r"noise\['rope_force_sum'\]: the record has no such channel"):

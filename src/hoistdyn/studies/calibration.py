@@ -247,10 +247,11 @@ def _parameter(case: Case, spec, time_scale: float) -> Parameter:
                 f"--fit '{path}': it starts at 0 and has no scale; give its range, {path}=lo:hi"
             )
         scale = upper - lower
-    if start in (lower, upper):  # the trust region needs a start strictly inside the bounds
-        start = lower + 0.01 * (upper - lower) if start == lower and math.isfinite(upper) else start
-        start = start + 0.01 * scale if start == lower else start
-        start = start - 0.01 * scale if start == upper else start
+    # the trust region needs a start strictly inside the bounds: 1 % into the range (or the scale)
+    if start == lower:
+        start += 0.01 * (upper - lower if math.isfinite(upper) else scale)
+    elif start == upper:
+        start -= 0.01 * (upper - lower if math.isfinite(lower) else scale)
     return Parameter(path, keys, initial, lower, upper, scale, start)
 
 
@@ -319,8 +320,9 @@ class _Model:
         return channel_values(traj, channels, self.record.time[: self.rows] - self.shift(u))
 
 
-def _noise_levels(record: Record, noise: Mapping[str, float] | None) -> tuple[NDArray, bool]:
-    """Each channel's noise level (given, else its spread: refined from the residuals later)."""
+def _noise_levels(record: Record, noise: Mapping[str, float] | None) -> tuple[NDArray, NDArray]:
+    """Each channel's noise level (given, else its spread: refined from the residuals later) and
+    whether it was given."""
     noise = dict(noise or {})
     for name, s in noise.items():
         if name not in record.names:
@@ -332,7 +334,7 @@ def _noise_levels(record: Record, noise: Mapping[str, float] | None) -> tuple[ND
     spread = record.values.std(axis=0)
     spread = np.where(spread > 0, spread, np.maximum(np.abs(record.values).max(axis=0), 1.0))
     levels = np.array([float(noise.get(c, s)) for c, s in zip(record.names, spread)])
-    return levels, bool(noise)
+    return levels, np.array([c in noise for c in record.names])
 
 
 def _unit_warnings(record: Record, simulated: NDArray) -> list[str]:
@@ -402,6 +404,8 @@ def calibrate(
         raise CalibrationError(f"loss must be one of {', '.join(LOSSES)} (got {loss!r})")
     max_iterations = count("max_iterations", max_iterations, 1, 1000)
     rec = record if isinstance(record, Record) else read_record(record, case)
+    if isinstance(fit, str):  # one path, or several comma-separated as on the command line
+        fit = [p for p in fit.split(",") if p.strip()]
     specs = list(fit) + ([TIME_OFFSET] if time_offset and TIME_OFFSET not in list(fit) else [])
     if not specs:
         raise CalibrationError(
@@ -509,12 +513,13 @@ def calibrate(
         cache.clear()
         sol = fit_once(u, WINDOW_TOLERANCE if rows < len(rec.time) else FIT_TOLERANCE)
         u = sol.x
-    if not given and len(rec.channels) > 1:
-        # the channels' relative weights from their own residuals (unknown noise levels), then refit
+    if not given.all() and len(rec.channels) > 1:
+        # the weights of the channels without a given noise level from their own residuals, then
+        # refit (a lone channel's weight would only scale the cost)
         _, sim, _ = simulated(u)
         if sim is not None:
             rms = np.sqrt(np.mean((sim - rec.values) ** 2, axis=0))
-            sigma = np.maximum(rms, 1e-12 * sigma)
+            sigma = np.where(given, sigma, np.maximum(rms, 1e-12 * sigma))
             cache.clear()
             sol = fit_once(u)
             u = sol.x
@@ -532,7 +537,7 @@ def calibrate(
     ci = np.column_stack([values - tq * se, values + tq * se])
     duration = case.analysis.duration
     calibrated = model.case_at(u, duration)
-    if given and not 1 / 3 < s2 < 3:
+    if given.all() and not 1 / 3 < s2 < 3:
         messages.append(
             f"the residuals are {math.sqrt(s2):.3g} times the given noise levels: the model does not "
             "fit the record to the noise (a parameter not fitted, or the noise levels understated)"
