@@ -463,26 +463,8 @@ def calibrate(
 
     def jacobian(u):
         traj, _, _ = simulated(u)
-        points, columns = _jacobian_points(u, params, model)
-        trajs, why = model.trajectories(points)
-        jac = np.zeros((model.measured.size, len(params)))
-        for j, a, b, width in columns:
-            for k in (a, b):
-                if trajs[k] is None:
-                    raise SimulationError(
-                        f"the Jacobian's run at {params[j].path} = {params[j].scale * points[k][j]:.6g} "
-                        f"failed: {why[k]}; bound the parameter ({params[j].path}=lo:hi)"
-                    )
-            diff = model.channels_at(trajs[a], points[a]) - model.channels_at(trajs[b], points[b])
-            jac[:, j] = (diff / sigma).ravel() / width if width > 0 else 0.0
-        if model.offset is not None and traj is not None:
-            j, h = model.offset, DIFFERENCE_STEP
-            up, down = u.copy(), u.copy()
-            up[j] += h
-            down[j] -= h
-            diff = model.channels_at(traj, up) - model.channels_at(traj, down)
-            jac[:, j] = (diff / sigma).ravel() / (2 * h)
-        return jac
+        sens = _sensitivities(model, u, traj, model.record.channels, strict=True)
+        return (sens / sigma[None, :, None]).reshape(-1, len(params))
 
     lb = np.array([p.lower / p.scale for p in params])
     ub = np.array([p.upper / p.scale for p in params])
@@ -668,13 +650,13 @@ def _identifiability(params, values, se, corr, alike, model: _Model, u, traj) ->
     if not pairs:
         return out
     candidates = _candidate_channels(traj.case, model.record.names) if traj else []
-    sens = _sensitivities(model, u, traj, candidates) if candidates else {}
+    sens = _sensitivities(model, u, traj, candidates) if candidates else None
     for a, b in pairs:
         pa, pb = params[a].path, params[b].path
         text = f"{pa} and {pb} are correlated {corr[a, b]:+.3f} in this record: it cannot tell them apart"
         best = None
-        for c in candidates:
-            da, db = sens[c.name][:, a], sens[c.name][:, b]
+        for k, c in enumerate(candidates):
+            da, db = sens[:, k, a], sens[:, k, b]
             na, nb = np.linalg.norm(da), np.linalg.norm(db)
             if na == 0 or nb == 0:
                 continue
@@ -689,27 +671,38 @@ def _identifiability(params, values, se, corr, alike, model: _Model, u, traj) ->
     return out
 
 
-def _sensitivities(model: _Model, u, traj, channels: list[Channel]) -> dict[str, NDArray]:
-    """d(channel)/d(parameter in scale units) at the record's instants for candidate channels."""
-    points, columns = _jacobian_points(u, model.params, model)
-    trajs, _ = model.trajectories(points)
-    out = {c.name: np.zeros((len(model.record.time), len(model.params))) for c in channels}
+def _sensitivities(
+    model: _Model, u: NDArray, traj, channels: Sequence[Channel], *, strict: bool = False
+) -> NDArray:
+    """d(channel)/d(parameter in scale units) at the record's instants, shape (instant, channel,
+    parameter), by central differences (one-sided at a bound) in one engine batch; the time
+    offset's column is the base trajectory read at shifted instants. A failed run raises when
+    `strict` (the fit's Jacobian), else leaves its column zero (the candidate channels)."""
+    params = model.params
+    points, columns = _jacobian_points(u, params, model)
+    trajs, why = model.trajectories(points)
+    out = np.zeros((model.rows, len(channels), len(params)))
     for j, a, b, width in columns:
-        if trajs[a] is None or trajs[b] is None or width == 0:
+        failed = [k for k in (a, b) if trajs[k] is None]
+        if failed and strict:
+            k = failed[0]
+            raise SimulationError(
+                f"the Jacobian's run at {params[j].path} = {params[j].scale * points[k][j]:.6g} "
+                f"failed: {why[k]}; bound the parameter ({params[j].path}=lo:hi)"
+            )
+        if failed or width == 0:
             continue
-        d = model.channels_at(trajs[a], points[a], channels) - model.channels_at(
+        diff = model.channels_at(trajs[a], points[a], channels) - model.channels_at(
             trajs[b], points[b], channels
         )
-        for k, c in enumerate(channels):
-            out[c.name][:, j] = d[:, k] / width
-    if model.offset is not None:
+        out[:, :, j] = diff / width
+    if model.offset is not None and traj is not None:
         j, h = model.offset, DIFFERENCE_STEP
         up, down = u.copy(), u.copy()
         up[j] += h
         down[j] -= h
-        d = model.channels_at(traj, up, channels) - model.channels_at(traj, down, channels)
-        for k, c in enumerate(channels):
-            out[c.name][:, j] = d[:, k] / (2 * h)
+        diff = model.channels_at(traj, up, channels) - model.channels_at(traj, down, channels)
+        out[:, :, j] = diff / (2 * h)
     return out
 
 
