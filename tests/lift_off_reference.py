@@ -428,11 +428,14 @@ def reference(d: dict, dt: float = 2e-5) -> dict:
                         landings += 1
                         first_landing = t if first_landing is None else first_landing
                     if rigid:
+                        # (the velocity scale is the approach's: after a plastic impact on both
+                        # supports the payload's velocity is roundoff, no scale at all)
+                        vy, vth = s[2 * n + 2], s[2 * n + 3]
+                        scale = max(abs(vy) + abs(vth) * max(abs(ds)), 1e-300)
                         s = _impact(s, n, mode["m"], mode["J"], ds, mode, i, d["e"], d["span"])
                         # a support that rises after the impulse (a bounce, or one the impulse
                         # pulls off) leaves the ground; a landing one pulled off at once stays open
                         vy, vth = s[2 * n + 2], s[2 * n + 3]
-                        scale = max(abs(vy) + abs(vth) * max(abs(ds)), 1e-300)
                         for j in range(2):
                             if mode["contact"][j] and vy + ds[j] * vth > 1e-9 * scale:
                                 mode["contact"][j] = False

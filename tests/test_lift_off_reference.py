@@ -5,7 +5,9 @@ drive on a three-carriage girder; slack ropes with dashpots, a damped girder on 
 ground and a creep until lift-off (HD3); a fast hoist whose slack rope lets the payload come down
 onto the ground again (plastic landing); the release model with a timed creep (HD2) and damping;
 a grab that lets 65 % of its load go 0.6 s after lift-off (the phi3 event), so that a rope slackens;
-the fast hoist's payload bouncing on the ground (restitution 0.6) and landing on a compliant ground.
+the fast hoist's payload bouncing on the ground (restitution 0.6) and landing on a compliant ground;
+a support that leaves the ground, comes down on it again and leaves it once more before lift-off, on
+a compliant ground and on rigid supports (a plastic impact before t1).
 
 Asked: frequencies 1e-6, every summary quantity 1e-4 relative. The reference's own resolution: its
 Hermite FE girder (12 elements/m) errs by ~1e-8 on the frequencies; its peaks come from a sample at
@@ -167,6 +169,35 @@ CASES["fast_hoist_compliant_landings"] = (
     .replace("supports = [2.0, 5.7]", "supports = [2.0, 5.7]\nstiffness = 1.0e8\ndamping = 1.0e3")
     .replace("plastic landing", "landings on a compliant ground")
 )
+# an off-centre load on a stiff compliant ground, its far rope slack: the near rope lifts support b
+# off the ground, it comes down on it again and leaves it once more, all before lift-off
+CASES["compliant_recontact_before_lift_off"] = (
+    CASES["fast_hoist_plastic_landing"]
+    .replace("slack = 0.03705362941672201", "slack = 0.11446927988160797")
+    .replace("second_moment = 9.0e-3", "second_moment = 0.000736673718039978")
+    .replace(
+        "supports = [2.0, 5.7]",
+        "supports = [2.2524770028561885, 5.341842789234926]\nstiffness = 1.0e8\ndamping = 1.0e3",
+    )
+    .replace("centre = 4.3", "centre = 4.207866034230503")
+    .replace("speed = 0.8030316469675963", "speed = 0.588525499478157")
+    .replace("duration = 1.0", "duration = 0.8")  # (the rope's length stays within 5 %)
+    .replace("plastic landing", "re-contact before lift-off")
+)
+# the same on rigid supports, the near rope stiff: support b leaves the ground, lands on it again
+# (a plastic impact) and leaves it once more before lift-off
+CASES["rigid_recontact_before_lift_off"] = (
+    CASES["fast_hoist_plastic_landing"]
+    .replace("slack = 0.03705362941672201", "slack = 0.026894143012965565")
+    .replace("stiffness = 1292327.639886518", "stiffness = 9223712.269766888")
+    .replace("stiffness = 2.5e6", "stiffness = 1179906.2067377658")
+    .replace("second_moment = 9.0e-3", "second_moment = 0.0017557598785853214")
+    .replace("rotary_inertia = 3858.147737660799", "rotary_inertia = 3116.124360356354")
+    .replace("supports = [2.0, 5.7]", "supports = [2.410018390374278, 6.734524530170503]")
+    .replace("centre = 4.3", "centre = 3.825927231300714")
+    .replace("speed = 0.8030316469675963", "speed = 0.17014252650594403")
+    .replace("plastic landing", "re-contact before lift-off")
+)
 # the paper's crane with its linear ropes (no event after the release: the reference's path without
 # events)
 CASES["release_linear_ropes"] = hd.paper_case_text().replace(
@@ -319,6 +350,15 @@ def test_the_cases_exercise_what_they_are_named_for(pair):
         regimes = hd.simulate(hd.loads_case(CASES[name])).trajectory.regimes
         taut = next(start for start, _, r in regimes if r.taut_2)
         assert taut == b and not any(r.contact_b for start, _, r in regimes if start >= b)
+    if name in ("compliant_recontact_before_lift_off", "rigid_recontact_before_lift_off"):
+        # support b opens, closes again and reopens before t1; the first opening is its lift-off
+        # time, and a re-contact before t1 is not a landing (LIFT-OFF-PHYSICS.md)
+        regimes = hd.simulate(hd.loads_case(CASES[name])).trajectory.regimes
+        b = [r.contact_b for start, _, r in regimes if start < ours["lift_off_time"]]
+        changes = [start for (start, _, r), was in zip(regimes[1:], b) if r.contact_b != was]
+        assert [r.contact_b for start, _, r in regimes if start in changes][:3] == [False, True, False]
+        assert changes[0] == ours["support_lift_off_times"][1] < changes[2] < ours["lift_off_time"]
+        assert ours["landings"] == 0
     if name == "supports_ramp_three_carriages":
         a, b = ours["support_lift_off_times"]
         assert abs(a - b) > 0.1  # the supports leave the ground one after the other
