@@ -1,0 +1,81 @@
+"""Mutation testing of the modules that decide the numbers a designer uses (docs/checks.md).
+
+    pip install -e ".[mutation]"
+    python scripts/mutation.py              # mutmut run, then the score per module
+    python scripts/mutation.py --report     # the score of the last run only
+
+mutmut (configured in pyproject.toml, ``[tool.mutmut]``) makes one small change at a time in a copy
+of the modules — an operator, a constant, a comparison, an argument — and runs the tests that reach
+the changed function; a change no test notices "survives". Not part of CI: it takes about an hour
+on two cores. Run it before a stop that changes those modules, kill each survivor with a test, or
+add it below with the reason it changes nothing a user can see.
+
+The score is killed / (mutants - equivalent). mutmut cannot see a mutant through a subprocess (the
+CLI tests run ``python -m hoistdyn.cli``, which imports the unmutated package) nor mutate
+module-level constants (the codes' tables, pinned by hand in tests/test_codes.py instead).
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import os
+import re
+import subprocess
+import sys
+
+#: mutants that change nothing observable, with why (names as ``mutmut results`` prints them)
+EQUIVALENT: dict[str, str] = {}
+
+
+def statuses() -> dict[str, str]:
+    """Each mutant's status from ``mutmut results --all true``."""
+    out = subprocess.run(
+        ["mutmut", "results", "--all", "true"], capture_output=True, text=True, check=True
+    ).stdout
+    return dict(re.findall(r"^\s*(\S+__mutmut_\d+): (.+)$", out, flags=re.M))
+
+
+def module_of(name: str) -> str:
+    return re.sub(r"\.x[_ǁ].*$", "", name)
+
+
+def report(status: dict[str, str]) -> int:
+    """Print the table per module and the survivors; return the number of unexplained survivors."""
+    per = collections.defaultdict(collections.Counter)
+    for name, s in status.items():
+        per[module_of(name)]["equivalent" if name in EQUIVALENT else s] += 1
+    cols = ["killed", "survived", "no tests", "timeout", "equivalent"]
+    print(f"{'module':42s} {'mutants':>7s} " + " ".join(f"{c:>10s}" for c in cols) + "   score")
+    total = collections.Counter()
+    for mod in sorted(per):
+        c = per[mod]
+        total.update(c)
+        n = sum(c.values())
+        score = c["killed"] / max(n - c["equivalent"], 1)
+        print(f"{mod:42s} {n:7d} " + " ".join(f"{c[k]:10d}" for k in cols) + f"   {score:6.1%}")
+    n = sum(total.values())
+    print(f"{'all':42s} {n:7d} " + " ".join(f"{total[k]:10d}" for k in cols), end="")
+    print(f"   {total['killed'] / max(n - total['equivalent'], 1):6.1%}")
+    left = [k for k, s in status.items() if s != "killed" and k not in EQUIVALENT]
+    if left:
+        print("\nnot killed and not explained (mutmut show NAME):")
+        for k in left:
+            print(f"  {k}: {status[k]}")
+    return len(left)
+
+
+def main() -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--report", action="store_true", help="only the score of the last run")
+    p.add_argument("--max-children", type=int, default=os.cpu_count() or 1)
+    args = p.parse_args()
+    if not args.report:
+        # (CI=1: the hypothesis tests draw the same examples for every mutant)
+        env = {**os.environ, "CI": "1"}
+        subprocess.run(["mutmut", "run", "--max-children", str(args.max_children)], env=env, check=False)
+    return 1 if report(statuses()) else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
