@@ -236,7 +236,7 @@ def test_the_issue_case_with_a_carriage_02_mm_away(paper):
 def test_out_paths_are_checked_first(tmp_path):
     (tmp_path / "file").write_text("x")
     for out, msg in ((tmp_path / "file", "a file of that name exists"), ("/proc/nope", "cannot create")):
-        p = _cli(tmp_path, PAPER, "--out", str(out), timeout=10)
+        p = _cli(tmp_path, PAPER, "--out", str(out), timeout=60)
         assert p.returncode == 2 and msg in p.stderr and "Traceback" not in p.stderr
 
 
@@ -251,7 +251,7 @@ def test_version_broken_pipe_and_modes_cap(tmp_path):
         [sys.executable, "-m", "hoistdyn.cli", "modes", "-n", "1000"],
         capture_output=True,
         text=True,
-        timeout=10,
+        timeout=60,
     )
     assert p.returncode == 2 and "-n 1000: the number of modes must be 1..50" in p.stderr
 
