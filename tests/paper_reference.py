@@ -148,3 +148,20 @@ def paper_reference(d: dict, dt: float = 2e-5) -> dict:
         "max_beam_deflection_time": float(r.x[1]),
         "phi1": d3 / ys,
     }
+
+
+def lifted_frequencies_hz(d: dict) -> np.ndarray:
+    """Natural frequencies [Hz] of the lifted crane (girder, both ropes, the payload free), by the FE
+    girder: the eigenvalues of eq. 27-28's stiffness and mass (the same in both formulations)."""
+    n, m, J = d["modes"], d["m"], d["J"]
+    _, (W, _), om, node, _, _, _ = _girder(d, n)
+    ropes = d["ropes"]
+    Y = np.array([W[node[r["x"]]] for r in ropes])
+    k = np.array([r["k"] for r in ropes])
+    arm = d["xc"] - np.array([r["x"] for r in ropes])
+    G = np.zeros((2, n + 2))
+    G[:, :n], G[:, n], G[:, n + 1] = Y, -1.0, -arm
+    K = np.diag(np.r_[om**2, 0.0, 0.0]) + G.T @ (k[:, None] * G)
+    M = np.diag(np.r_[np.ones(n), m, J])
+    w2 = np.linalg.eigvals(np.linalg.solve(M, K)).real
+    return np.sqrt(np.sort(np.maximum(w2, 0.0))) / (2 * np.pi)

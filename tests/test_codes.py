@@ -43,12 +43,24 @@ def test_en13001_2_table_2a_2b_every_row(drive, combination, hoisting):
 @pytest.mark.parametrize(
     "phi2, drive, combination, expected",
     [(1.0726, "HD1", "A1/B1", "HC1"), (1.0727, "HD1", "A1/B1", "HC2"), (1.2907, "HD1", "A1/B1", "above HC4"),
-     (1.0545, "HD3", "A1/B1", "HC2"), (1.0591, "HD3", "A1/B1", "above HC4")],
+     (1.0545, "HD3", "A1/B1", "HC2"), (1.0591, "HD3", "A1/B1", "above HC4"),
+     (1.14, "HD3", "C1", "HC2"), (1.2907, "HD5", "C1", "above HC4"), (1.1227, "HD4", "A1/B1", "HC3")],
 )  # fmt: skip
 def test_the_hoisting_class_reached(phi2, drive, combination, expected):
     """EN 13001-2:2014 4.2.2.2: the lowest class whose phi2 at v_h covers the simulated one."""
     v = codes.CHARACTERISTIC_SPEED[drive][combination].speed(V_MAX, V_CS)
     assert codes.hoisting_class_of(phi2, v, drive, combination) == expected
+
+
+def test_the_hoisting_class_covers_its_own_phi2_and_the_defaults_are_hd1_a1_b1():
+    """A simulated phi2 equal to a class's value is covered by that class (phi2 <= phi2(HC));
+    left out, the drive class is HD1 and the combination A1/B1 (HD3 then takes phi2,min = 1.05)."""
+    for hc in codes.HOISTING_CLASSES:
+        assert codes.hoisting_class_of(float(codes.en13001_phi2(V_MAX, hc)), V_MAX) == hc
+    assert codes.hoisting_class_of(1.0726, V_MAX) == "HC1"
+    assert codes.hoisting_class_of(1.0545, V_CS, "HD3") == "HC2"
+    assert float(codes.en13001_phi2(V_CS, "HC2", "HD3")) == pytest.approx(1.054533, abs=1e-6)
+    assert float(codes.en13001_phi2(V_MAX, "HC2")) == pytest.approx(1.145333, abs=1e-6)
 
 
 @pytest.mark.parametrize(
@@ -84,3 +96,25 @@ def test_cmaa_70_hoist_load_factor_and_its_bounds(speed, factor):
 def test_en13001_2_phi3(release, phi3):
     """EN 13001-2:2014 4.2.2.3: phi3 = 1 - (Delta m / m)(1 + beta3), beta3 = 1 rapid, 0.5 slow."""
     assert codes.en13001_phi3(6.5e3, 1.0e4, release) == pytest.approx(phi3, abs=1e-12)
+    if release == "rapid":  # the default: a rapid release (the larger drop)
+        assert codes.en13001_phi3(6.5e3, 1.0e4) == pytest.approx(phi3, abs=1e-12)
+
+
+def test_the_code_table_at_one_speed():
+    """`hoistdyn codes` prints this table: every entry by hand at 0.5 m/s (30 m/min, 98.4 ft/min)."""
+    expected = {
+        "EN 13001-2 HC1": 1.05 + 0.17 * 0.5,
+        "EN 13001-2 HC2": 1.10 + 0.34 * 0.5,
+        "EN 13001-2 HC3": 1.15 + 0.51 * 0.5,
+        "EN 13001-2 HC4": 1.20 + 0.68 * 0.5,
+        "FEM 1.001 psi": 1.30,
+        "DIN 15018-1 H1": 1.166,
+        "DIN 15018-1 H2": 1.332,
+        "DIN 15018-1 H3": 1.498,
+        "DIN 15018-1 H4": 1.664,
+        "CMAA 70 1 + HLF": 1.492126,
+    }
+    table = codes.code_table(0.5)
+    assert list(table) == list(expected)
+    for key, value in expected.items():
+        assert table[key] == pytest.approx(value, abs=1e-6), key

@@ -524,3 +524,124 @@ def test_a_rope_diameter_over_20_cm_warns(diameter, warns):
     text = hd.paper_case_text().replace("stiffness = 2.5e6", rope, 1)
     assert "diameter" in text
     assert _warned(hd.loads_case(text), "rope.diameter") == warns
+
+
+def test_the_sweep_estimate_and_its_budget(paper):
+    """A sweep is its cases times one run's cycles, at 3e5 cycles/s (the measured order of this
+    machine's paper-on-ground sweeps), refused in-process above 3e8 cycles: exactly at the edge, the
+    largest allowed sweep passes and one case more is refused, with the numbers in the message."""
+    import math
+
+    from hoistdyn.model.plausibility import sweep_estimate
+
+    per = work_estimate(paper)["cycles"]
+    est = sweep_estimate(paper, 1000)
+    assert est["cases"] == 1000
+    assert est["cycles"] == pytest.approx(1000 * per, rel=1e-12)
+    assert est["seconds"] == pytest.approx(1000 * per / 3.0e5, rel=1e-12)
+    most = math.floor(3.0e8 / per)
+    assert sweep_estimate(paper, most)["cycles"] <= 3.0e8
+    with pytest.raises(hd.CaseError) as err:
+        sweep_estimate(paper, most + 1)
+    msg = str(err.value)
+    seconds = (most + 1) * per / 3.0e5
+    assert f"a sweep of {most + 1:,} cases would follow ~{(most + 1) * per:.3g} cycles" in msg
+    assert f"(~{seconds:.4g} s, {seconds / 3600:.4g} h on 2 cores)" in msg
+    assert f"is 3e+08 (~{3.0e8 / per:,.0f} such cases)" in msg
+    assert "Coarsen the grid" in msg and "Dask" in msg
+    assert sweep_estimate(paper, most + 1, distributed=True)["cases"] == most + 1  # no cap on a cluster
+
+
+def test_the_result_warnings_at_their_thresholds(paper):
+    """model.plausibility.after_run: each warning on a run's summary fires just past its threshold and
+    stays silent at it, with the number and the remedy in its words (a missing or NaN value is
+    silent): phi1, phi2 above 5; a rope force below 0 after lift-off; a peak in the last 10 % of the
+    simulated time (lift-off + analysis.duration); the payload more than 1 mm below its place."""
+    from hoistdyn.model.plausibility import after_run
+
+    t1, dur = 0.3, paper.analysis.duration  # the simulated time ends at 3.3 s; its last 10 % from 3.0 s
+    edge = t1 + dur - 0.1 * dur
+    quiet = {
+        "phi1": 5.0,
+        "phi2": 5.0,
+        "min_rope_force": [0.0, 1.0],
+        "lift_off_time": t1,
+        "max_beam_deflection_time": edge,
+        "max_bending_moment_time": edge,
+        "max_rope_force_sum_time": edge,
+        "min_payload_rise": -1e-3,
+    }
+    assert after_run(quiet, paper) == []
+    assert after_run({k: float("nan") if k != "min_rope_force" else [np.nan] * 2 for k in quiet}, paper) == []
+    assert after_run({}, paper) == []
+
+    def one(**change):
+        (msg,) = after_run({**quiet, **change}, paper)
+        return msg
+
+    assert one(phi1=5.001) == (
+        "phi1 (eq. 32) = 5.001 is above 5: check hoist.speed and the rope stiffness (a dynamic factor "
+        "of a crane lies near 1-2)"
+    )
+    assert one(phi2=5.001).startswith("phi2 (eq. 33) = 5.001 is above 5")
+    assert one(min_rope_force=[0.0, -1500.0]) == (
+        "carriage[1].rope pushes the payload (least force -1.5 kN after lift-off): a wire rope cannot; "
+        'analysis.ropes = "tension-only" lets it go slack'
+    )
+    assert one(min_rope_force=[-1500.0, 0.0]).startswith("carriage[0].rope pushes")
+    paper_form = paper.replace(analysis={"formulation": "paper", "ropes": "linear"})
+    (msg,) = after_run({**quiet, "min_rope_force": [-1500.0, 0.0]}, paper_form)
+    assert msg.endswith(
+        'formulation = "consistent" with analysis.ropes = "tension-only" lets it go slack (the '
+        "paper's printed equations have linear ropes only)"
+    )
+    late = edge + 1e-6
+    for key, name in (
+        ("max_beam_deflection_time", "D_girder (girder deflection)"),
+        ("max_bending_moment_time", "M_max (girder bending moment)"),
+        ("max_rope_force_sum_time", "F (hoist load)"),
+    ):
+        assert one(**{key: late}) == (
+            f"the peak of {name} lies at {late:.4g} s, in the last 10 % of the simulated time (to "
+            f"{t1 + dur:.4g} s): a longer analysis.duration may find a larger one"
+        )
+    assert one(min_payload_rise=-1.5e-3) == (
+        "the payload sinks 0.0015 m below its place on the ground after lift-off; the release model "
+        'has no ground under it: ground.model = "supports" keeps it up'
+    )
+
+
+def test_the_work_estimate_bounds_the_real_frequencies_and_counts_the_stored_values():
+    """work_estimate's highest frequency is an upper bound of the lifted crane's highest natural
+    frequency (FE girder with ropes and a free payload, tests/paper_reference.py) and not loose by
+    more than half (measured 1.24-1.40 on three cranes); the values stored per instant are those of
+    the dataset's time series (191 on the paper case; an upper bound, 202 for 194, with a carriage
+    that has no rope); cycles, steps and samples follow."""
+    from hoistdyn.model.plausibility import highest_frequency_hz, values_per_instant
+    from lift_off_reference import read_case
+    from paper_reference import lifted_frequencies_hz
+    from test_lift_off_reference import CASES as LIFT_OFF
+    from test_paper_reference import CASES as PAPER_FORM
+
+    texts = [
+        hd.paper_case_text(),
+        PAPER_FORM["three_carriages"],
+        LIFT_OFF["fast_hoist_plastic_landing"],
+    ]
+    for text in texts:
+        real = lifted_frequencies_hz(read_case(text)).max()
+        assert real <= highest_frequency_hz(hd.loads_case(text)) <= 1.5 * real
+    for case in (hd.paper_case(), hd.loads_case(PAPER_FORM["three_carriages"])):
+        ds = hd.simulate(case).to_xarray()
+        stored = sum(v.size // ds.sizes["time"] for v in ds.data_vars.values() if "time" in v.dims)
+        # (exact for two carriages, both roped; a carriage without a rope stores fewer than 8)
+        if len(case.carriage) == 2:
+            assert values_per_instant(case) == stored
+        else:
+            assert stored < values_per_instant(case) <= 1.05 * stored
+        est = work_estimate(case)
+        span = est["lift_off_bound"] / 10 + case.analysis.duration
+        assert est["cycles"] == pytest.approx(est["highest_frequency_hz"] * span, rel=1e-12)
+        assert est["steps"] == pytest.approx(span / case.analysis.time_step, rel=1e-12)
+        assert est["output_samples"] == pytest.approx(est["steps"] * values_per_instant(case), rel=1e-12)
+        assert est["memory_bytes"] == pytest.approx(8 * est["output_samples"], rel=1e-12)
