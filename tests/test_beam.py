@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 from scipy.optimize import brentq
+from scipy.special import roots_legendre
 
 import hoistdyn as hd
 from fe_beam import betas as fe_betas
@@ -104,7 +105,8 @@ def test_krylov_mode_shape_equals_stable_shape():
 
 
 def _orthogonality(beam, roots, quad=4000):
-    x, w = np.polynomial.legendre.leggauss(quad)
+    # (scipy's Gauss-Legendre rule: numpy's leggauss solves a companion eigenproblem, 60 s at 6000)
+    x, w = roots_legendre(quad)
     nodes = np.concatenate([[0.0], beam.xi, [1.0]])
     G = np.zeros((len(roots), len(roots)))
     H = np.zeros_like(G)

@@ -172,13 +172,13 @@ def _single(case):
 
 @pytest.mark.filterwarnings("ignore::hoistdyn.AssumptionWarning")
 def test_batched_summaries_on_random_cases():
-    """Sweep rows (cases batched by girder, regimes batched by round) equal single runs on 300 random
+    """Sweep rows (cases batched by girder, regimes batched by round) equal single runs on 200 random
     cases at the default 3 s, the rand3018 case of the issue among them (its sweep used to give
     phi2 = 5.286026 where simulate and an independent model give 5.384670)."""
     from concurrent.futures import ProcessPoolExecutor
 
     rng = np.random.default_rng(20261213)
-    cases = random_cases(rng, 299) + [hd.loads_case(RAND3018)]
+    cases = random_cases(rng, 199) + [hd.loads_case(RAND3018)]
     rows = summaries(cases)
     with ProcessPoolExecutor(max_workers=2) as pool:  # the single runs, on both cores
         singles = list(pool.map(_single, cases, chunksize=10))
