@@ -25,7 +25,20 @@ import subprocess
 import sys
 
 #: mutants that change nothing observable, with why (names as ``mutmut results`` prints them)
-EQUIVALENT: dict[str, str] = {}
+_DTYPE = "np.asarray(speed, float) -> np.asarray(speed[, None]): a float multiply follows"
+EQUIVALENT: dict[str, str] = {
+    "hoistdyn.studies.codes.x_hoisting_class_of__mutmut_1": "default 'HD1' renamed: every class but "
+    "HD3/HD5 takes Table 2A's phi2,min, so an unknown name acts as HD1",
+    "hoistdyn.studies.codes.x_hoisting_class_of__mutmut_2": "as _1 ('hd1')",
+    "hoistdyn.studies.codes.x_fem_psi__mutmut_7": _DTYPE,
+    "hoistdyn.studies.codes.x_fem_psi__mutmut_9": _DTYPE,
+    "hoistdyn.studies.codes.x_din_psi__mutmut_5": _DTYPE,
+    "hoistdyn.studies.codes.x_din_psi__mutmut_7": _DTYPE,
+    "hoistdyn.studies.codes.x_cmaa_factor__mutmut_5": _DTYPE,
+    "hoistdyn.studies.codes.x_cmaa_factor__mutmut_7": _DTYPE,
+    "hoistdyn.model.plausibility.x_sweep_estimate__mutmut_12": "cycles > budget -> >=: differs only "
+    "at exactly 3e8 cycles, a float product no sweep hits",
+}
 
 
 def statuses() -> dict[str, str]:

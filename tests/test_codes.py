@@ -58,7 +58,9 @@ def test_the_hoisting_class_covers_its_own_phi2_and_the_defaults_are_hd1_a1_b1()
     for hc in codes.HOISTING_CLASSES:
         assert codes.hoisting_class_of(float(codes.en13001_phi2(V_MAX, hc)), V_MAX) == hc
     assert codes.hoisting_class_of(1.0726, V_MAX) == "HC1"
-    assert codes.hoisting_class_of(1.0545, V_CS, "HD3") == "HC2"
+    # (A1/B1 left out: phi2,min 1.05 for every class, so 1.056 needs HC3's 1.0568; with the classes'
+    # own phi2,min it would be HC2's 1.1045)
+    assert codes.hoisting_class_of(1.056, V_CS, "HD3") == "HC3"
     assert float(codes.en13001_phi2(V_CS, "HC2", "HD3")) == pytest.approx(1.054533, abs=1e-6)
     assert float(codes.en13001_phi2(V_MAX, "HC2")) == pytest.approx(1.145333, abs=1e-6)
 
@@ -71,18 +73,18 @@ def test_fem_1001_psi_with_its_floor_and_cap(speed, psi):
     assert float(codes.fem_psi(speed)) == pytest.approx(psi, abs=1e-12)
 
 
-DIN = {  # DIN 15018-1 (1984) Table 2 at 30, 90 and 100 m/min
-    "H1": (1.166, 1.298, 1.3),
-    "H2": (1.332, 1.596, 1.6),
-    "H3": (1.498, 1.894, 1.9),
-    "H4": (1.664, 2.192, 2.2),
+DIN = {  # DIN 15018-1 (1984) Table 2 at 30, 90, 90.5 and 100 m/min
+    "H1": (1.166, 1.298, 1.3, 1.3),
+    "H2": (1.332, 1.596, 1.6, 1.6),
+    "H3": (1.498, 1.894, 1.9, 1.9),
+    "H4": (1.664, 2.192, 2.2, 2.2),
 }
 
 
 @pytest.mark.parametrize("lifting_class", list(DIN))
 def test_din_15018_1_table_2_every_class(lifting_class):
     """DIN 15018-1 Table 2: psi = psi_0 + a v_h (v_h in m/min) up to 90 m/min, then the cap."""
-    for m_per_min, psi in zip((30.0, 90.0, 100.0), DIN[lifting_class]):
+    for m_per_min, psi in zip((30.0, 90.0, 90.5, 100.0), DIN[lifting_class]):
         assert float(codes.din_psi(m_per_min / 60.0, lifting_class)) == pytest.approx(psi, abs=1e-12)
 
 
@@ -118,3 +120,14 @@ def test_the_code_table_at_one_speed():
     assert list(table) == list(expected)
     for key, value in expected.items():
         assert table[key] == pytest.approx(value, abs=1e-6), key
+
+
+@pytest.mark.parametrize(
+    "drive, combination, text",
+    [("HD1", "A1/B1", "v_h,max"), ("HD2", "A1/B1", "v_h,cs"), ("HD3", "A1/B1", "v_h,cs"),
+     ("HD4", "A1/B1", "0.5 v_h,max"), ("HD5", "A1/B1", "v_h = 0"), ("HD5", "C1", "0.5 v_h,max"),
+     ("HD3", "C1", "v_h,max")],
+)  # fmt: skip
+def test_the_characteristic_speed_as_the_design_note_prints_it(drive, combination, text):
+    """EN 13001-2:2014 Table 2B's v_h of each drive class, in the words of the design note."""
+    assert str(codes.CHARACTERISTIC_SPEED[drive][combination]) == text

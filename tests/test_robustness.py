@@ -645,3 +645,15 @@ def test_the_work_estimate_bounds_the_real_frequencies_and_counts_the_stored_val
         assert est["steps"] == pytest.approx(span / case.analysis.time_step, rel=1e-12)
         assert est["output_samples"] == pytest.approx(est["steps"] * values_per_instant(case), rel=1e-12)
         assert est["memory_bytes"] == pytest.approx(8 * est["output_samples"], rel=1e-12)
+
+
+def test_the_output_stride_keeps_the_histories_within_the_budget(paper):
+    """--out keeps every k-th instant: the smallest k that brings the stored values within
+    MAX_SAMPLES = 2.5e7 (k - 1 would not), and 1 when they fit anyway."""
+    from hoistdyn.model.plausibility import output_stride
+
+    assert output_stride(paper) == 1
+    for step in (1e-6, 1e-7):
+        fine = paper.replace(analysis={"time_step": step})
+        k, samples = output_stride(fine), work_estimate(fine)["output_samples"]
+        assert k > 1 and samples / k <= 2.5e7 < samples / (k - 1)
