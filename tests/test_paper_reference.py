@@ -14,41 +14,18 @@ import pytest
 import hoistdyn as hd
 from lift_off_reference import read_case
 from paper_reference import paper_reference
+from test_lift_off_reference import CASES as LIFT_OFF
 
 CASES = {
     "paper": hd.paper_case_text().replace(
         'formulation = "consistent"', 'formulation = "paper"\nropes = "linear"'
     ),
-    # three carriages (one without a rope), a rope from its wires' lay angles, four modes
-    "three_carriages": """name = "paper formulation, three carriages"
-[beam]
-span = 24.0
-mass = 1.4e4
-elastic_modulus = 2.06e11
-second_moment = 1.6e-2
-[[carriage]]
-position = 15.5
-mass = 2.5e3
-rope = { diameter = 0.02, elastic_modulus = 1.9e11, wire_lay_angle = 15, strand_lay_angle = 17, length = 12.0 }
-[[carriage]]
-position = 9.0
-mass = 3.0e3
-rope = { stiffness = 2.0e6, length = 12.0 }
-[[carriage]]
-position = 20.0
-mass = 800.0
-[payload]
-mass = 1.6e4
-rotary_inertia = 6.0e4
-centre = 11.8
-[hoist]
-speed = 0.2
-[analysis]
-formulation = "paper"
-ropes = "linear"
-modes = 4
-duration = 2.0
-""",
+    # three carriages (one without a rope), a rope from its wires' lay angles, four modes: the
+    # lift-off reference's crane, its load lifted straight off (no supports, no ramp)
+    "three_carriages": LIFT_OFF["supports_ramp_three_carriages"]
+    .replace('[ground]\nmodel = "supports"\nsupports = [9.6, 14.4]\n', "")
+    .replace("acceleration = 0.25\n", "")
+    .replace("[analysis]\n", '[analysis]\nformulation = "paper"\nropes = "linear"\n'),
 }
 SCALARS = ["lift_off_time", "max_rope_force_sum", "phi2", "max_beam_deflection", "phi1"]
 LISTS = ["frequencies_hz", "max_rope_force", "max_carriage_displacement"]
