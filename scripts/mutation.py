@@ -36,6 +36,15 @@ EQUIVALENT: dict[str, str] = {
     "hoistdyn.studies.codes.x_din_psi__mutmut_7": _DTYPE,
     "hoistdyn.studies.codes.x_cmaa_factor__mutmut_5": _DTYPE,
     "hoistdyn.studies.codes.x_cmaa_factor__mutmut_7": _DTYPE,
+    **{
+        f"hoistdyn.studies.fatigue_codes.x_{f}__mutmut_{k}": _DTYPE.replace("speed", "ranges")
+        for f in ("stress_history", "miner_damage")
+        for k in (3, 5, 8, 10)
+    },
+    "hoistdyn.studies.fatigue_codes.x_stress_history__mutmut_13": "keep n > 0 -> n >= 0: a range "
+    "counted 0 times adds 0 to N_t and to k_m's sum",
+    "hoistdyn.model.plausibility.x_after_run__mutmut_24": _DTYPE.replace("speed", "min_rope_force"),
+    "hoistdyn.model.plausibility.x_after_run__mutmut_26": _DTYPE.replace("speed", "min_rope_force"),
     "hoistdyn.model.plausibility.x_sweep_estimate__mutmut_12": "cycles > budget -> >=: differs only "
     "at exactly 3e8 cycles, a float product no sweep hits",
 }

@@ -155,6 +155,22 @@ def test_stress_history_parameter_and_limit_range_by_hand():
     assert D == pytest.approx((100e6 / rd) ** 3, rel=1e-13)  # D = (Δσ̂ / Δσ_Rd)^m
 
 
+def test_the_stress_history_of_edge_histories():
+    """No cycles: every number 0 and an infinite limit range (no proof to make); one range: k_m = 1,
+    s_m = nu; a range counted 0 times or of 0 Pa is no cycle; a tiny range is a cycle that counts in
+    N_t (and nu, k_m) but adds nothing to s_m = sum (r / r_max)^m n / N_ref."""
+    zero = {"max_stress_range": 0.0, "total_cycles": 0.0, "nu": 0.0, "k_m": 0.0, "s_m": 0.0}
+    assert fc.stress_history([], [], 3) == zero
+    assert fc.stress_history([0.0, 50e6], [10.0, 0.0], 3) == zero
+    assert fc.limit_stress_range(71e6, 1.1, 0.0, 3) == float("inf")
+    one = fc.stress_history([80e6], [1e4], 5)
+    assert one == {"max_stress_range": 80e6, "total_cycles": 1e4, "nu": 5e-3, "k_m": 1.0, "s_m": 5e-3}
+    mixed = fc.stress_history([100e6, 0.0, 50e6, 0.5], [1e5, 5.0, 0.0, 1e5], 3)
+    assert mixed["total_cycles"] == 2e5 and mixed["nu"] == pytest.approx(0.1, rel=1e-15)
+    assert mixed["k_m"] == pytest.approx((1e5 + 1e5 * (0.5 / 100e6) ** 3) / 2e5, rel=1e-15)
+    assert mixed["s_m"] == pytest.approx(fc.stress_history([100e6], [1e5], 3)["s_m"], rel=1e-15)
+
+
 @pytest.mark.parametrize(
     "s, cls",
     [
