@@ -10,7 +10,8 @@ the changed function; a change no test notices "survives". Not part of CI: it ta
 on two cores. Run it before a stop that changes those modules, kill each survivor with a test, or
 add it below with the reason it changes nothing a user can see.
 
-The score is killed / (mutants - equivalent). mutmut cannot see a mutant through a subprocess (the
+The score is detected / (mutants - equivalent), a mutant detected when a test fails or runs past
+mutmut's time limit (a mutant that makes a lift or a budget check hang is caught by its time). mutmut cannot see a mutant through a subprocess (the
 CLI tests run ``python -m hoistdyn.cli``, which imports the unmutated package) nor mutate
 module-level constants (the codes' tables, pinned by hand in tests/test_codes.py instead).
 """
@@ -45,6 +46,13 @@ EQUIVALENT: dict[str, str] = {
     "counted 0 times adds 0 to N_t and to k_m's sum",
     "hoistdyn.model.plausibility.x_after_run__mutmut_24": _DTYPE.replace("speed", "min_rope_force"),
     "hoistdyn.model.plausibility.x_after_run__mutmut_26": _DTYPE.replace("speed", "min_rope_force"),
+    "hoistdyn.studies.fatigue_codes.x_limit_stress_range__mutmut_5": 'float("inf") -> float("INF"): '
+    "the same number",
+    **{
+        f"hoistdyn.model.plausibility.x_fatigue_estimate__mutmut_{k}": "the 'no [fatigue] table' branch: "
+        "only fatigue_checks calls it, and only with a table"
+        for k in (11, 13, 16)
+    },
     "hoistdyn.model.plausibility.x_sweep_estimate__mutmut_12": "cycles > budget -> >=: differs only "
     "at exactly 3e8 cycles, a float product no sweep hits",
 }
@@ -74,12 +82,12 @@ def report(status: dict[str, str]) -> int:
         c = per[mod]
         total.update(c)
         n = sum(c.values())
-        score = c["killed"] / max(n - c["equivalent"], 1)
+        score = (c["killed"] + c["timeout"]) / max(n - c["equivalent"], 1)
         print(f"{mod:42s} {n:7d} " + " ".join(f"{c[k]:10d}" for k in cols) + f"   {score:6.1%}")
     n = sum(total.values())
     print(f"{'all':42s} {n:7d} " + " ".join(f"{total[k]:10d}" for k in cols), end="")
-    print(f"   {total['killed'] / max(n - total['equivalent'], 1):6.1%}")
-    left = [k for k, s in status.items() if s != "killed" and k not in EQUIVALENT]
+    print(f"   {(total['killed'] + total['timeout']) / max(n - total['equivalent'], 1):6.1%}")
+    left = [k for k, s in status.items() if s not in ("killed", "timeout") and k not in EQUIVALENT]
     if left:
         print("\nnot killed and not explained (mutmut show NAME):")
         for k in left:

@@ -554,3 +554,18 @@ def test_the_figures_show_the_counted_numbers():
     life = sum(float(np.sum(lr.cycles[0][:, 2])) * lr.lifts for lr in r.lifts)
     plt.close(fig)
     assert bars == pytest.approx(life, rel=1e-12)
+
+
+def test_the_fatigue_work_estimate_is_the_samplers():
+    """The budget check of `hoistdyn fatigue` counts what the turning-point search samples: 24
+    points per period of the fastest mode (results.reversals.SAMPLES_PER_PERIOD) over each lift,
+    for every lift type and detail."""
+    from hoistdyn.model.plausibility import fatigue_estimate, work_estimate
+    from hoistdyn.results.reversals import SAMPLES_PER_PERIOD
+
+    case = hd.builtin_case("paper-fatigue")
+    est = fatigue_estimate(case)
+    types, details = len(case.fatigue.spectrum), len(case.fatigue.detail)
+    assert est["lift_types"] == types and est["details"] == details
+    expected = SAMPLES_PER_PERIOD * work_estimate(case)["cycles"] * types * details
+    assert SAMPLES_PER_PERIOD == 24 and est["samples"] == pytest.approx(expected, rel=1e-12)
