@@ -11,9 +11,10 @@ on two cores. Run it before a stop that changes those modules, kill each survivo
 add it below with the reason it changes nothing a user can see.
 
 The score is detected / (mutants - equivalent), a mutant detected when a test fails or runs past
-mutmut's time limit (a mutant that makes a lift or a budget check hang is caught by its time). mutmut cannot see a mutant through a subprocess (the
-CLI tests run ``python -m hoistdyn.cli``, which imports the unmutated package) nor mutate
-module-level constants (the codes' tables, pinned by hand in tests/test_codes.py instead).
+mutmut's time limit (a mutant that makes a lift or a budget check hang is caught by its time).
+mutmut cannot see a mutant through a subprocess (the CLI tests run ``python -m hoistdyn.cli``,
+which imports the unmutated package) nor mutate module-level constants (the codes' tables, pinned
+by hand in tests/test_codes.py and made to slip by scripts/slips.py instead).
 """
 
 from __future__ import annotations
