@@ -52,7 +52,7 @@ EQUIVALENT: dict[str, str] = {
     **{
         f"hoistdyn.model.plausibility.x_fatigue_estimate__mutmut_{k}": "the 'no [fatigue] table' branch: "
         "only fatigue_checks calls it, and only with a table"
-        for k in (11, 13, 16)
+        for k in (11, 13, 16, 18)
     },
     "hoistdyn.model.plausibility.x_sweep_estimate__mutmut_12": "cycles > budget -> >=: differs only "
     "at exactly 3e8 cycles, a float product no sweep hits",

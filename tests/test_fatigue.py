@@ -563,9 +563,12 @@ def test_the_fatigue_work_estimate_is_the_samplers():
     from hoistdyn.model.plausibility import fatigue_estimate, work_estimate
     from hoistdyn.results.reversals import SAMPLES_PER_PERIOD
 
-    case = hd.builtin_case("paper-fatigue")
-    est = fatigue_estimate(case)
-    types, details = len(case.fatigue.spectrum), len(case.fatigue.detail)
-    assert est["lift_types"] == types and est["details"] == details
-    expected = SAMPLES_PER_PERIOD * work_estimate(case)["cycles"] * types * details
-    assert SAMPLES_PER_PERIOD == 24 and est["samples"] == pytest.approx(expected, rel=1e-12)
+    two = hd.builtin_case("paper-fatigue")  # three lift types, two details
+    one = two.replace(fatigue={"detail": [two.fatigue.detail[0].model_dump(exclude_none=True)]})
+    assert SAMPLES_PER_PERIOD == 24 and len(one.fatigue.detail) == 1 and len(one.fatigue.spectrum) == 3
+    for case in (two, one):
+        est = fatigue_estimate(case)
+        types, details = len(case.fatigue.spectrum), len(case.fatigue.detail)
+        assert est["lift_types"] == types and est["details"] == details
+        expected = SAMPLES_PER_PERIOD * work_estimate(case)["cycles"] * types * details
+        assert est["samples"] == pytest.approx(expected, rel=1e-12)
