@@ -572,3 +572,39 @@ def test_the_fatigue_work_estimate_is_the_samplers():
         assert est["lift_types"] == types and est["details"] == details
         expected = SAMPLES_PER_PERIOD * work_estimate(case)["cycles"] * types * details
         assert est["samples"] == pytest.approx(expected, rel=1e-12)
+
+
+def test_the_fatigue_table_warnings_at_their_thresholds():
+    """model.plausibility.fatigue_checks: a detail category below 1e6 Pa (MPa entered) or above
+    1e9 Pa, a section modulus that puts the detail outside 0.01-5 m from the neutral axis (I / W;
+    cm³ entered), more than 1e8 lifts: each fires just past its threshold, with its numbers and
+    remedy, and is silent at it."""
+    from hoistdyn.model.plausibility import fatigue_checks
+
+    second = hd.builtin_case("paper-fatigue").beam.second_moment  # 9e-3 m^4
+
+    def checks(category=71e6, modulus=0.01, **table):
+        detail = {"name": "d", "position": X, "category": category, "section_modulus": modulus}
+        return fatigue_checks(_case(detail=[detail], **table))
+
+    assert checks() == []
+    assert checks(category=1.0e6) == [] and checks(category=1.0e9) == []
+    assert checks(modulus=second / 0.01) == [] and checks(modulus=second / 5.0) == []
+    assert checks(lifts=1.0e8) == []
+    assert checks(category=0.5e6) == [
+        "fatigue.detail[0].category = 5e+05 Pa: a detail category is 36e6-180e6 Pa (MPa entered? "
+        "5e+05 MPa is 5e+11 Pa)"
+    ]
+    assert checks(category=2.0e9) == [
+        "fatigue.detail[0].category = 2e+09 Pa is above any steel's detail category (kPa or N/m² mixed up?)"
+    ]
+    assert checks(modulus=second / 0.009) == [
+        "fatigue.detail[0].section_modulus = 1 m³ puts the detail at I / W = 0.009 m from the neutral "
+        "axis; a girder's fibres lie within 0.01-5 m (cm³ entered? 1 cm³ = 1e-6 m³)"
+    ]
+    (far,) = checks(modulus=second / 5.5)
+    assert "I / W = 5.5 m from the neutral axis" in far
+    assert checks(lifts=1.1e8) == [
+        "fatigue.lifts = 1.1e+08: more than 1e+08 lifts (3,000 a day for 90 years); the lifts are those of "
+        "the whole design life"
+    ]
