@@ -135,6 +135,26 @@ def test_turning_points_are_the_extrema_of_the_closed_form():
     assert len(t) - 2 == len(big)
 
 
+def test_turning_points_up_to_an_end_are_those_of_the_whole_lift_before_it():
+    """moment_turning_points(..., end): the turning points before `end` are the whole lift's, the
+    last point is the moment at `end` (the history is cut there), and an end past the run's is
+    the run's own."""
+    from hoistdyn.results.reversals import moment_turning_points
+
+    tr = hd.simulate(hd.builtin_case("paper-fatigue")).trajectory
+    ((t, m),), _ = moment_turning_points(tr, [X])
+    cut = 0.5 * tr.end_time
+    ((tc, mc),), (ts, _) = moment_turning_points(tr, [X], end=cut)
+    assert ts[-1] == cut and tc[-1] == cut
+    assert mc[-1] == pytest.approx(tr.bending_moment([X], np.array([cut]))[0, 0], rel=1e-12)
+    inner = (t > 0) & (t < cut - 0.05)  # (away from the cut, where a last extremum may end)
+    np.testing.assert_allclose(tc[: inner.sum() + 1], t[: inner.sum() + 1], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(mc[: inner.sum() + 1], m[: inner.sum() + 1], rtol=1e-12)
+    ((tl, ml),), _ = moment_turning_points(tr, [X], end=10 * tr.end_time)
+    np.testing.assert_array_equal(tl, t)
+    np.testing.assert_array_equal(ml, m)
+
+
 # --- the EN 13001-3-1 numbers by hand -------------------------------------------------------------
 
 
