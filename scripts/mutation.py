@@ -54,6 +54,9 @@ EQUIVALENT: dict[str, str] = {
         "only fatigue_checks calls it, and only with a table"
         for k in (11, 13, 16, 18)
     },
+    "hoistdyn.results.reversals.x_sample_times__mutmut_13": "the sampling 25/24 coarser: still 23 "
+    "samples per shortest period, so every turning point is bracketed and Newton refines it to the "
+    "same roundoff",
     "hoistdyn.model.plausibility.x_sweep_estimate__mutmut_12": "cycles > budget -> >=: differs only "
     "at exactly 3e8 cycles, a float product no sweep hits",
 }
