@@ -57,6 +57,26 @@ EQUIVALENT: dict[str, str] = {
     "hoistdyn.results.reversals.x_sample_times__mutmut_13": "the sampling 25/24 coarser: still 23 "
     "samples per shortest period, so every turning point is bracketed and Newton refines it to the "
     "same roundoff",
+    **{
+        f"hoistdyn.results.reversals.x_sample_times__mutmut_{k}": "the grid 2 points finer or coarser "
+        "(or never under 4 points): each turning point is still bracketed and refined to roundoff"
+        for k in (22, 30)
+    },
+    "hoistdyn.results.reversals.x_sample_times__mutmut_33": "regime changes before 1 s left out of the "
+    "grid: a kink inside a sample interval is still bracketed (dM/dt changes sign) and the "
+    "safeguarded Newton bisects onto it",
+    "hoistdyn.results.reversals.x_sample_times__mutmut_35": "a regime change at the end itself: the "
+    "end is a grid point already",
+    **{
+        f"hoistdyn.results.reversals.x_moment_turning_points__mutmut_{k}": _DTYPE.replace("speed", "x")
+        for k in (4, 6)
+    },
+    **{
+        f"hoistdyn.results.reversals.x_moment_turning_points__mutmut_{k}": "the guard for a moment with "
+        "fewer than two nonzero slopes: empty slices give the same empty brackets, and no detail inside "
+        "the span has a moment that flat"
+        for k in (29, 35, 37, 40)
+    },
     "hoistdyn.model.plausibility.x_sweep_estimate__mutmut_12": "cycles > budget -> >=: differs only "
     "at exactly 3e8 cycles, a float product no sweep hits",
 }
