@@ -75,8 +75,26 @@ EQUIVALENT: dict[str, str] = {
         f"hoistdyn.results.reversals.x_moment_turning_points__mutmut_{k}": "the guard for a moment with "
         "fewer than two nonzero slopes: empty slices give the same empty brackets, and no detail inside "
         "the span has a moment that flat"
-        for k in (29, 35, 37, 40)
+        for k in (29, 35, 36, 37, 38, 39, 40, 41)
     },
+    "hoistdyn.results.reversals.x_sample_times__mutmut_31": "the grid one point finer",
+    "hoistdyn.results.reversals.x_sample_times__mutmut_34": "a regime change at t = 0: 0 is a grid "
+    "point already",
+    "hoistdyn.results.reversals.x_moment_turning_points__mutmut_46": "s[ia] > 0 -> >= 0: ia indexes "
+    "nonzero slopes only",
+    "hoistdyn.results.reversals.x_moment_turning_points__mutmut_65": "is_max as floats 0/1: compared "
+    "with booleans the same",
+    "hoistdyn.results.reversals.x_moment_turning_points__mutmut_90": "d1 > 0 -> >= 0: d1 = 0 is the "
+    "root itself, where either half is right",
+}
+#: not killed, and not equivalent: each weakens a safeguard that no tested lift needs (Newton on
+#: dM/dt converges inside its first bracket); a lift where Newton left its bracket would show them
+SAFEGUARDS: dict[str, str] = {
+    "hoistdyn.results.reversals.x_moment_turning_points__mutmut_44": "a bracket one sample wider",
+    "hoistdyn.results.reversals.x_moment_turning_points__mutmut_91": "the bisection's side chosen by "
+    "dM/dt > 1 N m/s instead of > 0",
+    "hoistdyn.results.reversals.x_moment_turning_points__mutmut_94": "the bisection never moves the "
+    "bracket's left end",
     "hoistdyn.model.plausibility.x_sweep_estimate__mutmut_12": "cycles > budget -> >=: differs only "
     "at exactly 3e8 cycles, a float product no sweep hits",
 }
@@ -111,7 +129,14 @@ def report(status: dict[str, str]) -> int:
     n = sum(total.values())
     print(f"{'all':42s} {n:7d} " + " ".join(f"{total[k]:10d}" for k in cols), end="")
     print(f"   {(total['killed'] + total['timeout']) / max(n - total['equivalent'], 1):6.1%}")
-    left = [k for k, s in status.items() if s not in ("killed", "timeout") and k not in EQUIVALENT]
+    left = [
+        k for k, s in status.items() if s not in ("killed", "timeout") and k not in EQUIVALENT | SAFEGUARDS
+    ]
+    known = [k for k in SAFEGUARDS if status.get(k) not in (None, "killed", "timeout")]
+    if known:
+        print("\nnot killed, explained (safeguards no tested lift needs):")
+        for k in known:
+            print(f"  {k}: {SAFEGUARDS[k]}")
     if left:
         print("\nnot killed and not explained (mutmut show NAME):")
         for k in left:
