@@ -86,6 +86,8 @@ EQUIVALENT: dict[str, str] = {
     "with booleans the same",
     "hoistdyn.results.reversals.x_moment_turning_points__mutmut_90": "d1 > 0 -> >= 0: d1 = 0 is the "
     "root itself, where either half is right",
+    "hoistdyn.model.plausibility.x_sweep_estimate__mutmut_12": "cycles > budget -> >=: differs only "
+    "at exactly 3e8 cycles, a float product no sweep hits",
 }
 #: not killed, and not equivalent: each weakens a safeguard that no tested lift needs (Newton on
 #: dM/dt converges inside its first bracket); a lift where Newton left its bracket would show them
@@ -95,8 +97,6 @@ SAFEGUARDS: dict[str, str] = {
     "dM/dt > 1 N m/s instead of > 0",
     "hoistdyn.results.reversals.x_moment_turning_points__mutmut_94": "the bisection never moves the "
     "bracket's left end",
-    "hoistdyn.model.plausibility.x_sweep_estimate__mutmut_12": "cycles > budget -> >=: differs only "
-    "at exactly 3e8 cycles, a float product no sweep hits",
 }
 
 
