@@ -66,6 +66,13 @@ SLIPS = [
         ["tests/test_paper_reference.py"],
     ),
     (
+        "the turning points' Newton step with the wrong sign (bisection alone refines them)",
+        "results/reversals.py",
+        "step = tn[act] - d1 / d2",
+        "step = tn[act] + d1 / d2",
+        ["tests/test_fatigue.py", "-k", "stationary"],
+    ),
+    (
         "EN 13001-2 Table 2A: HC2's beta2 0.34 -> 0.35",
         "studies/codes.py",
         '"HC2": (0.34, 1.10)',

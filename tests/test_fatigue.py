@@ -135,6 +135,21 @@ def test_turning_points_are_the_extrema_of_the_closed_form():
     assert len(t) - 2 == len(big)
 
 
+def test_turning_points_are_stationary_to_roundoff():
+    """Between samples a turning point is where dM/dt = 0: Newton on the closed form's dM/dt puts it
+    there to roundoff (10 bisections alone would leave |dM/dt| ~ 1e-4 of its largest); a kink (a
+    regime change) is a sample and keeps its slope."""
+    from hoistdyn.results.reversals import moment_turning_points
+
+    tr = hd.simulate(hd.builtin_case("paper-fatigue")).trajectory
+    ((t, m),), (ts, _) = moment_turning_points(tr, [X])
+    rate = tr.bending_moment_rates([X], ts, (1,))[0][:, 0]
+    inner = t[1:-1][~np.isin(t[1:-1], ts)]
+    assert len(inner) > 20
+    d1 = tr.bending_moment_rates([X], inner, (1,))[0][:, 0]
+    assert np.abs(d1).max() <= 1e-9 * np.abs(rate).max()
+
+
 def test_turning_points_up_to_an_end_are_those_of_the_whole_lift_before_it():
     """moment_turning_points(..., end): the turning points before `end` are the whole lift's, the
     last point is the moment at `end` (the history is cut there), and an end past the run's is
