@@ -138,12 +138,16 @@ def test_turning_points_are_the_extrema_of_the_closed_form():
 def test_turning_points_are_stationary_to_roundoff():
     """Between samples a turning point is where dM/dt = 0: Newton on the closed form's dM/dt puts it
     there to roundoff (10 bisections alone would leave |dM/dt| ~ 1e-4 of its largest); a kink (a
-    regime change) is a sample and keeps its slope."""
+    regime change) is a sample and keeps its slope. The first and last instants close the history."""
     from hoistdyn.results.reversals import moment_turning_points
 
     tr = hd.simulate(hd.builtin_case("paper-fatigue")).trajectory
     ((t, m),), (ts, _) = moment_turning_points(tr, [X])
     rate = tr.bending_moment_rates([X], ts, (1,))[0][:, 0]
+    # the history starts and ends with the lift's first and last instants
+    assert t[0] == 0.0 and t[-1] == ts[-1] == tr.end_time
+    ends = tr.bending_moment([X], np.array([0.0, tr.end_time]))[:, 0]
+    np.testing.assert_allclose([m[0], m[-1]], ends, rtol=1e-12, atol=1e-9 * np.abs(m).max())
     inner = t[1:-1][~np.isin(t[1:-1], ts)]
     assert len(inner) > 20
     d1 = tr.bending_moment_rates([X], inner, (1,))[0][:, 0]
