@@ -127,20 +127,24 @@ def report(status: dict[str, str]) -> int:
     per = collections.defaultdict(collections.Counter)
     for name, s in status.items():
         per[module_of(name)]["equivalent" if name in EQUIVALENT else s] += 1
-    cols = ["killed", "survived", "no tests", "timeout", "equivalent"]
-    print(f"{'module':42s} {'mutants':>7s} " + " ".join(f"{c:>10s}" for c in cols) + "   score")
+    cols = ["killed", "timeout", "survived", "no tests", "equivalent", "not checked"]
+    print(f"{'module':32s} {'mutants':>7s} " + " ".join(f"{c:>11s}" for c in cols) + "   score")
     total = collections.Counter()
     for mod in sorted(per):
         c = per[mod]
         total.update(c)
         n = sum(c.values())
-        score = (c["killed"] + c["timeout"]) / max(n - c["equivalent"], 1)
-        print(f"{mod:42s} {n:7d} " + " ".join(f"{c[k]:10d}" for k in cols) + f"   {score:6.1%}")
+        # (over the mutants checked: a run stopped early scores what it reached)
+        score = (c["killed"] + c["timeout"]) / max(n - c["equivalent"] - c["not checked"], 1)
+        print(f"{mod:32s} {n:7d} " + " ".join(f"{c[k]:11d}" for k in cols) + f"   {score:6.1%}")
     n = sum(total.values())
-    print(f"{'all':42s} {n:7d} " + " ".join(f"{total[k]:10d}" for k in cols), end="")
-    print(f"   {(total['killed'] + total['timeout']) / max(n - total['equivalent'], 1):6.1%}")
+    print(f"{'all':32s} {n:7d} " + " ".join(f"{total[k]:11d}" for k in cols), end="")
+    done = n - total["equivalent"] - total["not checked"]
+    print(f"   {(total['killed'] + total['timeout']) / max(done, 1):6.1%}")
     left = [
-        k for k, s in status.items() if s not in ("killed", "timeout") and k not in EQUIVALENT | SAFEGUARDS
+        k
+        for k, s in status.items()
+        if s not in ("killed", "timeout", "not checked") and k not in EQUIVALENT | SAFEGUARDS
     ]
     known = [k for k in SAFEGUARDS if status.get(k) not in (None, "killed", "timeout")]
     if known:
