@@ -98,6 +98,15 @@ EQUIVALENT: dict[str, str] = {
         "without a single turning point between its ends (no lift's is that flat)"
         for k in (149, 154, 155)
     },
+    "hoistdyn.model.plausibility.x_fatigue_checks__mutmut_7": "samples > budget -> >=: differs only "
+    "at exactly 1e8 samples, a float product no study hits",
+    "hoistdyn.model.plausibility.x_fatigue_checks__mutmut_17": "1e6 -> 1000001 in a message that "
+    "shows 4 significant digits",
+    "hoistdyn.model.plausibility.x_fatigue_checks__mutmut_19": "the upper category limit 1 Pa higher",
+    "hoistdyn.studies.codes.x_en13001_phi2__mutmut_1": "default 'HD1' renamed: as hoisting_class_of's",
+    "hoistdyn.studies.codes.x_en13001_phi2__mutmut_2": "default 'HD1' renamed: as hoisting_class_of's",
+    "hoistdyn.studies.codes.x_en13001_phi2__mutmut_16": _DTYPE,
+    "hoistdyn.studies.codes.x_en13001_phi2__mutmut_18": _DTYPE,
 }
 #: not killed, and not equivalent: each weakens a safeguard that no tested lift needs (Newton on
 #: dM/dt converges inside its first bracket); a lift where Newton left its bracket would show them

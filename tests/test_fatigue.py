@@ -641,6 +641,12 @@ def test_the_fatigue_table_warnings_at_their_thresholds():
         "fatigue.detail[0].section_modulus = 1 m³ puts the detail at I / W = 0.009 m from the neutral "
         "axis; a girder's fibres lie within 0.01-5 m (cm³ entered? 1 cm³ = 1e-6 m³)"
     ]
+    # a detail that takes the beam's section modulus (none of its own) has no fibre to check
+    base = hd.builtin_case("paper-fatigue")
+    data = base.model_dump(exclude_none=True)
+    data["beam"]["section_modulus"] = 0.01
+    data["fatigue"]["detail"] = [{"name": "d", "position": X, "category": 71e6}]
+    assert fatigue_checks(hd.case_from_dict(data)) == []
     (far,) = checks(modulus=second / 5.5)
     assert "I / W = 5.5 m from the neutral axis" in far
     assert checks(lifts=1.1e8) == [
