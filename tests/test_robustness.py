@@ -385,6 +385,10 @@ def test_ctrl_c_stops_a_sweep_at_once(tmp_path):
 
     f = tmp_path / "c.toml"
     f.write_text(hd.paper_case_text().replace("duration = 3.0", "duration = 30.0"))
+    # a first, small sweep compiles the kernels a sweep needs (in a fresh install they compile in
+    # the worker threads, and LLVM holds the interpreter lock, and so the signal, for seconds)
+    warm = [sys.executable, "-m", "hoistdyn.cli", "sweep", str(f), "--vary", "hoist.speed=0.4,0.5"]
+    subprocess.run([*warm, "--out", str(tmp_path / "warm.csv")], capture_output=True, timeout=600, check=True)
     p = subprocess.Popen(
         [
             sys.executable,
