@@ -234,7 +234,7 @@ def _run(
 def _run_chunks(client, base, paths, keys, chunks, progress, quantities="all") -> list[pd.DataFrame]:
     """The chunks' tables in chunk order: on threads in-process, or as tasks on ``client``."""
     if client is None:
-        from concurrent.futures import ThreadPoolExecutor
+        from concurrent.futures import ThreadPoolExecutor, wait
 
         # NumPy releases the GIL in its array kernels: the chunks run side by side on the cores
         pool = ThreadPoolExecutor(max_workers=min(THREADS, max(len(chunks), 1)))
@@ -242,6 +242,10 @@ def _run_chunks(client, base, paths, keys, chunks, progress, quantities="all") -
             futures = [pool.submit(run_combinations, base, paths, keys, ch, quantities) for ch in chunks]
             frames = []
             for fut, ch in zip(futures, chunks):
+                # wake every 0.2 s: a Ctrl-C that the kernel hands to a worker thread runs its
+                # handler only when the main thread returns to the interpreter
+                while not fut.done():
+                    wait([fut], timeout=0.2)
                 frames.append(fut.result())
                 if progress:
                     progress(len(ch))
