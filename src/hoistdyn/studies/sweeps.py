@@ -242,8 +242,8 @@ def _run_chunks(client, base, paths, keys, chunks, progress, quantities="all") -
             futures = [pool.submit(run_combinations, base, paths, keys, ch, quantities) for ch in chunks]
             frames = []
             for fut, ch in zip(futures, chunks):
-                # wake every 0.2 s: a Ctrl-C that the kernel hands to a worker thread runs its
-                # handler only when the main thread returns to the interpreter
+                # wake every 0.2 s so that a pending Ctrl-C gets to the main thread (a guard: it
+                # did not cure the fresh-clone Ctrl-C timeout, whose cause is still open)
                 while not fut.done():
                     wait([fut], timeout=0.2)
                 frames.append(fut.result())
