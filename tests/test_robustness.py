@@ -380,7 +380,9 @@ def test_ctrl_c_stops_a_sweep_at_once(tmp_path):
     before the signal even on one several times faster (the test's first form, 250 cases of 8 s,
     took 6 s in all and once ended just as the signal came); after SIGINT the program must end with
     status 130 without waiting for the chunk (3 s allowed for the interpreter to wind down)."""
+    import os
     import signal
+    import threading
     import time
 
     f = tmp_path / "c.toml"
@@ -389,44 +391,44 @@ def test_ctrl_c_stops_a_sweep_at_once(tmp_path):
     # the worker threads, and LLVM holds the interpreter lock, and so the signal, for seconds)
     warm = [sys.executable, "-m", "hoistdyn.cli", "sweep", str(f), "--vary", "hoist.speed=0.4,0.5"]
     subprocess.run([*warm, "--out", str(tmp_path / "warm.csv")], capture_output=True, timeout=600, check=True)
+    # PYTHONFAULTHANDLER: should the program not end, SIGABRT prints where each of its threads is
     p = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "hoistdyn.cli",
-            "sweep",
-            str(f),
-            "--vary",
-            "hoist.speed=0.4:1.0:1000",
-            "--out",
-            str(tmp_path / "r.csv"),
-        ],
+        [*warm[:-2], "--vary", "hoist.speed=0.4:1.0:1000", "--out", str(tmp_path / "r.csv")],
         stderr=subprocess.PIPE,
         text=True,
+        env={**os.environ, "PYTHONFAULTHANDLER": "1"},
     )
-    # wait for the line that says the sweep starts (the import and any compiling come before it;
-    # a fixed sleep flaked under load), then let it enter its first chunk
-    import select
+    # stderr is read to its end on a thread, so the program can never block on a full pipe; the
+    # test waits for the line that says the sweep starts (the import and any compiling come before
+    # it; a fixed sleep flaked under load), then lets it enter its first chunk
+    lines: list[str] = []
+    started = threading.Event()
 
-    deadline = time.monotonic() + 120
-    started = False
-    while not started and time.monotonic() < deadline:
-        if select.select([p.stderr], [], [], 1.0)[0]:
-            line = p.stderr.readline()
-            if not line:
-                break
-            started = line.startswith("hoistdyn sweep: 1,000 cases")
-    assert started, "the sweep did not say that it started"
+    def read():
+        for line in p.stderr:
+            lines.append(line)
+            if line.startswith("hoistdyn sweep: 1,000 cases"):
+                started.set()
+
+    reader = threading.Thread(target=read, daemon=True)
+    reader.start()
+    assert started.wait(timeout=120), "the sweep did not say that it started: " + "".join(lines)
     time.sleep(1.0)
-    assert p.poll() is None, p.stderr.read()
+    assert p.poll() is None, "".join(lines)
     sent = time.monotonic()
     p.send_signal(signal.SIGINT)
     try:
         p.wait(timeout=20)
+    except subprocess.TimeoutExpired:
+        p.send_signal(signal.SIGABRT)
+        p.wait(timeout=20)
+        reader.join(timeout=5)
+        pytest.fail("the sweep did not end 20 s after SIGINT; its threads:\n" + "".join(lines)[-8000:])
     finally:
         p.kill()
     waited = time.monotonic() - sent
-    assert p.returncode == 130 and "interrupted" in p.stderr.read()
+    reader.join(timeout=5)
+    assert p.returncode == 130 and "hoistdyn: interrupted" in "".join(lines), "".join(lines)
     assert waited < 3.0, waited
     assert not (tmp_path / "r.csv").exists()
 
