@@ -136,3 +136,22 @@ def test_the_outputs_run_no_simulation():
                 "fatigue(",
             ):
                 assert call not in text, (m, call)
+
+
+def test_import_and_a_single_run_load_no_table_or_figure_library():
+    """Issue 26 (a warm `hoistdyn run` in about a second): pandas and xarray cost ~0.6 s to import,
+    matplotlib more, and a run without --out needs none of them; they load where they are used (a
+    sweep's table, a record, the dataset, a figure). A fresh interpreter, so no other test's imports
+    count."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, warnings\nwarnings.simplefilter('ignore')\nimport hoistdyn as hd\n"
+        "print(sorted(m for m in ('pandas', 'xarray', 'matplotlib', 'dask') if m in sys.modules))\n"
+        "hd.simulate(hd.paper_case()).summary\n"
+        "print(sorted(m for m in ('pandas', 'xarray', 'matplotlib', 'dask') if m in sys.modules))\n"
+    )
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.split("\n")[:2] == ["[]", "[]"], p.stdout

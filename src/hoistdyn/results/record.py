@@ -10,13 +10,16 @@ from __future__ import annotations
 import hashlib
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 from numpy.typing import NDArray
 
 from ..model.case import Case
 from ..model.channels import Channel, allowed_channels, parse_channel
+
+if TYPE_CHECKING:  # pandas loads when a record is read, not with `import hoistdyn`
+    import pandas as pd
 
 #: the longest record read (rows): a fit evaluates every channel at every row each iteration
 MAX_RECORD_ROWS = 2_000_000
@@ -49,6 +52,7 @@ class Record:
 def read_record(source, case: Case) -> Record:
     """The record in ``source`` (a path, a :class:`pandas.DataFrame` or an :class:`xarray.Dataset`)
     for the crane ``case``; raises :class:`RecordError`."""
+    import pandas as pd
     import xarray as xr
 
     digest = None
@@ -74,6 +78,7 @@ def read_record(source, case: Case) -> Record:
 
 
 def _read_file(path: Path, kind: str) -> pd.DataFrame:
+    import pandas as pd
     import xarray as xr
 
     try:
@@ -98,6 +103,8 @@ def _read_file(path: Path, kind: str) -> pd.DataFrame:
 def _from_dataset(ds, name: str) -> pd.DataFrame:
     """A hoistdyn ``results.nc`` as its ``histories.csv`` table; another dataset: its 1-D variables
     along ``time``."""
+    import pandas as pd
+
     if ds.attrs.get("source") == "hoistdyn" and "rope_force" in ds:
         from .dataset import histories_table
 
@@ -112,6 +119,8 @@ def _from_dataset(ds, name: str) -> pd.DataFrame:
 
 
 def _checked(table: pd.DataFrame, case: Case, name: str, digest: str | None) -> Record:
+    import pandas as pd
+
     cols = [str(c).strip() for c in table.columns]
     if "time" not in cols:
         raise RecordError(

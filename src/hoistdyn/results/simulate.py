@@ -8,8 +8,6 @@ from functools import cached_property
 from ..model.case import Case, CaseError
 from ..model.modes import BeamModes
 from ..model.plausibility import DATASET_POSITIONS
-from .dataset import to_dataset
-from .envelopes import girder_envelopes
 from .metrics import column_row, summary_columns
 from .options import RK4, Exact, OutputGrid, Solver
 from .trajectory import Trajectory
@@ -56,9 +54,13 @@ class SimulationResult:
     def girder_envelopes(self):
         """The girder's deflection and moment envelopes along the span beside the static references
         (:func:`hoistdyn.results.envelopes.girder_envelopes`), an :class:`xarray.Dataset`."""
+        from .envelopes import girder_envelopes  # xarray loads here, not with `import hoistdyn`
+
         return girder_envelopes(self.trajectory)
 
     def to_xarray(self, positions: int = DATASET_POSITIONS):
+        from .dataset import to_dataset
+
         return to_dataset(self.trajectory, self.output, positions)
 
 

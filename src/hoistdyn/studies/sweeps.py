@@ -15,12 +15,15 @@ import types
 import typing
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from numbers import Real
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 from pydantic import BaseModel
 
 from ..model.case import Case, CaseError, case_from_dict
+
+if TYPE_CHECKING:  # pandas loads on first use: `import hoistdyn` and a single run do without it
+    import pandas as pd
 
 #: cases per task: the unit of work in-process and on Dask alike, so results are identical (a larger
 #: batch spreads the engine's per-round Python work over more cases: 500 runs ~20 % faster than 250)
@@ -130,6 +133,8 @@ def run_combinations(
     """Rows for explicit value combinations (one task; picklable for Dask)."""
     import warnings
 
+    import pandas as pd
+
     from ..model.plausibility import CRANE_SECTIONS, after_run, budget_checks, crane_checks
     from ..results.batch import summary_columns
 
@@ -212,6 +217,8 @@ def _run(
     progress: Callable[[int], None] | None = None,
     quantities: str = "all",
 ) -> pd.DataFrame:
+    import pandas as pd
+
     if case.analysis.solver != "exact":
         raise CaseError(
             'analysis.solver: sweeps run the batched exact solver; set solver = "exact" '
@@ -368,6 +375,7 @@ def sensitivity(
     df: pd.DataFrame, inputs: Sequence[str], outputs: Sequence[str] = ("phi2", "max_beam_deflection")
 ) -> pd.DataFrame:
     """Spearman rank correlation of each input with each output (valid rows), strongest first."""
+    import pandas as pd
     from scipy.stats import spearmanr
 
     missing = [c for c in [*inputs, *outputs] if c not in df.columns]
@@ -422,6 +430,8 @@ SWEEP_OUTPUTS = (
 
 def sweep_summary(df, inputs: list[str]) -> pd.DataFrame:
     """Min and max of each output over the good rows, with the inputs where each occurs."""
+    import pandas as pd
+
     ok = df[df["error"].isna()]
     rows = []
     for key, _ in SWEEP_OUTPUTS:
