@@ -26,6 +26,9 @@ import re
 import subprocess
 import sys
 
+#: mutmut of this interpreter's environment (the script works without the venv activated)
+MUTMUT = [sys.executable, "-m", "mutmut"]
+
 #: mutants that change nothing observable, with why (names as ``mutmut results`` prints them)
 _DTYPE = "np.asarray(speed, float) -> np.asarray(speed[, None]): a float multiply follows"
 EQUIVALENT: dict[str, str] = {
@@ -122,7 +125,7 @@ SAFEGUARDS: dict[str, str] = {
 def statuses() -> dict[str, str]:
     """Each mutant's status from ``mutmut results --all true``."""
     out = subprocess.run(
-        ["mutmut", "results", "--all", "true"], capture_output=True, text=True, check=True
+        [*MUTMUT, "results", "--all", "true"], capture_output=True, text=True, check=True
     ).stdout
     return dict(re.findall(r"^\s*(\S+__mutmut_\d+): (.+)$", out, flags=re.M))
 
@@ -175,7 +178,7 @@ def main() -> int:
     if not args.report:
         # (CI=1: the hypothesis tests draw the same examples for every mutant)
         env = {**os.environ, "CI": "1"}
-        subprocess.run(["mutmut", "run", "--max-children", str(args.max_children)], env=env, check=False)
+        subprocess.run([*MUTMUT, "run", "--max-children", str(args.max_children)], env=env, check=False)
     return 1 if report(statuses()) else 0
 
 
