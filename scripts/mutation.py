@@ -110,6 +110,17 @@ EQUIVALENT: dict[str, str] = {
     "hoistdyn.studies.codes.x_en13001_phi2__mutmut_2": "default 'HD1' renamed: as hoisting_class_of's",
     "hoistdyn.studies.codes.x_en13001_phi2__mutmut_16": _DTYPE,
     "hoistdyn.studies.codes.x_en13001_phi2__mutmut_18": _DTYPE,
+    **{
+        f"hoistdyn.results.reversals.x_moment_turning_points__mutmut_{k}": "the stop of the Newton "
+        "steps once a step is at roundoff: changed (never stop, >=, 1e-15 / scale, a floor of 2), "
+        "the steps go on to NEWTON_STEPS and move the root by roundoff only"
+        for k in (135, 136, 137, 144)
+    },
+    **{
+        f"hoistdyn.results.reversals.x_moment_turning_points__mutmut_{k}": "'if sel.any() else []' "
+        "-> always the selection: an empty mask selects an empty array, the same as []"
+        for k in (186, 192)
+    },
 }
 #: not killed, and not equivalent: each weakens a safeguard that no tested lift needs (Newton on
 #: dM/dt converges inside its first bracket); a lift where Newton left its bracket would show them

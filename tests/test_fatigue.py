@@ -154,6 +154,50 @@ def test_turning_points_are_stationary_to_roundoff():
     assert np.abs(d1).max() <= 1e-9 * np.abs(rate).max()
 
 
+class _SharpTurns:
+    """A moment history M(t) = -ln cosh(k (t - c)) / k at two positions (k = 200 and 400 per s):
+    one maximum, M(c) = 0, where dM/dt = -tanh(k (t - c)) turns within a small part of a sample
+    interval, as when a rope snaps taut. Duck-typed as the Trajectory the turning points read."""
+
+    end_time = 1.0
+    regimes = [(0.0, None, None)]
+    centre = 0.537  # inside the sample interval [0.5, 0.6], 0.013 s from its middle
+    k = np.array([200.0, 400.0])
+
+    def search_step(self):
+        return 0.1
+
+    def _z(self, x, t):
+        return np.asarray(t, float)[:, None] * np.ones(len(x)) - self.centre
+
+    def bending_moment(self, x, t):
+        z = self._z(x, t)
+        return -np.logaddexp(self.k * z, -self.k * z) / self.k + np.log(2) / self.k
+
+    def bending_moment_rates(self, x, t, orders):
+        z = self._z(x, t)
+        rates = {0: self.bending_moment(x, t), 1: -np.tanh(self.k * z), 2: -self.k / np.cosh(self.k * z) ** 2}
+        return tuple(rates[o] for o in orders)
+
+
+def test_a_turn_sharper_than_a_sample_is_found_by_the_safeguard():
+    """Newton from the bracket's middle leaves it when dM/dt turns within a fraction of a sample (a
+    step to 0.32 s and to -20 s here, from 0.55 s): the step must be refused and the bracket bisected until Newton
+    converges. The maximum is then at t = c exactly, M = 0 (closed form), and the history is the
+    first instant, the maximum and the last instant."""
+    from hoistdyn.results.reversals import moment_turning_points
+
+    sharp = _SharpTurns()
+    out, (ts, _) = moment_turning_points(sharp, [1.0, 2.0])
+    np.testing.assert_allclose(ts, np.linspace(0.0, 1.0, 11), rtol=0, atol=1e-15)
+    for (t, m), k in zip(out, sharp.k):
+        assert len(t) == 3 and t[0] == 0.0 and t[-1] == 1.0
+        assert t[1] == pytest.approx(sharp.centre, abs=1e-12), k
+        assert m[1] == pytest.approx(0.0, abs=1e-12), k
+        ends = -np.log(np.cosh(k * (np.array([0.0, 1.0]) - sharp.centre))) / k
+        np.testing.assert_allclose([m[0], m[-1]], ends, rtol=1e-12)
+
+
 def test_turning_points_up_to_an_end_are_those_of_the_whole_lift_before_it():
     """moment_turning_points(..., end): the turning points before `end` are the whole lift's, the
     last point is the moment at `end` (the history is cut there), and an end past the run's is
