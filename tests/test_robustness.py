@@ -663,3 +663,48 @@ def test_the_output_stride_keeps_the_histories_within_the_budget(paper):
         fine = paper.replace(analysis={"time_step": step})
         k, samples = output_stride(fine), work_estimate(fine)["output_samples"]
         assert k > 1 and samples / k <= 2.5e7 < samples / (k - 1)
+
+
+def _mid_span_deflection_by_hand(case) -> float:
+    """The hanging crane's static mid-span deflection from the textbook closed forms of a simply
+    supported span: 5 q L^4 / (384 EI) for its own weight, P a (3 L^2 - 4 a^2) / (48 EI) for a point
+    load a from the nearer support; the carriages' weights and the payload's by the lever rule."""
+    L, ei, g = case.beam.span, case.beam.bending_stiffness, case.analysis.gravity
+    defl = 5 * case.beam.mass_per_length * g * L**4 / (384 * ei)
+    (l1, l2), w = case.arms, case.payload.mass * g
+    loads = [(c.position, c.mass * g) for c in case.carriage]
+    loads += [
+        (case.carriage[0].position, w * l2 / (l1 + l2)),
+        (case.carriage[1].position, w * l1 / (l1 + l2)),
+    ]
+    for x, p in loads:
+        a = min(x, L - x)
+        defl += p * a * (3 * L**2 - 4 * a**2) / (48 * ei)
+    return defl
+
+
+@pytest.mark.parametrize("factor", [0.999, 1.001])
+def test_the_static_deflection_checks_at_span_over_100_and_over_10(paper, factor):
+    """model.plausibility.crane_checks: the girder's static mid-span deflection (own weight,
+    carriages, hanging payload) warns above span/100 and refuses above span/10 (a unit slip in E, I or
+    the span), with the deflection in the words; the second moment is set so that the textbook
+    deflection is `factor` times each limit."""
+    from hoistdyn.model.plausibility import crane_checks
+
+    base = _mid_span_deflection_by_hand(paper)
+    for limit in (paper.beam.span / 100, paper.beam.span / 10):
+        case = paper.replace(beam={"second_moment": paper.beam.second_moment * base / (factor * limit)})
+        assert _mid_span_deflection_by_hand(case) == pytest.approx(factor * limit, rel=1e-12)
+        over = factor > 1
+        if limit == paper.beam.span / 10 and over:
+            with pytest.raises(hd.CaseError, match="linear beam theory means nothing") as err:
+                crane_checks(case)
+            assert f"the static deflection would be {factor * limit:.4g} m" in str(err.value)
+            continue
+        warned = [w for w in crane_checks(case) if "static mid-span deflection" in w]
+        if limit == paper.beam.span / 100:
+            assert len(warned) == int(over), warned
+            if over:
+                assert warned[0].startswith(f"beam: static mid-span deflection {factor * limit:.4g} m")
+        else:
+            assert len(warned) == 1  # between the two limits it warns and does not refuse
