@@ -708,3 +708,42 @@ def test_the_static_deflection_checks_at_span_over_100_and_over_10(paper, factor
                 assert warned[0].startswith(f"beam: static mid-span deflection {factor * limit:.4g} m")
         else:
             assert len(warned) == 1  # between the two limits it warns and does not refuse
+
+
+def _slowest_period_by_hand(case) -> float:
+    """The longest period of the hanging payload, each from its textbook 1-DOF formula: bounce,
+    2 pi sqrt(m (1/(k1 + k2) + L^3/(48 EI))); rocking, 2 pi sqrt(J / (k1 l1^2 + k2 l2^2)); the
+    girder's first mode by Rayleigh, 2 pi sqrt((m_beam/2 + carriages) L^3/(48 EI))."""
+    import math
+
+    L, ei = case.beam.span, case.beam.bending_stiffness
+    k1, k2 = (c.rope.spring_rate for c in case.carriage)
+    (l1, l2), flex = case.arms, L**3 / (48 * ei)
+    bounce = 2 * math.pi * math.sqrt(case.payload.mass * (1 / (k1 + k2) + flex))
+    rock = 2 * math.pi * math.sqrt(case.payload.rotary_inertia / (k1 * l1**2 + k2 * l2**2))
+    girder = 2 * math.pi * math.sqrt((case.beam.mass / 2 + sum(c.mass for c in case.carriage)) * flex)
+    return max(bounce, rock, girder), {"bounce": bounce, "rocking": rock, "girder": girder}
+
+
+@pytest.mark.parametrize("slowest", ["bounce", "rocking", "girder"])
+def test_the_duration_warning_at_the_slowest_period(paper, slowest):
+    """model.plausibility.crane_checks warns when analysis.duration is shorter than the slowest
+    period of the lifting phase, by hand (each of the three made the slowest in turn): silent at 1.001
+    times it, and firing at 0.999 times it with the period in the words."""
+    from hoistdyn.model.plausibility import crane_checks
+
+    crane = {
+        "bounce": paper.replace(payload={"mass": 2.0e5}),
+        "rocking": paper.replace(payload={"rotary_inertia": 2.0e7}),
+        "girder": paper.replace(beam={"mass": paper.beam.mass * 40}),
+    }[slowest]
+    period, parts = _slowest_period_by_hand(crane)
+    assert parts[slowest] == period and period > 1.0 * max(v for k, v in parts.items() if k != slowest)
+
+    def warned(factor):
+        case = crane.replace(analysis={"duration": factor * period})
+        return [w for w in crane_checks(case) if w.startswith("analysis.duration")]
+
+    assert warned(1.001) == []
+    (msg,) = warned(0.999)
+    assert f"shorter than the slowest period of the lifting phase (~{period:.4g} s)" in msg
