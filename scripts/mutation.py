@@ -116,6 +116,19 @@ EQUIVALENT: dict[str, str] = {
         "the steps go on to NEWTON_STEPS and move the root by roundoff only"
         for k in (135, 136, 137, 144)
     },
+    "hoistdyn.model.plausibility.x_crane_checks__mutmut_6": "deflection > span/10 -> >=: differs "
+    "only at exactly span/10, a float quotient no case hits",
+    **{
+        f"hoistdyn.model.plausibility.x_preflight__mutmut_{k}": "preflight's output flag dropped: "
+        "budget_checks never reads it (the output stride keeps stored histories within the budget); "
+        "a dead parameter, to be removed"
+        for k in (3, 5)
+    },
+    **{
+        f"hoistdyn.model.plausibility.x_warn__mutmut_{k}": "the stack level of a plausibility "
+        "warning: only the source line it is attributed to, not its words or category"
+        for k in (6, 7)
+    },
     **{
         f"hoistdyn.results.reversals.x_moment_turning_points__mutmut_{k}": "'if sel.any() else []' "
         "-> always the selection: an empty mask selects an empty array, the same as []"
