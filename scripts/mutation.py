@@ -135,14 +135,10 @@ EQUIVALENT: dict[str, str] = {
         for k in (186, 192)
     },
 }
-#: not killed, and not equivalent: each weakens a safeguard that no tested lift needs (Newton on
-#: dM/dt converges inside its first bracket); a lift where Newton left its bracket would show them
+#: not killed, and not equivalent: each weakens a safeguard that no test needs (the bisection's
+#: side and bracket are tested by test_a_turn_sharper_than_a_sample_is_found_by_the_safeguard)
 SAFEGUARDS: dict[str, str] = {
     "hoistdyn.results.reversals.x_moment_turning_points__mutmut_44": "a bracket one sample wider",
-    "hoistdyn.results.reversals.x_moment_turning_points__mutmut_91": "the bisection's side chosen by "
-    "dM/dt > 1 N m/s instead of > 0",
-    "hoistdyn.results.reversals.x_moment_turning_points__mutmut_94": "the bisection never moves the "
-    "bracket's left end",
 }
 
 

@@ -182,9 +182,9 @@ class _SharpTurns:
 
 def test_a_turn_sharper_than_a_sample_is_found_by_the_safeguard():
     """Newton from the bracket's middle leaves it when dM/dt turns within a fraction of a sample (a
-    step to 0.32 s and to -20 s here, from 0.55 s): the step must be refused and the bracket bisected until Newton
-    converges. The maximum is then at t = c exactly, M = 0 (closed form), and the history is the
-    first instant, the maximum and the last instant."""
+    step to 0.32 s and to -20 s here, from 0.55 s): the step must be refused and the bracket
+    bisected until Newton converges. The maximum is then at t = c exactly, M = 0 (closed form), and
+    the history is the first instant, the maximum and the last instant."""
     from hoistdyn.results.reversals import moment_turning_points
 
     sharp = _SharpTurns()

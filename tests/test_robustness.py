@@ -387,8 +387,8 @@ def test_ctrl_c_stops_a_sweep_at_once(tmp_path):
 
     f = tmp_path / "c.toml"
     f.write_text(hd.paper_case_text().replace("duration = 3.0", "duration = 30.0"))
-    # a first, small sweep compiles the kernels a sweep needs (in a fresh install they compile in
-    # the worker threads, and LLVM holds the interpreter lock, and so the signal, for seconds)
+    # a first, small sweep compiles the kernels a sweep needs, so that no compiling falls into the
+    # timed part in a fresh install
     warm = [sys.executable, "-m", "hoistdyn.cli", "sweep", str(f), "--vary", "hoist.speed=0.4,0.5"]
     subprocess.run([*warm, "--out", str(tmp_path / "warm.csv")], capture_output=True, timeout=600, check=True)
     # PYTHONFAULTHANDLER: should the program not end, SIGABRT prints where each of its threads is
@@ -692,25 +692,24 @@ def test_the_static_deflection_checks_at_span_over_100_and_over_10(paper, factor
     from hoistdyn.model.plausibility import crane_checks
 
     base = _mid_span_deflection_by_hand(paper)
-    for limit in (paper.beam.span / 100, paper.beam.span / 10):
+    warn, refuse = paper.beam.span / 100, paper.beam.span / 10
+    for limit in (warn, refuse):
         case = paper.replace(beam={"second_moment": paper.beam.second_moment * base / (factor * limit)})
-        assert _mid_span_deflection_by_hand(case) == pytest.approx(factor * limit, rel=1e-12)
-        over = factor > 1
-        if limit == paper.beam.span / 10 and over:
+        defl = factor * limit
+        assert _mid_span_deflection_by_hand(case) == pytest.approx(defl, rel=1e-12)
+        if limit == refuse and factor > 1:
             with pytest.raises(hd.CaseError, match="linear beam theory means nothing") as err:
                 crane_checks(case)
-            assert f"the static deflection would be {factor * limit:.4g} m" in str(err.value)
+            assert f"the static deflection would be {defl:.4g} m" in str(err.value)
             continue
         warned = [w for w in crane_checks(case) if "static mid-span deflection" in w]
-        if limit == paper.beam.span / 100:
-            assert len(warned) == int(over), warned
-            if over:
-                assert warned[0].startswith(f"beam: static mid-span deflection {factor * limit:.4g} m")
-        else:
-            assert len(warned) == 1  # between the two limits it warns and does not refuse
+        # past span/100 it warns (between the two limits too), and not below it
+        assert len(warned) == int(limit == refuse or factor > 1), warned
+        if warned:
+            assert warned[0].startswith(f"beam: static mid-span deflection {defl:.4g} m")
 
 
-def _slowest_period_by_hand(case) -> float:
+def _slowest_period_by_hand(case) -> tuple[float, dict[str, float]]:
     """The longest period of the hanging payload, each from its textbook 1-DOF formula: bounce,
     2 pi sqrt(m (1/(k1 + k2) + L^3/(48 EI))); rocking, 2 pi sqrt(J / (k1 l1^2 + k2 l2^2)); the
     girder's first mode by Rayleigh, 2 pi sqrt((m_beam/2 + carriages) L^3/(48 EI))."""
@@ -738,7 +737,7 @@ def test_the_duration_warning_at_the_slowest_period(paper, slowest):
         "girder": paper.replace(beam={"mass": paper.beam.mass * 40}),
     }[slowest]
     period, parts = _slowest_period_by_hand(crane)
-    assert parts[slowest] == period and period > 1.0 * max(v for k, v in parts.items() if k != slowest)
+    assert parts[slowest] == period > max(v for k, v in parts.items() if k != slowest)
 
     def warned(factor):
         case = crane.replace(analysis={"duration": factor * period})
