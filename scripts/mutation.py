@@ -116,13 +116,16 @@ EQUIVALENT: dict[str, str] = {
         "the steps go on to NEWTON_STEPS and move the root by roundoff only"
         for k in (135, 136, 137, 144)
     },
-    "hoistdyn.model.plausibility.x_crane_checks__mutmut_6": "deflection > span/10 -> >=: differs "
-    "only at exactly span/10, a float quotient no case hits",
     **{
-        f"hoistdyn.model.plausibility.x_preflight__mutmut_{k}": "preflight's output flag dropped: "
-        "budget_checks never reads it (the output stride keeps stored histories within the budget); "
-        "a dead parameter, to be removed"
-        for k in (3, 5)
+        f"hoistdyn.model.plausibility.x_crane_checks__mutmut_{k}": f"{what} -> inclusive: differs only "
+        "at exactly the limit, a float quotient or period no case hits (the tests sit 0.1 % and 1 % "
+        "either side)"
+        for k, what in (
+            (6, "deflection > span/10"),
+            (9, "deflection > span/100"),
+            (21, "duration < slowest period"),
+            (29, "f1 < 0.1 Hz"),
+        )
     },
     **{
         f"hoistdyn.model.plausibility.x_warn__mutmut_{k}": "the stack level of a plausibility "

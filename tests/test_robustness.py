@@ -102,7 +102,7 @@ def test_the_work_estimate_of_the_paper_case():
     from hoistdyn.model.crane import lift_off_bound
 
     assert est["lift_off_bound"] == lift_off_bound(hd.paper_case())
-    assert preflight(hd.paper_case(), output=True) == []
+    assert preflight(hd.paper_case()) == []
 
 
 def test_output_histories_over_budget_are_thinned(tmp_path):
@@ -517,6 +517,27 @@ def test_a_girder_above_1_khz_warns_just_outside_and_not_just_inside(paper, side
     assert _warned(case, "above 1 kHz") == (side == "above")
 
 
+@pytest.mark.parametrize("side, factor", [("below", 0.99), ("above", 1.01)])
+def test_a_girder_below_0_1_hz_warns_just_outside_and_not_just_inside(paper, side, factor):
+    """The f1 < 0.1 Hz warning (a span in mm) at its threshold, f1 by Rayleigh as above. A girder that
+    slow hangs ~g / (2 pi f1)^2 = 25 m under its own weight, so only a span over ~250 m escapes the
+    span/10 refusal first: 1,000 m here."""
+    from hoistdyn.model.plausibility import crane_checks
+
+    long = paper.replace(beam={"span": 1000.0})
+    moving = 0.5 * long.beam.mass + sum(c.mass for c in long.carriage)
+    f1 = 0.1 * factor
+    ei = (2 * np.pi * f1) ** 2 * long.beam.span**3 * moving / 48
+    case = long.replace(beam={"second_moment": ei / long.beam.elastic_modulus})
+    warned = [m for m in crane_checks(case) if "below 0.1 Hz" in m]
+    assert len(warned) == int(side == "below"), warned
+    if warned:
+        assert warned[0] == (
+            f"beam: first natural frequency ~{f1:.4g} Hz is below 0.1 Hz; beam.span = 1000 m "
+            "(mm entered?) or beam.second_moment"
+        )
+
+
 @pytest.mark.parametrize("ratio, warns", [(100.5, True), (99.5, False), (1.0e-3, True), (1.01e-3, False)])
 def test_a_payload_far_from_the_girder_mass_warns(paper, ratio, warns):
     """payload.mass over 100 girder masses (tonnes as kg) or at most 1/1000 (kg as g)."""
@@ -706,7 +727,9 @@ def test_the_static_deflection_checks_at_span_over_100_and_over_10(paper, factor
         # past span/100 it warns (between the two limits too), and not below it
         assert len(warned) == int(limit == refuse or factor > 1), warned
         if warned:
-            assert warned[0].startswith(f"beam: static mid-span deflection {defl:.4g} m")
+            assert warned[0].startswith(
+                f"beam: static mid-span deflection {defl:.4g} m exceeds span/100 = {warn:.4g} m;"
+            )
 
 
 def _slowest_period_by_hand(case) -> tuple[float, dict[str, float]]:

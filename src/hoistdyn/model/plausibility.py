@@ -149,12 +149,13 @@ def _slowest_period(case: Case) -> float:
     )
 
 
-def preflight(case: Case, *, output: bool = False) -> list[str]:
+def preflight(case: Case) -> list[str]:
     """Refuse (CaseError) what would exceed the budget or mean nothing; return the warnings.
 
-    ``output``: the run stores time histories (``--out``), so their samples count as well.
+    The stored time histories (``--out``) need no check: :func:`output_stride` thins them to
+    :data:`MAX_SAMPLES`.
     """
-    budget_checks(case, output=output)
+    budget_checks(case)
     return crane_checks(case)
 
 
@@ -162,8 +163,8 @@ def preflight(case: Case, *, output: bool = False) -> list[str]:
 CRANE_SECTIONS = ("beam", "carriage", "payload", "analysis")
 
 
-def budget_checks(case: Case, *, output: bool = False) -> dict:
-    """Refuse (CaseError) a run that would exceed the budget: cycles, RK4 steps, stored samples.
+def budget_checks(case: Case) -> dict:
+    """Refuse (CaseError) a run that would exceed the budget: cycles and RK4 steps.
     Returns the :func:`work_estimate` it checked."""
     est = work_estimate(case)
     a = case.analysis
@@ -192,12 +193,6 @@ def budget_checks(case: Case, *, output: bool = False) -> dict:
             f"{est['steps']:.3g} steps "
             f"(~{_g(est['lift_off_time_estimate'])} s to lift-off + {_g(a.duration)} s; the budget is "
             f'{MAX_RK4_STEPS:.0e}); take a larger step, or solver = "exact", which needs none'
-        )
-    if output and est["output_samples"] > MAX_SAMPLES:
-        raise CaseError(
-            f"invalid case:\n  analysis.time_step = {_g(a.time_step)} s: the time histories would hold "
-            f"{est['output_samples']:.3g} samples ({est['memory_bytes'] / 2**30:.3g} GiB; the budget is "
-            f"{MAX_SAMPLES:.0e}); take a larger analysis.time_step or a shorter analysis.duration"
         )
     return est
 
