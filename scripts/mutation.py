@@ -1,14 +1,20 @@
 """Mutation testing of the modules that decide the numbers a designer uses (docs/checks.md).
 
     pip install -e ".[mutation]"
-    python scripts/mutation.py              # mutmut run, then the score per module
-    python scripts/mutation.py --report     # the score of the last run only
+    python scripts/mutation.py                     # every module of MODULES, then the score per module
+    python scripts/mutation.py --module metrics    # one module (repeat the flag for more)
+    python scripts/mutation.py --report            # the score of the last runs only
 
 mutmut (configured in pyproject.toml, ``[tool.mutmut]``) makes one small change at a time in a copy
 of the modules — an operator, a constant, a comparison, an argument — and runs the tests that reach
 the changed function; a change no test notices "survives". Not part of CI: it takes about an hour
-on two cores. Run it before a stop that changes those modules, kill each survivor with a test, or
-add it below with the reason it changes nothing a user can see.
+on two cores per module. Run it before a stop that changes those modules, kill each survivor with a
+test, or add it below with the reason it changes nothing a user can see.
+
+Each module runs in its own copy of the tree (``build/mutation/<module>``) with the tests that check
+it (:data:`MODULES`): mutmut runs, for each mutant, the selected tests that reach the changed function,
+and a module that every lift passes through (the engine, the metrics) would otherwise reach the whole
+suite. The other mutmut settings are ``[tool.mutmut]`` of pyproject.toml.
 
 The score is detected / (mutants - equivalent), a mutant detected when a test fails or runs past
 mutmut's time limit (a mutant that makes a lift or a budget check hang is caught by its time).
@@ -21,10 +27,39 @@ from __future__ import annotations
 
 import argparse
 import collections
+import json
 import os
+import pathlib
 import re
+import shutil
 import subprocess
 import sys
+import tomllib
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+WORK = ROOT / "build" / "mutation"
+
+#: module -> (its source file, the tests that check it: the fastest that an error in it must fail)
+MODULES: dict[str, tuple[str, list[str]]] = {
+    "codes": ("studies/codes.py", ["tests/test_codes.py", "tests/test_design.py"]),
+    "fatigue_codes": ("studies/fatigue_codes.py", ["tests/test_fatigue.py", "tests/test_codes.py"]),
+    "plausibility": (
+        "model/plausibility.py",
+        ["tests/test_robustness.py", "tests/test_case.py", "tests/test_fatigue.py", "tests/test_design.py"],
+    ),
+    "reversals": ("results/reversals.py", ["tests/test_fatigue.py"]),
+    "loop": (
+        "engine/loop.py",
+        ["tests/test_engine_errors.py", "tests/test_contact.py", "tests/test_lift_off_reference.py"],
+    ),
+    "metrics": (
+        "results/metrics.py",
+        ["tests/test_results.py", "tests/test_paper_reference.py", "tests/test_lift_off_reference.py"],
+    ),
+    "design": ("studies/design.py", ["tests/test_design.py"]),
+    "fatigue": ("studies/fatigue.py", ["tests/test_fatigue.py"]),
+    "calibration": ("studies/calibration.py", ["tests/test_calibration.py"]),
+}
 
 #: mutmut of this interpreter's environment (the script works without the venv activated)
 MUTMUT = [sys.executable, "-m", "mutmut"]
@@ -145,12 +180,36 @@ SAFEGUARDS: dict[str, str] = {
 }
 
 
-def statuses() -> dict[str, str]:
-    """Each mutant's status from ``mutmut results --all true``."""
+def prepare(module: str) -> pathlib.Path:
+    """The module's copy of the tree, its pyproject.toml saying what to mutate and which tests to run."""
+    source, tests = MODULES[module]
+    work = WORK / module
+    work.mkdir(parents=True, exist_ok=True)
+    skip = shutil.ignore_patterns("__pycache__", ".hypothesis", "*.egg-info")
+    for tree in ("src", "tests"):
+        # (copy2 keeps the times: mutmut keeps the results of a file that did not change)
+        shutil.copytree(ROOT / tree, work / tree, ignore=skip, dirs_exist_ok=True, copy_function=shutil.copy2)
+    text = (ROOT / "pyproject.toml").read_text()
+    config = tomllib.loads(text)["tool"]["mutmut"]
+    config |= {"only_mutate": [f"src/hoistdyn/{source}"], "pytest_add_cli_args_test_selection": tests}
+    # (JSON's strings and arrays are TOML's)
+    section = "[tool.mutmut]\n" + "".join(f"{k} = {json.dumps(v)}\n" for k, v in config.items())
+    text = re.sub(r"^\[tool\.mutmut\]\n(?:(?!^\[).*\n?)*", lambda _: section, text, flags=re.M)
+    (work / "pyproject.toml").write_text(text)
+    return work
+
+
+def statuses(module: str) -> dict[str, str]:
+    """Each mutant's status from ``mutmut results --all true`` in the module's copy."""
+    work = WORK / module
+    if not (work / "mutants").is_dir():
+        return {}
     out = subprocess.run(
-        [*MUTMUT, "results", "--all", "true"], capture_output=True, text=True, check=True
+        [*MUTMUT, "results", "--all", "true"], capture_output=True, text=True, check=True, cwd=work
     ).stdout
-    return dict(re.findall(r"^\s*(\S+__mutmut_\d+): (.+)$", out, flags=re.M))
+    mine = "hoistdyn." + MODULES[module][0].removesuffix(".py").replace("/", ".")
+    found = re.findall(r"^\s*(\S+__mutmut_\d+): (.+)$", out, flags=re.M)
+    return {name: s for name, s in found if module_of(name) == mine}
 
 
 def module_of(name: str) -> str:
@@ -195,14 +254,21 @@ def report(status: dict[str, str]) -> int:
 
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--report", action="store_true", help="only the score of the last run")
+    p.add_argument("--report", action="store_true", help="only the score of the last runs")
+    p.add_argument("--module", action="append", choices=sorted(MODULES), help="(default: all)")
     p.add_argument("--max-children", type=int, default=os.cpu_count() or 1)
     args = p.parse_args()
+    modules = args.module or list(MODULES)
     if not args.report:
         # (CI=1: the hypothesis tests draw the same examples for every mutant)
         env = {**os.environ, "CI": "1"}
-        subprocess.run([*MUTMUT, "run", "--max-children", str(args.max_children)], env=env, check=False)
-    return 1 if report(statuses()) else 0
+        for module in modules:
+            work = prepare(module)
+            subprocess.run([*MUTMUT, "run", "--max-children", str(args.max_children)], env=env, cwd=work)
+    status = {}
+    for module in modules:
+        status |= statuses(module)
+    return 1 if report(status) else 0
 
 
 if __name__ == "__main__":
