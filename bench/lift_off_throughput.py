@@ -3,7 +3,7 @@
 Run:  python bench/lift_off_throughput.py          (a few minutes)
 
 Side by side in one run: the 1,000-case grid (40 speeds 0.05-0.5 m/s x 25 accelerations 0.2-1 m/s^2)
-through the batched engine in-process with 1 and 2 threads, with 3 and with 6 girder modes, and
+through the batched engine in-process with 1 and 2 workers (forked processes on Linux), with 3 and with 6 girder modes, and
 the same engine with every regime integrated by scipy's solve_ivp (DOP853, events located by
 solve_ivp, rtol 1e-8) on 8 cases drawn from the grid, with that baseline's accuracy against the
 closed form. Times are the best of 3 runs (the baseline: the mean over its cases).
@@ -42,10 +42,10 @@ def main():
         case = hd.builtin_case("paper-on-ground").replace(analysis={"modes": modes})
         sw.sweep(case, {"hoist.speed": [0.1]})  # warm the girder-mode cache, as any second sweep would
         for threads in (1, 2):
-            sw.THREADS = threads
+            sw.WORKERS = threads
             df, t = best_of(lambda case=case: sw.sweep(case, VARY))
             assert df["error"].isna().all()
-            rows.append((f"engine, closed form, {modes} modes, {threads} thread(s)", t, len(df)))
+            rows.append((f"engine, closed form, {modes} modes, {threads} worker(s)", t, len(df)))
             frames[modes] = df
     print(f"{'method':<48} {'time (s)':>9} {'cases/s':>9} {'per case (ms)':>14}")
     for label, t, n in rows:

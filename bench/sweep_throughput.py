@@ -36,9 +36,9 @@ def main():
     sw.sweep(case, {"hoist.speed": [0.1]})  # warm the girder-mode cache, as any second sweep would find it
     rows = []
     for threads in (1, 2):
-        sw.THREADS = threads
+        sw.WORKERS = threads
         df, t = best_of(lambda: sw.sweep(case, VARY))
-        rows.append((f"batched closed form, in-process, {threads} thread(s)", t, len(df)))
+        rows.append((f"batched closed form, in-process, {threads} worker(s)", t, len(df)))
     from dask.distributed import Client, LocalCluster
 
     t0 = time.perf_counter()

@@ -413,8 +413,16 @@ def test_ctrl_c_stops_a_sweep_at_once(tmp_path):
     reader = threading.Thread(target=read, daemon=True)
     reader.start()
     assert started.wait(timeout=120), "the sweep did not say that it started: " + "".join(lines)
+    # on Linux with two cores the sweep forks two workers (1,000 cases: two chunks) once it has
+    # loaded its table library; elsewhere the chunks run on threads
+    forks = sys.platform.startswith("linux") and (os.cpu_count() or 1) > 1
+    deadline = time.monotonic() + 60
+    while forks and len(_children(p.pid)) < 2 and time.monotonic() < deadline and p.poll() is None:
+        time.sleep(0.05)
     time.sleep(1.0)
     assert p.poll() is None, "".join(lines)
+    workers = _children(p.pid)
+    assert len(workers) == (2 if forks else 0), workers
     sent = time.monotonic()
     p.send_signal(signal.SIGINT)
     try:
@@ -431,6 +439,36 @@ def test_ctrl_c_stops_a_sweep_at_once(tmp_path):
     assert p.returncode == 130 and "hoistdyn: interrupted" in "".join(lines), "".join(lines)
     assert waited < 3.0, waited
     assert not (tmp_path / "r.csv").exists()
+    # the sweep's worker processes (Linux forks them) end with it, not after their chunk
+    while any(_running(w) for w in workers) and time.monotonic() - sent < 3.0:
+        time.sleep(0.05)
+    assert not [w for w in workers if _running(w)], workers
+
+
+def _children(pid: int) -> list[int]:
+    """The processes whose parent is ``pid`` (Linux /proc; none elsewhere)."""
+    import pathlib
+
+    found = []
+    for stat in pathlib.Path("/proc").glob("[0-9]*/stat"):
+        try:
+            # (pid (comm) state ppid ...: comm may hold spaces, so split after its ')')
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            found.append(int(stat.parent.name))
+    return found
+
+
+def _running(pid: int) -> bool:
+    """True while ``pid`` exists and is not a zombie (an ended process its parent has not reaped)."""
+    import pathlib
+
+    try:
+        return pathlib.Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
 
 
 @pytest.mark.parametrize("formulation", ["consistent", "paper"])

@@ -1,5 +1,7 @@
 """Design studies: sweep rows equal single runs, Dask equals in-process, errors are rows or clear messages."""
 
+import sys
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -11,6 +13,7 @@ from hoistdyn.results.batch import summaries
 from hoistdyn.studies.codes import en13001_phi2
 from hoistdyn.studies.codes import hoisting_class_of as hoisting_class
 from hoistdyn.studies.sweeps import ParameterPathError, parse_path, parse_vary, sample, sensitivity, sweep
+from hoistdyn.studies.sweeps import run_combinations as _run_combinations
 
 
 def _agree(batch, single):
@@ -298,6 +301,55 @@ def test_optional_fields_can_be_varied(paper):
     assert parse_path("carriage[0].rope.mass_per_length", paper) == ["carriage", 0, "rope", "mass_per_length"]
     df = sweep(paper, {"analysis.modes": [2, 4]})
     assert list(df["modes"]) == [2, 4] and "frequencies_hz_4" in df
+
+
+def _pool_sweep(paper, monkeypatch, pool: str, workers: int = 2):
+    import hoistdyn.studies.sweeps as sw
+
+    monkeypatch.setattr(sw, "CHUNK", 60)
+    monkeypatch.setattr(sw, "POOL", pool)
+    monkeypatch.setattr(sw, "WORKERS", workers)
+    return sweep(
+        paper, {"hoist.speed": np.linspace(0.05, 0.4, 3), "payload.centre": np.linspace(2.6, 5.4, 70)}
+    )
+
+
+def test_worker_processes_threads_and_one_process_give_the_same_rows(paper, monkeypatch):
+    """The chunk is the unit of work every way (4 chunks here, on 2 forked workers, on 2 threads and
+    in this process one after the other): the tables are equal to the last bit, in the grid's order."""
+    one = _pool_sweep(paper, monkeypatch, "processes", workers=1)
+    assert len(one) == 210 and one["error"].isna().all()
+    for pool in ("processes", "threads"):
+        pd.testing.assert_frame_equal(_pool_sweep(paper, monkeypatch, pool), one, check_exact=True)
+
+
+_FAILURE = {"how": "raises"}  # (read in the forked worker, which inherits it)
+
+
+def _second_chunk_fails(base, paths, keys, combos, quantities="all"):
+    """run_combinations whose second chunk fails (the chunks start at centres 2.6, 3.9, ...); at module
+    level, so that the pool can send it to a worker by name."""
+    import os
+
+    if combos[0][1] > 3.5:
+        if _FAILURE["how"] == "dies":
+            os._exit(9)
+        raise ZeroDivisionError("a chunk failed")
+    return _run_combinations(base, paths, keys, combos, quantities)
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="forked workers: Linux only")
+@pytest.mark.parametrize("failure", ["raises", "dies"])
+def test_a_worker_that_fails_ends_the_sweep_with_a_clear_error(paper, monkeypatch, failure):
+    """A chunk that raises passes its error on; a worker that dies (killed, out of memory) gives a
+    message that says so and what to do, and the other workers are ended: no hang."""
+    import hoistdyn.studies.sweeps as sw
+
+    monkeypatch.setitem(_FAILURE, "how", failure)
+    monkeypatch.setattr(sw, "run_combinations", _second_chunk_fails)
+    expected = {"raises": (ZeroDivisionError, "a chunk failed"), "dies": (RuntimeError, "WORKERS = 1")}
+    with pytest.raises(expected[failure][0], match=expected[failure][1]):
+        _pool_sweep(paper, monkeypatch, "processes")
 
 
 def test_dask_local_cluster_equals_in_process(paper):

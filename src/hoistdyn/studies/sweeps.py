@@ -28,8 +28,12 @@ if TYPE_CHECKING:  # pandas loads on first use: `import hoistdyn` and a single r
 #: cases per task: the unit of work in-process and on Dask alike, so results are identical (a larger
 #: batch spreads the engine's per-round Python work over more cases: 500 runs ~20 % faster than 250)
 CHUNK = 500
-#: threads for in-process sweeps (the machine has 2 cores)
-THREADS = max(1, min(4, os.cpu_count() or 1))
+#: workers for in-process sweeps (the machine has 2 cores): forked processes where the platform
+#: forks (Linux; they start with the package and its kernels loaded), threads elsewhere
+WORKERS = max(1, min(4, os.cpu_count() or 1))
+#: "processes" (forked, where available) or "threads": threads share the interpreter lock, which a
+#: quarter of a case's work holds (the engine's regime loop, the metrics' peak searches)
+POOL = "processes"
 
 _TOKEN = re.compile(r"^([A-Za-z_]\w*)(?:\[(\d+)\])?$")
 
@@ -238,26 +242,68 @@ def _run(
     return df[cols]
 
 
-def _run_chunks(client, base, paths, keys, chunks, progress, quantities="all") -> list[pd.DataFrame]:
-    """The chunks' tables in chunk order: on threads in-process, or as tasks on ``client``."""
-    if client is None:
-        from concurrent.futures import ThreadPoolExecutor, wait
+def _ignore_sigint() -> None:
+    """A sweep worker leaves Ctrl-C to the parent, which ends the workers at once."""
+    import signal
 
-        # NumPy releases the GIL in its array kernels: the chunks run side by side on the cores
-        pool = ThreadPoolExecutor(max_workers=min(THREADS, max(len(chunks), 1)))
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _local_pool(workers: int):
+    """The in-process pool: forked processes where the platform forks and :data:`POOL` asks for
+    them, else threads (NumPy releases the interpreter lock in its array kernels)."""
+    import multiprocessing
+    import sys
+    from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+
+    if POOL == "processes" and sys.platform == "linux" and "fork" in multiprocessing.get_all_start_methods():
+        ctx = multiprocessing.get_context("fork")
+        return ProcessPoolExecutor(workers, mp_context=ctx, initializer=_ignore_sigint)
+    return ThreadPoolExecutor(max_workers=workers)
+
+
+def _end_pool(pool) -> None:
+    """Drop the chunks not started and end the running ones now (Ctrl-C, or a chunk that failed)."""
+    # (a forked worker would finish its chunk first, seconds; Python 3.14 has terminate_workers)
+    workers = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for proc in workers:
+        proc.terminate()
+
+
+def _run_chunks(client, base, paths, keys, chunks, progress, quantities="all") -> list[pd.DataFrame]:
+    """The chunks' tables in chunk order: in this process (one chunk, or :data:`WORKERS` = 1), on a
+    local pool of :data:`WORKERS`, or as tasks on ``client``; the same rows every way."""
+    if client is None and (len(chunks) < 2 or WORKERS < 2):
+        frames = []
+        for ch in chunks:
+            frames.append(run_combinations(base, paths, keys, ch, quantities))
+            if progress:
+                progress(len(ch))
+        return frames
+    if client is None:
+        from concurrent.futures import wait
+        from concurrent.futures.process import BrokenProcessPool
+
+        pool = _local_pool(min(WORKERS, len(chunks)))
         try:
             futures = [pool.submit(run_combinations, base, paths, keys, ch, quantities) for ch in chunks]
             frames = []
             for fut, ch in zip(futures, chunks):
-                # wake every 0.2 s so that a pending Ctrl-C gets to the main thread (a guard: it
-                # did not cure the fresh-clone Ctrl-C timeout, whose cause is still open)
+                # wake every 0.2 s so that a pending Ctrl-C gets to the main thread
                 while not fut.done():
                     wait([fut], timeout=0.2)
                 frames.append(fut.result())
                 if progress:
                     progress(len(ch))
-        except BaseException:  # Ctrl-C: drop the chunks not started; the running ones end with their chunk
-            pool.shutdown(wait=False, cancel_futures=True)
+        except BrokenProcessPool:
+            _end_pool(pool)
+            raise RuntimeError(
+                "sweep: a worker process ended without its results (killed, or out of memory); "
+                "set hoistdyn.studies.sweeps.WORKERS = 1 to run the sweep in this process"
+            ) from None
+        except BaseException:
+            _end_pool(pool)
             raise
         pool.shutdown()
         return frames
