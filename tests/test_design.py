@@ -112,6 +112,27 @@ def test_checks_against_the_assumed_class(ground):
     assert m["limit"] == pytest.approx(M.max(), rel=1e-9)
     lc = next(lc for lc in r.load_cases if lc.combination == "C1")
     assert m["simulated"] == lc.summary["total_max_bending_moment"]
+    # the deflection check's limit: max_x |w_self-weight + phi2 w_payload| from the textbook forms,
+    # q x (L^3 - 2 L x^2 + x^3) / 24 EI and P b x (L^2 - b^2 - x^2) / 6 L EI (x left of the load; the
+    # span mirrored for the right), the payload's weight split by the lever rule. hoistdyn takes the
+    # largest on 2,001 points and the carriages: 1e-6 covers a peak between two of them
+    d = by["HD3 C1: girder deflection with self-weight <= self-weight + HC2 phi2 x payload (static)"]
+    ei = case.beam.bending_stiffness
+
+    def point(a, p):
+        left = x <= a
+        u, b = np.where(left, x, L - x), np.where(left, L - a, a)
+        return p * b * u * (L**2 - b**2 - u**2) / (6 * L * ei)
+
+    w = case.beam.mass_per_length * g * x * (L**3 - 2 * L * x**2 + x**3) / (24 * ei)
+    w += sum(point(c.position, c.mass * g) for c in case.carriage)
+    (l1, l2), weight = case.arms, case.payload.mass * g
+    shares = (weight * l2 / (l1 + l2), weight * l1 / (l1 + l2))
+    w += (1.10 + 0.34 * 0.133) * sum(
+        point(case.carriage[i].position, f) for i, f in zip(case.roped_carriages, shares)
+    )
+    assert d["limit"] == pytest.approx(w.max(), rel=1e-6) and d["unit"] == "m"
+    assert d["simulated"] == lc.summary["total_max_beam_deflection"]
 
 
 def test_monte_carlo_is_reproducible_by_seed(ground):
@@ -125,12 +146,27 @@ def test_monte_carlo_is_reproducible_by_seed(ground):
     }
     a = design(ground.replace(design=spec)).of_class("HD4")[0].monte_carlo
     b = design(ground.replace(design=spec)).of_class("HD4")[0].monte_carlo
-    c = design(ground.replace(design={**spec, "seed": 1})).of_class("HD4")[0].monte_carlo
+    c = design(ground.replace(design={**spec, "seed": 1, "percentile": 90.0})).of_class("HD4")[0].monte_carlo
     np.testing.assert_array_equal(a["samples"], b["samples"])
     assert not np.array_equal(a["samples"], c["samples"])
-    assert a["valid"] == 40 and a["failed"] == 0
-    assert a["mean"] <= a["p95"] <= a["p99"] <= a["max"]
-    assert a["design_value"] == pytest.approx(np.percentile(a["samples"], 95))
+    assert a["valid"] == 40 and a["failed"] == 0 and a["requested"] == 40 and a["seed"] == 0
+
+    def by_hand(samples, p):
+        """The p-th percentile, linear between the order statistics at rank p/100 (n - 1)."""
+        v = sorted(samples)
+        r = p / 100 * (len(v) - 1)
+        lo = int(r)
+        return v[lo] + (r - lo) * (v[min(lo + 1, len(v) - 1)] - v[lo])
+
+    for mc, design_percentile in ((a, 95.0), (c, 90.0)):
+        v = list(mc["samples"])
+        assert mc["mean"] == pytest.approx(sum(v) / len(v), rel=1e-14)
+        assert mc["max"] == max(v)
+        assert mc["p95"] == pytest.approx(by_hand(v, 95), rel=1e-14)
+        assert mc["p99"] == pytest.approx(by_hand(v, 99), rel=1e-14)
+        assert mc["percentile"] == design_percentile
+        assert mc["design_value"] == pytest.approx(by_hand(v, design_percentile), rel=1e-14)
+    assert a["mean"] < a["p95"] < a["p99"] < a["max"]  # (40 distinct samples: every rank differs)
 
 
 def test_monte_carlo_samples_are_single_runs(ground):
@@ -158,6 +194,32 @@ def test_phi3_release(ground):
     assert p3["simulated"] == pytest.approx(0.55465558, rel=1e-6)
     assert p3["release_time"] == pytest.approx(r.of_class("HD1")[0].summary["lift_off_time"] + 1.0)
     assert r.checks[-1]["clause"] == "EN 13001-2:2014 4.2.2.3"
+
+
+def test_phi3_without_a_drive_class_releases_the_hd1_profile_slowly(ground):
+    """No drive class assumed: the release is simulated on HD1's A1/B1 profile; a slow release takes
+    beta3 = 0.5, so EN 13001-2:2014 4.2.2.3 gives 1 - (2000/10000)(1 + 0.5) = 0.7. The simulated value
+    is the same lift as HD1's above (the rate only changes the code's formula); the check passes when
+    the least hoist load is at least the code's."""
+    release = {"mass": 2000.0, "at": 1.0}
+    hd1 = design(ground.replace(design={"drive_class": "HD1", "release": release})).phi3
+    r = design(ground.replace(design={"release": release, "release_rate": "slow"}))
+    p3 = r.phi3
+    assert p3["drive_class"] == "HD1" and p3["drive"] == hd1["drive"]
+    assert (p3["released_mass"], p3["after_lift_off"], p3["release_rate"]) == (2000.0, 1.0, "slow")
+    assert p3["beta3"] == 0.5 and p3["en13001_phi3"] == pytest.approx(0.7, abs=1e-15)
+    assert p3["simulated"] == pytest.approx(hd1["simulated"], rel=1e-12) and p3["error"] is None
+    weight = ground.payload.mass * ground.analysis.gravity
+    assert p3["min_rope_force_sum_after_release"] == pytest.approx(p3["simulated"] * weight, rel=1e-12)
+    assert r.checks[-1] == {
+        "check": "least hoist load after the release >= EN 13001-2 phi3 x m g",
+        "simulated": p3["simulated"],
+        "limit": 0.7,
+        "unit": "1",
+        "ok": p3["simulated"] >= 0.7,
+        "clause": "EN 13001-2:2014 4.2.2.3",
+    }
+    assert r.checks[-1]["ok"] is False  # 0.555 < 0.7: a slow release of this grab does not pass
 
 
 def test_cli_design_json_and_note(tmp_path, capsys):
@@ -344,3 +406,152 @@ def test_the_checks_carry_their_units():
     units = {c["check"].split(": ", 1)[1].split(" <=")[0]: c["unit"] for c in checks}
     assert units["simulated phi2"] == "1" and units["girder deflection with self-weight"] == "m"
     assert units["girder bending moment with self-weight"] == "N m"
+
+
+def _documented_fields() -> dict[str, list[str]]:
+    """docs/design.md "What hoistdyn design --json holds": level -> the fields its table lists."""
+    import pathlib
+    import re
+
+    text = (pathlib.Path(__file__).parents[1] / "docs" / "design.md").read_text()
+    section = text.split("### What `hoistdyn design --json` holds", 1)[1]
+    levels = re.split(r"^#### (.+)$", section, flags=re.M)[1:]
+    return {
+        head.strip("`"): re.findall(r"^\| `([a-z0-9_]+)` \|", body, flags=re.M)
+        for head, body in zip(levels[::2], levels[1::2])
+    }
+
+
+def test_the_design_json_has_exactly_the_documented_fields(ground):
+    """Every field of ``hoistdyn design --json`` at every level is the one the user's reference
+    (docs/design.md) names and explains, and no other: a renamed or dropped key fails here."""
+    case = ground.replace(
+        design={
+            "drive_class": "HD2",
+            "hoisting_class": "HC2",
+            "creep_speed": 0.0133,
+            "release": {"mass": 2000.0, "at": 1.0},
+            "uncertain": {"beam.damping_ratio": ["uniform", 0.0, 0.03]},
+            "samples": 4,
+        }
+    )
+    d = design(case).to_dict()
+    sampled = next(lc for lc in d["load_cases"] if lc["monte_carlo"])
+    found = {
+        "the top level": list(d),
+        "load_cases[]": list(d["load_cases"][0]),
+        "load_cases[].simulated": list(d["load_cases"][0]["simulated"]),
+        "load_cases[].monte_carlo": list(sampled["monte_carlo"]),
+        "checks[]": list(d["checks"][0]),
+        "phi3": list(d["phi3"]),
+    }
+    documented = _documented_fields()
+    assert set(documented) == set(found)
+    for level, keys in found.items():
+        assert sorted(keys) == sorted(documented[level]), level
+    assert all(list(c) == found["checks[]"] for c in d["checks"])  # the phi3 check's too
+    assert all(list(lc) == found["load_cases[]"] for lc in d["load_cases"])
+
+
+def test_the_whole_drive_profile_of_each_kind_of_load_case(ground):
+    """studies.design.whole_profile, branch by branch, with its exact words: the lift-off speed
+    (the creep) until lift-off, then the ramp to the rated speed; none for a profile that already
+    lifts off at the rated speed (HD2 in C1: v_h,max exactly), for HD2's operator creep time, or
+    without an acceleration."""
+    from hoistdyn.studies.design import NO_PROFILE_WITHOUT_RAMP, whole_profile
+
+    inputs = design_inputs(ground.replace(design={"creep_speed": 0.0133}))
+    ramp = {"speed": 0.133, "acceleration": 0.3, "creep_speed": 0.0133, "creep": "until-lift-off"}
+    words = "0.0133 m/s until lift-off, then ramps to 0.133 m/s at 0.3 m/s²"
+    hd3 = drive_profile(inputs, "HD3", "A1/B1")[0]
+    assert whole_profile(inputs, hd3) == (ramp, words)
+    # a [hoist] table that creeps until lift-off already: the creep is its lift-off speed
+    assert whole_profile(inputs, dict(ramp)) == (ramp, words)
+    rated = "the drive lifts off at the rated speed: phi2 is the peak of the whole profile"
+    assert drive_profile(inputs, "HD2", "C1")[0]["speed"] == inputs.rated_speed
+    assert whole_profile(inputs, drive_profile(inputs, "HD2", "C1")[0]) == (None, rated)
+    timed = design_inputs(ground.replace(design={"creep_speed": 0.0133, "creep_time": 2.0}))
+    assert whole_profile(timed, drive_profile(timed, "HD2", "A1/B1")[0]) == (
+        None,
+        "the profile switches to the rated speed at the operator's time: phi2 is its peak",
+    )
+    jump = design_inputs(ground.replace(hoist={"acceleration": None}, design={"creep_speed": 0.0133}))
+    assert whole_profile(jump, drive_profile(jump, "HD3", "A1/B1")[0]) == (None, NO_PROFILE_WITHOUT_RAMP)
+
+
+def test_a_load_case_that_fails_leaves_the_checks_of_the_others(ground, monkeypatch):
+    """A load case whose run ends in an error is named in ``errors`` and has no checks; the checks of
+    the class's other load case are all there (one failure does not end the list)."""
+    from hoistdyn.results import batch
+
+    real = batch.summaries
+
+    def first_fails(cases, *args, **kwargs):
+        rows = real(cases, *args, **kwargs)
+        rows[0] = {**rows[0], "error": "a failed run"}
+        return rows
+
+    monkeypatch.setattr(batch, "summaries", first_fails)
+    r = design(ground.replace(design={"drive_class": "HD3", "hoisting_class": "HC2", "creep_speed": 0.0133}))
+    assert r.errors == ["HD3 A1/B1: a failed run"]
+    names = [c["check"] for c in r.checks]
+    assert not any(n.startswith("HD3 A1/B1") for n in names)
+    assert sum(n.startswith("HD3 C1") for n in names) == 4, names
+    failed = r.load_cases[0]
+    assert failed.reached_class == ""  # (its whole-profile run is a run of its own)
+    assert failed.drive == drive_profile(design_inputs(r.case), "HD3", "A1/B1")[1]
+
+
+def test_a_whole_profile_run_that_fails_says_why_in_the_profile(ground, monkeypatch):
+    """The whole-profile runs come after the load cases' runs in one batch; one that ends in an
+    error leaves no profile_phi2, and its words say why. Each such run lasts the ramp to the rated
+    speed, (v_h,max - v_lift-off) / a, beyond the case's own analysis.duration."""
+    from hoistdyn.results import batch
+
+    real, seen = batch.summaries, []
+
+    def profiles_fail(cases, *args, **kwargs):
+        seen.append(list(cases))
+        rows = real(cases, *args, **kwargs)
+        return rows[:10] + [{**row, "error": "a failed run"} for row in rows[10:]]
+
+    monkeypatch.setattr(batch, "summaries", profiles_fail)
+    r = design(ground.replace(design={"creep_speed": 0.0133}))
+    (cases,) = seen
+    profiles = [lc for lc in r.load_cases if lc.profile.endswith(": a failed run")]
+    assert len(cases) == 10 + len(profiles) and profiles
+    v, a, duration = 0.133, 0.3, ground.analysis.duration
+    for lc, run in zip(profiles, cases[10:]):
+        lift = run.hoist.creep_speed
+        assert lc.profile_phi2 is None and run.hoist.speed == v and lift < v
+        assert (
+            lc.profile == f"{lift:.4g} m/s until lift-off, then ramps to 0.133 m/s at 0.3 m/s²: a failed run"
+        )
+        assert run.analysis.duration == pytest.approx(duration + (v - lift) / a, rel=1e-12)
+
+
+def test_the_first_profile_is_within_the_budget_too(ground):
+    """Every profile is checked against the work budget before any run, the first as well: a creep
+    of 1e-7 m/s would take days of simulated time to wind in the stretch that lifts the load."""
+    with pytest.raises(hd.CaseError, match="hoist.speed = 1e-07 m/s"):
+        design(ground.replace(design={"drive_class": "HD3", "creep_speed": 1e-7}))
+
+
+def test_the_monte_carlo_reports_progress_and_runs_on_dask_alike(ground):
+    """design(progress=...) counts every sample; with a Dask scheduler the samples run as tasks and
+    give the same envelope to the last bit."""
+    from dask.distributed import Client, LocalCluster
+
+    spec = {"drive_class": "HD1", "uncertain": {"beam.damping_ratio": ["uniform", 0.0, 0.04]}, "samples": 6}
+    case = ground.replace(design=spec)
+    done = []
+    local = design(case, progress=done.append).of_class("HD1")
+    # (two load cases of the assumed class are sampled, A1/B1 and C1)
+    assert sum(done) == 2 * 6
+    with (
+        LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cl,
+        Client(cl) as client,
+    ):
+        dist = design(case, scheduler=client).of_class("HD1")
+    for a, b in zip(local, dist):
+        np.testing.assert_array_equal(a.monte_carlo["samples"], b.monte_carlo["samples"])
