@@ -158,6 +158,7 @@ def test_monte_carlo_is_reproducible_by_seed(ground):
         lo = int(r)
         return v[lo] + (r - lo) * (v[min(lo + 1, len(v) - 1)] - v[lo])
 
+    assert design(ground.replace(design={**spec, "percentile": 90.0})).percentile == 90.0  # (the note's)
     for mc, design_percentile in ((a, 95.0), (c, 90.0)):
         v = list(mc["samples"])
         assert mc["mean"] == pytest.approx(sum(v) / len(v), rel=1e-14)
@@ -203,7 +204,7 @@ def test_phi3_without_a_drive_class_releases_the_hd1_profile_slowly(ground):
     the least hoist load is at least the code's."""
     release = {"mass": 2000.0, "at": 1.0}
     hd1 = design(ground.replace(design={"drive_class": "HD1", "release": release})).phi3
-    r = design(ground.replace(design={"release": release, "release_rate": "slow"}))
+    r = design(ground.replace(design={"release": release, "release_rate": "slow", "hoisting_class": "HC2"}))
     p3 = r.phi3
     assert p3["drive_class"] == "HD1" and p3["drive"] == hd1["drive"]
     assert (p3["released_mass"], p3["after_lift_off"], p3["release_rate"]) == (2000.0, 1.0, "slow")
@@ -220,6 +221,11 @@ def test_phi3_without_a_drive_class_releases_the_hd1_profile_slowly(ground):
         "clause": "EN 13001-2:2014 4.2.2.3",
     }
     assert r.checks[-1]["ok"] is False  # 0.555 < 0.7: a slow release of this grab does not pass
+    # (no drive class assumed: no phi2 checks; with a class, the release's check comes after them)
+    assert len(r.checks) == 1
+    r = design(ground.replace(design={"release": release, "drive_class": "HD1", "hoisting_class": "HC2"}))
+    heads = [c["check"].split(":")[0] for c in r.checks[:8]]
+    assert len(r.checks) == 2 * 4 + 1 and heads == ["HD1 A1/B1"] * 4 + ["HD1 C1"] * 4
 
 
 def test_cli_design_json_and_note(tmp_path, capsys):
@@ -555,3 +561,51 @@ def test_the_monte_carlo_reports_progress_and_runs_on_dask_alike(ground):
         dist = design(case, scheduler=client).of_class("HD1")
     for a, b in zip(local, dist):
         np.testing.assert_array_equal(a.monte_carlo["samples"], b.monte_carlo["samples"])
+
+
+def test_the_drive_of_every_load_case_in_words_and_as_a_hoist_table(ground):
+    """studies.design.drive_profile against docs/design.md's table of how each class is run (EN
+    13001-2:2014 Table 2B), v_h,max = 0.133, v_h,cs = 0.0133 m/s, a = 0.3 m/s²: the [hoist] table and
+    the words the note prints; without an acceleration the drive starts at its speed."""
+    inputs = design_inputs(ground.replace(design={"creep_speed": 0.0133}))
+    c1 = " (C1: lift-off at the speed the class allows in exceptional use)"
+    expected = {
+        ("HD1", "A1/B1"): (0.133, ""),
+        ("HD1", "C1"): (0.133, ""),
+        ("HD2", "A1/B1"): (0.0133, " (operator's creep until lift-off)"),
+        ("HD2", "C1"): (0.133, c1),
+        ("HD3", "A1/B1"): (0.0133, " (creep until lift-off, by the control)"),
+        ("HD3", "C1"): (0.133, c1),
+        ("HD4", "A1/B1"): (0.0665, " (half the rated speed, stepless)"),
+        ("HD4", "C1"): (0.133, c1),
+        ("HD5", "A1/B1"): (0.00133, " (automatic pick-up)"),
+        ("HD5", "C1"): (0.0665, c1),
+    }
+    for (dc, comb), (speed, why) in expected.items():
+        hoist, words = drive_profile(inputs, dc, comb)
+        assert hoist == {"speed": pytest.approx(speed, rel=1e-12), "acceleration": 0.3}, (dc, comb)
+        assert words == f"ramps to {speed:.4g} m/s at 0.3 m/s²{why}", (dc, comb)
+    step = design_inputs(ground.replace(hoist={"acceleration": None}, design={"creep_speed": 0.0133}))
+    assert drive_profile(step, "HD4", "A1/B1") == (
+        {"speed": pytest.approx(0.0665, rel=1e-12)},
+        "starts at 0.0665 m/s (half the rated speed, stepless)",
+    )
+    timed = design_inputs(ground.replace(design={"creep_speed": 0.0133, "creep_time": 2.0}))
+    assert drive_profile(timed, "HD2", "A1/B1") == (
+        {"speed": 0.133, "acceleration": 0.3, "creep_speed": 0.0133, "creep": 2.0},
+        "creeps at 0.0133 m/s for 2 s (operator), then ramps to 0.133 m/s at 0.3 m/s²",
+    )
+
+
+def test_the_class_reached_is_the_lowest_whose_phi2_covers_the_design_value(ground):
+    """At a creep of 0.05 m/s HD3's A1/B1 lift-off (phi2 ~1.1) is above HC4 by HD3's own phi2,min
+    (1.05 + 0.68 x 0.05 = 1.084), though HD1's rule would put it in HC2: the class reached must be read
+    with each load case's own class and combination (EN 13001-2:2014 Tables 2A/2B), for every case."""
+    r = design(ground.replace(design={"creep_speed": 0.05}))
+    for lc in r.load_cases:
+        covered = [hc for hc in ("HC1", "HC2", "HC3", "HC4") if lc.phi2 <= lc.en_phi2[hc]]
+        assert lc.reached_class == (covered[0] if covered else "above HC4"), (lc.drive_class, lc.combination)
+    hd3 = r.of_class("HD3")
+    assert hd3[0].en_phi2["HC4"] == pytest.approx(1.05 + 0.68 * 0.05, rel=1e-12)
+    assert hd3[0].phi2 > 1.084 and hd3[0].reached_class == "above HC4"
+    assert hd3[1].reached_class == "HC4"  # C1 at v_h,max: 1.2735 <= 1.20 + 0.68 x 0.133
