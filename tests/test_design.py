@@ -546,7 +546,7 @@ def test_the_first_profile_is_within_the_budget_too(ground):
 def test_the_monte_carlo_reports_progress_and_runs_on_dask_alike(ground):
     """design(progress=...) counts every sample; with a Dask scheduler the samples run as tasks and
     give the same envelope to the last bit."""
-    from dask.distributed import Client, LocalCluster
+    from dask.distributed import Client, LocalCluster, get_task_stream
 
     spec = {"drive_class": "HD1", "uncertain": {"beam.damping_ratio": ["uniform", 0.0, 0.04]}, "samples": 6}
     case = ground.replace(design=spec)
@@ -558,7 +558,9 @@ def test_the_monte_carlo_reports_progress_and_runs_on_dask_alike(ground):
         LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cl,
         Client(cl) as client,
     ):
-        dist = design(case, scheduler=client).of_class("HD1")
+        with get_task_stream(client) as tasks:
+            dist = design(case, scheduler=client).of_class("HD1")
+    assert len(tasks.data) >= 2  # the samples ran on the cluster (a task per chunk and load case)
     for a, b in zip(local, dist):
         np.testing.assert_array_equal(a.monte_carlo["samples"], b.monte_carlo["samples"])
 
@@ -609,3 +611,42 @@ def test_the_class_reached_is_the_lowest_whose_phi2_covers_the_design_value(grou
     assert hd3[0].en_phi2["HC4"] == pytest.approx(1.05 + 0.68 * 0.05, rel=1e-12)
     assert hd3[0].phi2 > 1.084 and hd3[0].reached_class == "above HC4"
     assert hd3[1].reached_class == "HC4"  # C1 at v_h,max: 1.2735 <= 1.20 + 0.68 x 0.133
+
+
+def test_the_design_inputs_and_what_was_assumed_for_each_left_out(ground):
+    """studies.design.design_inputs: each speed from [design], else [hoist], else the stated default
+    (v_h,cs = 0.1 v_h,max), and each assumption in the note's words only where it applies (the
+    creep's for HD2/HD3 or all classes, HD5's pick-up, the paper's released load)."""
+    rated = "rated speed v_h,max = hoist.speed = 0.133 m/s"
+    creep = "no creep speed given: v_h,cs = 0.1 v_h,max = 0.0133 m/s"
+    step = "no drive acceleration given: the drive starts at its speed (the paper's start)"
+    phi5 = (
+        "after lift-off the drive keeps its speed: accelerating the hanging load is EN 13001-2's phi5 "
+        "(4.2.3.1), which phi2 does not contain"
+    )
+    hd5 = (
+        "HD5 in A1/B1 (v_h = 0): the load is picked up creeping at 0.01 v_h,max = 0.00133 m/s "
+        "(a speed is needed to lift at all)"
+    )
+    released = (
+        'ground.model = "release" (the paper): the payload is let go with unbalanced rope forces, which '
+        'adds to phi2 at any speed; a standing load needs ground.model = "supports"'
+    )
+    every = design_inputs(ground)
+    assert (every.rated_speed, every.acceleration) == (0.133, 0.3)
+    assert every.creep_speed == pytest.approx(0.0133, rel=1e-12)
+    assert every.assumptions == (rated, creep, phi5, hd5)
+    given = design_inputs(
+        ground.replace(
+            hoist={"acceleration": None},
+            design={"drive_class": "HD4", "rated_speed": 0.2, "creep_speed": 0.02},
+        )
+    )
+    assert (given.rated_speed, given.creep_speed, given.acceleration) == (0.2, 0.02, None)
+    assert given.assumptions == (step, phi5)
+    paper = design_inputs(hd.paper_case().replace(design={"drive_class": "HD2"}))
+    assert paper.assumptions == (rated, creep, step, phi5, released)
+    own = design_inputs(
+        ground.replace(hoist={"creep_speed": 0.01, "creep": "until-lift-off"}, design={"drive_class": "HD3"})
+    )
+    assert own.creep_speed == 0.01 and own.assumptions == (rated, phi5)

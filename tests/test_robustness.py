@@ -374,12 +374,15 @@ def test_ctrl_c_outside_the_command_ends_with_status_130():
     assert p.stderr.strip() == "hoistdyn: interrupted"
 
 
-def test_ctrl_c_stops_a_sweep_at_once(tmp_path):
+@pytest.mark.parametrize("how", ["ctrl_c", "killed"])
+def test_ctrl_c_stops_a_sweep_at_once(tmp_path, how):
     """The issue: the first Ctrl-C was ignored by the worker threads. A chunk of this sweep (500
     cases of 30 s with chattering ropes) takes about 25 s on this machine, so the sweep cannot end
     before the signal even on one several times faster (the test's first form, 250 cases of 8 s,
     took 6 s in all and once ended just as the signal came); after SIGINT the program must end with
-    status 130 without waiting for the chunk (3 s allowed for the interpreter to wind down)."""
+    status 130 without waiting for the chunk (3 s allowed for the interpreter to wind down), and so
+    must its worker processes. Killed outright (SIGKILL, as the out-of-memory killer does), the
+    program cannot end them: they must end by themselves, not wait for work forever."""
     import os
     import signal
     import threading
@@ -424,6 +427,14 @@ def test_ctrl_c_stops_a_sweep_at_once(tmp_path):
     workers = _children(p.pid)
     assert len(workers) == (2 if forks else 0), workers
     sent = time.monotonic()
+    if how == "killed":
+        p.kill()
+        p.wait(timeout=20)
+        reader.join(timeout=5)
+        while any(_running(w) for w in workers) and time.monotonic() - sent < 3.0:
+            time.sleep(0.05)
+        assert not [w for w in workers if _running(w)], workers
+        return
     p.send_signal(signal.SIGINT)
     try:
         p.wait(timeout=20)

@@ -242,11 +242,19 @@ def _run(
     return df[cols]
 
 
-def _ignore_sigint() -> None:
-    """A sweep worker leaves Ctrl-C to the parent, which ends the workers at once."""
+def _start_worker(parent: int) -> None:
+    """A sweep worker leaves Ctrl-C to the parent, which ends the workers at once, and ends with the
+    parent should that be killed outright (else it would wait for work forever)."""
+    import ctypes
     import signal
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:  # Linux prctl(PR_SET_PDEATHSIG, SIGKILL): the kernel ends the worker when the parent dies
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)
+    except (OSError, AttributeError):
+        pass
+    if os.getppid() != parent:  # the parent died before that took hold
+        os._exit(1)
 
 
 def _local_pool(workers: int):
@@ -258,7 +266,9 @@ def _local_pool(workers: int):
 
     if POOL == "processes" and sys.platform == "linux" and "fork" in multiprocessing.get_all_start_methods():
         ctx = multiprocessing.get_context("fork")
-        return ProcessPoolExecutor(workers, mp_context=ctx, initializer=_ignore_sigint)
+        return ProcessPoolExecutor(
+            workers, mp_context=ctx, initializer=_start_worker, initargs=(os.getpid(),)
+        )
     return ThreadPoolExecutor(max_workers=workers)
 
 
