@@ -172,6 +172,30 @@ EQUIVALENT: dict[str, str] = {
         "-> always the selection: an empty mask selects an empty array, the same as []"
         for k in (186, 192)
     },
+    **{
+        f"hoistdyn.studies.design.x_{f}__mutmut_{k}": f"{what} -> strict: differs only when the simulated "
+        "value equals its limit exactly, a float no case hits"
+        for f, k, what in (("_check", 13, "simulated <= limit"), ("_phi3_checks", 24, "phi3 >= the code's"))
+    },
+    "hoistdyn.studies.design.x_design__mutmut_207": "the checks' placeholder [] -> None: _checks(result) "
+    "replaces it on the next line",
+    "hoistdyn.studies.design.x_design__mutmut_33": "the budget check of cases[1] skipped: it is the first "
+    "class's C1 profile, which lifts off at v_h,max, no later than cases[0] (the same class's A1/B1 at a "
+    "speed no higher), so it cannot exceed the budget alone",
+    **{
+        f"hoistdyn.studies.design.x_design__mutmut_{k}": "the Monte Carlo's read-out selection 'phi2' "
+        "changed or dropped: every read-out is computed instead, the same phi2 (the two paths agree to "
+        "4e-16), only slower"
+        for k in (154, 161, 162, 163)
+    },
+    "hoistdyn.studies.design.x_design__mutmut_171": _DTYPE.replace("speed", "phi2"),
+    "hoistdyn.studies.design.x_profile_case__mutmut_3": "model_dump(exclude_none=False): the None fields "
+    "validate back to None, the same case",
+    **{
+        f"hoistdyn.studies.design.x__design_deflection__mutmut_{k}": f"the deflection grid {what}: the same "
+        "peak to 3e-7 (the test allows 1e-6 for a peak between grid points)"
+        for k, what in ((13, "from 1 m instead of 0"), (14, "one point finer"))
+    },
 }
 #: not killed, and not equivalent: each weakens a safeguard that no test needs (the bisection's
 #: side and bracket are tested by test_a_turn_sharper_than_a_sample_is_found_by_the_safeguard)
@@ -186,12 +210,16 @@ def prepare(module: str) -> pathlib.Path:
     work = WORK / module
     work.mkdir(parents=True, exist_ok=True)
     skip = shutil.ignore_patterns("__pycache__", ".hypothesis", "*.egg-info")
-    for tree in ("src", "tests"):
+    for tree in ("src", "tests", "docs"):  # (tests read the docs' tables)
         # (copy2 keeps the times: mutmut keeps the results of a file that did not change)
         shutil.copytree(ROOT / tree, work / tree, ignore=skip, dirs_exist_ok=True, copy_function=shutil.copy2)
     text = (ROOT / "pyproject.toml").read_text()
     config = tomllib.loads(text)["tool"]["mutmut"]
-    config |= {"only_mutate": [f"src/hoistdyn/{source}"], "pytest_add_cli_args_test_selection": tests}
+    config |= {
+        "only_mutate": [f"src/hoistdyn/{source}"],
+        "pytest_add_cli_args_test_selection": tests,
+        "also_copy": ["docs"],
+    }
     # (JSON's strings and arrays are TOML's)
     section = "[tool.mutmut]\n" + "".join(f"{k} = {json.dumps(v)}\n" for k, v in config.items())
     text = re.sub(r"^\[tool\.mutmut\]\n(?:(?!^\[).*\n?)*", lambda _: section, text, flags=re.M)
@@ -256,6 +284,11 @@ def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--report", action="store_true", help="only the score of the last runs")
     p.add_argument("--module", action="append", choices=sorted(MODULES), help="(default: all)")
+    p.add_argument(
+        "--again",
+        action="store_true",
+        help="run only the mutants the last run left alive or did not reach (after new tests)",
+    )
     p.add_argument("--max-children", type=int, default=os.cpu_count() or 1)
     args = p.parse_args()
     modules = args.module or list(MODULES)
@@ -263,8 +296,15 @@ def main() -> int:
         # (CI=1: the hypothesis tests draw the same examples for every mutant)
         env = {**os.environ, "CI": "1"}
         for module in modules:
+            # (mutmut keeps a mutant's result while its source file is unchanged, whatever the tests)
+            left = [k for k, s in statuses(module).items() if s not in ("killed", "timeout")]
+            left = [k for k in left if k not in EQUIVALENT]
             work = prepare(module)
-            subprocess.run([*MUTMUT, "run", "--max-children", str(args.max_children)], env=env, cwd=work)
+            if args.again and not left:
+                continue
+            names = left if args.again else []
+            run = [*MUTMUT, "run", "--max-children", str(args.max_children), *names]
+            subprocess.run(run, env=env, cwd=work)
     status = {}
     for module in modules:
         status |= statuses(module)
