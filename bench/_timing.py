@@ -13,3 +13,21 @@ def best_of(f, n: int = 3):
         out = f()
         best = min(best, time.perf_counter() - t)
     return out, best
+
+
+def trees(n: int, what: str):
+    """The command line of a benchmark side by side with another commit: (options, tree -> its src).
+
+    ``--baseline DIR``: a checkout of the commit to compare with (``git worktree add /tmp/base
+    main``), listed first; ``-n``: ``what`` per tree (default ``n``)."""
+    import argparse
+    from pathlib import Path
+
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--baseline", type=Path, help="a checkout of the commit to compare with")
+    ap.add_argument("-n", type=int, default=n, help=f"{what} per tree (default {n})")
+    opt = ap.parse_args()
+    here = {"this tree": Path(__file__).resolve().parents[1] / "src"}
+    if opt.baseline:
+        return opt, {"baseline": opt.baseline.resolve() / "src", **here}
+    return opt, here

@@ -3,10 +3,10 @@
 Run:  python bench/lift_off_throughput.py          (a few minutes)
 
 Side by side in one run: the 1,000-case grid (40 speeds 0.05-0.5 m/s x 25 accelerations 0.2-1 m/s^2)
-through the batched engine in-process with 1 and 2 workers (forked processes on Linux), with 3 and with 6 girder modes, and
-the same engine with every regime integrated by scipy's solve_ivp (DOP853, events located by
-solve_ivp, rtol 1e-8) on 8 cases drawn from the grid, with that baseline's accuracy against the
-closed form. Times are the best of 3 runs (the baseline: the mean over its cases).
+through the batched engine in-process with 1 and 2 workers (forked processes on Linux), with 3 and
+with 6 girder modes, and the same engine with every regime integrated by scipy's solve_ivp (DOP853,
+events located by solve_ivp, rtol 1e-8) on 8 cases drawn from the grid, with that baseline's
+accuracy against the closed form. Times are the best of 3 runs (the baseline: the mean over its cases).
 """
 
 from __future__ import annotations

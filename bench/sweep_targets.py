@@ -12,14 +12,14 @@ agree (the change may only move where the work runs).
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import subprocess
 import sys
 from pathlib import Path
 
-HERE = Path(__file__).resolve().parents[1] / "src"
+sys.path.insert(0, os.path.dirname(__file__))
+import _timing  # noqa: E402
 
 #: name -> (built-in case, its analysis changes, the grid: path -> (start, stop, count))
 SWEEPS = {
@@ -81,13 +81,7 @@ def _run(src: Path, spec, n: int) -> dict:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--baseline", type=Path, help="a checkout of the commit to compare with")
-    ap.add_argument("-n", type=int, default=3, help="timed sweeps per tree (default 3)")
-    opt = ap.parse_args()
-    trees = {"this tree": HERE}
-    if opt.baseline:
-        trees = {"baseline": opt.baseline.resolve() / "src", **trees}
+    opt, trees = _timing.trees(3, "timed sweeps")
     print(f"{os.cpu_count()} cores; best of {opt.n} sweeps each, in-process with the defaults")
     print(f"{'sweep':<40} " + " ".join(f"{t + ' (cases/s)':>22}" for t in trees) + "   ratio   rows agree to")
     for label, spec in SWEEPS.items():

@@ -11,7 +11,6 @@ the import alone (``python -c "import hoistdyn.cli"``).
 
 from __future__ import annotations
 
-import argparse
 import os
 import statistics
 import subprocess
@@ -19,7 +18,8 @@ import sys
 import time
 from pathlib import Path
 
-HERE = Path(__file__).resolve().parents[1] / "src"
+sys.path.insert(0, os.path.dirname(__file__))
+import _timing  # noqa: E402
 
 
 def _time(src: Path, args: list[str]) -> float:
@@ -30,13 +30,7 @@ def _time(src: Path, args: list[str]) -> float:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--baseline", type=Path, help="a checkout of the commit to compare with")
-    ap.add_argument("-n", type=int, default=7, help="runs of each tree (default 7)")
-    opt = ap.parse_args()
-    trees = {"this tree": HERE}
-    if opt.baseline:
-        trees = {"baseline": opt.baseline.resolve() / "src", **trees}
+    opt, trees = _timing.trees(7, "runs")
     jobs = {
         "hoistdyn run": ["-m", "hoistdyn.cli", "run"],
         "import hoistdyn.cli": ["-c", "import hoistdyn.cli"],
