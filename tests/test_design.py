@@ -650,3 +650,14 @@ def test_the_design_inputs_and_what_was_assumed_for_each_left_out(ground):
         ground.replace(hoist={"creep_speed": 0.01, "creep": "until-lift-off"}, design={"drive_class": "HD3"})
     )
     assert own.creep_speed == 0.01 and own.assumptions == (rated, phi5)
+
+
+def test_a_release_after_the_bounce_has_died_down_passes_the_phi3_check(ground):
+    """With 20 % girder damping and the release 2.5 s after lift-off, the bounce of the lift-off has
+    died down and the release's own undershoot is damped: the least hoist load stays above the
+    undamped rigid 1 - 2 dm/m = 0.6, which EN 13001-2:2014 4.2.2.3 gives for a rapid release, and the
+    check passes (undamped, as in test_phi3_release, it fails)."""
+    damped = ground.replace(beam={"damping_ratio": 0.2}, analysis={"duration": 6.0})
+    r = design(damped.replace(design={"drive_class": "HD1", "release": {"mass": 2000.0, "at": 2.5}}))
+    assert r.phi3["en13001_phi3"] == pytest.approx(0.6, abs=1e-15)
+    assert r.phi3["simulated"] > 0.61 and r.checks[-1]["ok"] is True
