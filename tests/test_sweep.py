@@ -327,8 +327,9 @@ _FAILURE = {"how": "raises"}  # (read in the forked worker, which inherits it)
 
 
 def _second_chunk_fails(base, paths, keys, combos, quantities="all"):
-    """run_combinations whose second chunk fails (the chunks start at centres 2.6, 3.9, ...); at module
-    level, so that the pool can send it to a worker by name."""
+    """run_combinations in which every chunk but the first fails (only the first starts at a centre
+    below 3.5 m: 2.6, then 5.03, 4.63, 4.22 m); at module level, so that the pool can send it to a
+    worker by name."""
     import os
 
     if combos[0][1] > 3.5:
