@@ -924,8 +924,9 @@ def main(argv: list[str] | None = None) -> int:
 def cli() -> None:
     """The ``hoistdyn`` program: :func:`main`, and on Ctrl-C an exit at once.
 
-    A sweep's worker threads cannot be stopped inside a chunk; the interpreter would wait for them
-    at exit, so the program leaves without waiting (nothing is written after an interrupt anyway).
+    A sweep's worker threads (where the platform does not fork worker processes, which the sweep
+    ends itself) cannot be stopped inside a chunk; the interpreter would wait for them at exit, so
+    the program leaves without waiting (nothing is written after an interrupt anyway).
     A Ctrl-C outside the command (printing the warnings, winding down) ends the same way; once the
     command has returned, its results are written and a late Ctrl-C is ignored.
     """
