@@ -189,6 +189,12 @@ EQUIVALENT: dict[str, str] = {
         for k in (154, 161, 162, 163)
     },
     "hoistdyn.studies.design.x_design__mutmut_171": _DTYPE.replace("speed", "phi2"),
+    **{
+        f"hoistdyn.studies.design.x_whole_profile__mutmut_{k}": "the lift-off speed's fallback when a "
+        "[hoist] table has a creep but no creep_speed: drive_profile, which makes every table here, "
+        "gives a creep_speed with every creep (a dead default, to go when design.py next changes)"
+        for k in (4, 6, 8)
+    },
     "hoistdyn.studies.design.x_profile_case__mutmut_3": "model_dump(exclude_none=False): the None fields "
     "validate back to None, the same case",
     **{

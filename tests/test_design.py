@@ -536,11 +536,17 @@ def test_a_whole_profile_run_that_fails_says_why_in_the_profile(ground, monkeypa
         assert run.analysis.duration == pytest.approx(duration + (v - lift) / a, rel=1e-12)
 
 
-def test_the_first_profile_is_within_the_budget_too(ground):
+@pytest.mark.parametrize("drive_class, speed", [("HD3", "1e-07"), ("HD5", "2e-06")])
+def test_the_first_profile_is_within_the_budget_too(ground, drive_class, speed):
     """Every profile is checked against the work budget before any run, the first as well: a creep
-    of 1e-7 m/s would take days of simulated time to wind in the stretch that lifts the load."""
-    with pytest.raises(hd.CaseError, match="hoist.speed = 1e-07 m/s"):
-        design(ground.replace(design={"drive_class": "HD3", "creep_speed": 1e-7}))
+    of 1e-7 m/s would take days of simulated time to wind in the stretch that lifts the load. HD5
+    assumed and a rated speed of 0.2 mm/s: its own A1/B1 pick-up (0.01 v_h,max = 2e-6 m/s, the first
+    profile) is the only one over the budget (~1.8e6 cycles; the creep, 0.1 v_h,max, is ten times
+    faster)."""
+    spec = {"drive_class": drive_class}
+    spec |= {"creep_speed": 1e-7} if drive_class == "HD3" else {"rated_speed": 2e-4}
+    with pytest.raises(hd.CaseError, match=f"hoist.speed = {speed} m/s"):
+        design(ground.replace(design=spec))
 
 
 def test_the_monte_carlo_reports_progress_and_runs_on_dask_alike(ground):
@@ -646,6 +652,15 @@ def test_the_design_inputs_and_what_was_assumed_for_each_left_out(ground):
     assert given.assumptions == (step, phi5)
     paper = design_inputs(hd.paper_case().replace(design={"drive_class": "HD2"}))
     assert paper.assumptions == (rated, creep, step, phi5, released)
+    # (HD3 too takes the creep: its default is stated; HD5 alone states its pick-up)
+    assert creep in design_inputs(ground.replace(design={"drive_class": "HD3"})).assumptions
+    assert design_inputs(
+        ground.replace(design={"drive_class": "HD5", "creep_speed": 0.0133})
+    ).assumptions == (
+        rated,
+        phi5,
+        hd5,
+    )
     own = design_inputs(
         ground.replace(hoist={"creep_speed": 0.01, "creep": "until-lift-off"}, design={"drive_class": "HD3"})
     )
