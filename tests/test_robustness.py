@@ -374,7 +374,21 @@ def test_ctrl_c_outside_the_command_ends_with_status_130():
     assert p.stderr.strip() == "hoistdyn: interrupted"
 
 
-@pytest.mark.parametrize("how", ["ctrl_c", "killed"])
+def _sigint_state() -> str:
+    """This process's SIGINT handler and its ignored and blocked signal masks (Linux /proc)."""
+    import pathlib
+    import signal
+
+    status = pathlib.Path("/proc/self/status")
+    masks = (
+        [ln for ln in status.read_text().splitlines() if ln.startswith(("SigIgn", "SigBlk"))]
+        if status.exists()
+        else []
+    )
+    return f"SIGINT handler {signal.getsignal(signal.SIGINT)!r}; {'; '.join(masks)}"
+
+
+@pytest.mark.parametrize("how", ["ctrl_c", "ctrl_c_ignored_by_the_parent", "killed"])
 def test_ctrl_c_stops_a_sweep_at_once(tmp_path, how):
     """The issue: the first Ctrl-C was ignored by the worker threads. A chunk of this sweep (500
     cases of 30 s with chattering ropes) takes about 25 s on this machine, so the sweep cannot end
@@ -382,7 +396,10 @@ def test_ctrl_c_stops_a_sweep_at_once(tmp_path, how):
     took 6 s in all and once ended just as the signal came); after SIGINT the program must end with
     status 130 without waiting for the chunk (3 s allowed for the interpreter to wind down), and so
     must its worker processes. Killed outright (SIGKILL, as the out-of-memory killer does), the
-    program cannot end them: they must end by themselves, not wait for work forever."""
+    program cannot end them: they must end by themselves, not wait for work forever. Started with
+    SIGINT ignored (inherited across exec, as from a parent that ignores it; Python then keeps it
+    ignored), the program must take Ctrl-C all the same: the CI failure of this stop, where the
+    program went on 20 s after SIGINT with its main thread waiting in the sweep's loop."""
     import os
     import signal
     import threading
@@ -395,11 +412,17 @@ def test_ctrl_c_stops_a_sweep_at_once(tmp_path, how):
     warm = [sys.executable, "-m", "hoistdyn.cli", "sweep", str(f), "--vary", "hoist.speed=0.4,0.5"]
     subprocess.run([*warm, "--out", str(tmp_path / "warm.csv")], capture_output=True, timeout=600, check=True)
     # PYTHONFAULTHANDLER: should the program not end, SIGABRT prints where each of its threads is
+    parent = _sigint_state()  # (in the failure message: what the program inherited)
+
+    def ignore_sigint():
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+
     p = subprocess.Popen(
         [*warm[:-2], "--vary", "hoist.speed=0.4:1.0:1000", "--out", str(tmp_path / "r.csv")],
         stderr=subprocess.PIPE,
         text=True,
         env={**os.environ, "PYTHONFAULTHANDLER": "1"},
+        preexec_fn=ignore_sigint if how == "ctrl_c_ignored_by_the_parent" else None,
     )
     # stderr is read to its end on a thread, so the program can never block on a full pipe; the
     # test waits for the line that says the sweep starts (the import and any compiling come before
@@ -442,7 +465,10 @@ def test_ctrl_c_stops_a_sweep_at_once(tmp_path, how):
         p.send_signal(signal.SIGABRT)
         p.wait(timeout=20)
         reader.join(timeout=5)
-        pytest.fail("the sweep did not end 20 s after SIGINT; its threads:\n" + "".join(lines)[-8000:])
+        pytest.fail(
+            f"the sweep did not end 20 s after SIGINT (the test process: {parent}); its threads:\n"
+            + "".join(lines)[-8000:]
+        )
     finally:
         p.kill()
     waited = time.monotonic() - sent

@@ -929,7 +929,11 @@ def cli() -> None:
     the program leaves without waiting (nothing is written after an interrupt anyway).
     A Ctrl-C outside the command (printing the warnings, winding down) ends the same way; once the
     command has returned, its results are written and a late Ctrl-C is ignored.
+
+    The program takes Ctrl-C whatever its parent left: an ignored SIGINT is inherited across exec,
+    and Python then leaves it ignored (a sweep started so went on for good after Ctrl-C).
     """
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     try:
         code = main()
         signal.signal(signal.SIGINT, signal.SIG_IGN)
