@@ -3,6 +3,8 @@
     pip install -e ".[mutation]"
     python scripts/mutation.py                     # every module of MODULES, then the score per module
     python scripts/mutation.py --module metrics    # one module (repeat the flag for more)
+    python scripts/mutation.py --again             # only what the last run left alive (after new tests)
+    python scripts/mutation.py --verify            # only rerun mutmut's timeouts, one at a time
     python scripts/mutation.py --report            # the score of the last runs only
 
 mutmut (configured in pyproject.toml, ``[tool.mutmut]``) makes one small change at a time in a copy
@@ -16,8 +18,12 @@ it (:data:`MODULES`): mutmut runs, for each mutant, the selected tests that reac
 and a module that every lift passes through (the engine, the metrics) would otherwise reach the whole
 suite. The other mutmut settings are ``[tool.mutmut]`` of pyproject.toml.
 
-The score is detected / (mutants - equivalent), a mutant detected when a test fails or runs past
-mutmut's time limit (a mutant that makes a lift or a budget check hang is caught by its time).
+The score is detected / (mutants - equivalent). A mutant is detected when a test fails, or when it
+makes a test hang: mutmut's time limit is set from the unmutated tests' durations and is unreliable
+on a loaded machine (on design.py 16 of 20 of its timeouts were survivors), so each mutant that
+mutmut timed out is rerun alone afterwards, with the tests that reach its function and a limit of
+:data:`VERIFY_LIMIT` (``build/mutation/<module>/verified.json``); only one that still runs past it
+counts as detected ("hangs"), and a timeout not yet verified counts as not detected.
 mutmut cannot see a mutant through a subprocess (the CLI tests run ``python -m hoistdyn.cli``,
 which imports the unmutated package) nor mutate module-level constants (the codes' tables, pinned
 by hand in tests/test_codes.py and made to slip by scripts/slips.py instead).
@@ -27,6 +33,7 @@ from __future__ import annotations
 
 import argparse
 import collections
+import concurrent.futures
 import json
 import os
 import pathlib
@@ -63,6 +70,9 @@ MODULES: dict[str, tuple[str, list[str]]] = {
 
 #: mutmut of this interpreter's environment (the script works without the venv activated)
 MUTMUT = [sys.executable, "-m", "mutmut"]
+
+#: the limit of a timed-out mutant's rerun (s): a test that takes this long alone hangs
+VERIFY_LIMIT = 900.0
 
 #: mutants that change nothing observable, with why (names as ``mutmut results`` prints them)
 _DTYPE = "np.asarray(speed, float) -> np.asarray(speed[, None]): a float multiply follows"
@@ -234,7 +244,7 @@ def prepare(module: str) -> pathlib.Path:
 
 
 def statuses(module: str) -> dict[str, str]:
-    """Each mutant's status from ``mutmut results --all true`` in the module's copy."""
+    """Each mutant's status: ``mutmut results --all true`` in the module's copy, its timeouts as rerun."""
     work = WORK / module
     if not (work / "mutants").is_dir():
         return {}
@@ -242,12 +252,77 @@ def statuses(module: str) -> dict[str, str]:
         [*MUTMUT, "results", "--all", "true"], capture_output=True, text=True, check=True, cwd=work
     ).stdout
     mine = "hoistdyn." + MODULES[module][0].removesuffix(".py").replace("/", ".")
-    found = re.findall(r"^\s*(\S+__mutmut_\d+): (.+)$", out, flags=re.M)
-    return {name: s for name, s in found if module_of(name) == mine}
+    found = dict(re.findall(r"^\s*(\S+__mutmut_\d+): (.+)$", out, flags=re.M))
+    # mutmut run with names forgets the results of every other mutant of the file (mutmut 3.10):
+    # the ledger keeps each result while its function's source is the same
+    meta = json.loads((work / "mutants" / "src" / "hoistdyn" / f"{MODULES[module][0]}.meta").read_text())
+    hashes = meta["hash_by_function_name"]
+    path = work / "ledger.json"
+    ledger = json.loads(path.read_text()) if path.is_file() else {}
+    for name, s in found.items():
+        source = hashes.get(name.rsplit(".", 1)[-1].rsplit("__mutmut_", 1)[0])
+        kept = ledger.get(name)
+        if s != "not checked" or kept is None or kept[1] != source:
+            ledger[name] = [s, source]
+    path.write_text(json.dumps(ledger, indent=1, sort_keys=True))
+    found = {name: ledger[name][0] for name in found}
+    verified = _verified(module)
+    return {
+        name: verified.get(name, s) if s == "timeout" else s
+        for name, s in found.items()
+        if module_of(name) == mine
+    }
+
+
+def _verified(module: str) -> dict[str, str]:
+    path = WORK / module / "verified.json"
+    return json.loads(path.read_text()) if path.is_file() else {}
+
+
+def verify(module: str, children: int) -> None:
+    """Rerun each of mutmut's timeouts alone with the tests that reach its function (VERIFY_LIMIT)."""
+    work = WORK / module
+    todo = [k for k, s in statuses(module).items() if s == "timeout" and k not in EQUIVALENT]
+    if not todo:
+        return
+    reach = json.loads((work / "mutants" / "mutmut-stats.json").read_text())["tests_by_mangled_function_name"]
+    args = tomllib.loads((work / "pyproject.toml").read_text())["tool"]["mutmut"]["pytest_add_cli_args"]
+    env = {**os.environ, "CI": "1", "PYTHONPATH": "src"}
+
+    def rerun(name: str) -> str:
+        tests = sorted(reach.get(name.rsplit("__mutmut_", 1)[0], ()))
+        run = [sys.executable, "-m", "pytest", "-x", "-q", *args, *tests]
+        try:
+            done = subprocess.run(
+                run,
+                cwd=work / "mutants",
+                env={**env, "MUTANT_UNDER_TEST": name},
+                capture_output=True,
+                timeout=VERIFY_LIMIT,
+            )
+        except subprocess.TimeoutExpired:
+            return "hangs"
+        return {0: "survived", 1: "killed"}.get(done.returncode, f"pytest exit {done.returncode}")
+
+    verified = _verified(module)
+    with concurrent.futures.ThreadPoolExecutor(children) as pool:
+        for name, s in zip(todo, pool.map(rerun, todo)):
+            print(f"  {name}: timeout, rerun alone: {s}", flush=True)
+            verified[name] = s
+            # (after each: a run stopped early keeps what it verified)
+            (work / "verified.json").write_text(json.dumps(verified, indent=1, sort_keys=True))
 
 
 def module_of(name: str) -> str:
     return re.sub(r"\.x[_ǁ].*$", "", name)
+
+
+_DETECTED = ("killed", "hangs")
+
+
+def _score(c: collections.Counter) -> float:
+    """Detected over the mutants checked and not equivalent (a run stopped early scores what it reached)."""
+    return sum(c[k] for k in _DETECTED) / max(sum(c.values()) - c["equivalent"] - c["not checked"], 1)
 
 
 def report(status: dict[str, str]) -> int:
@@ -255,26 +330,26 @@ def report(status: dict[str, str]) -> int:
     per = collections.defaultdict(collections.Counter)
     for name, s in status.items():
         per[module_of(name)]["equivalent" if name in EQUIVALENT else s] += 1
-    cols = ["killed", "timeout", "survived", "no tests", "equivalent", "not checked"]
+    cols = ["killed", "hangs", "timeout", "survived", "no tests", "equivalent", "not checked"]
     print(f"{'module':32s} {'mutants':>7s} " + " ".join(f"{c:>11s}" for c in cols) + "   score")
     total = collections.Counter()
     for mod in sorted(per):
         c = per[mod]
         total.update(c)
-        n = sum(c.values())
-        # (over the mutants checked: a run stopped early scores what it reached)
-        score = (c["killed"] + c["timeout"]) / max(n - c["equivalent"] - c["not checked"], 1)
-        print(f"{mod:32s} {n:7d} " + " ".join(f"{c[k]:11d}" for k in cols) + f"   {score:6.1%}")
-    n = sum(total.values())
-    print(f"{'all':32s} {n:7d} " + " ".join(f"{total[k]:11d}" for k in cols), end="")
-    done = n - total["equivalent"] - total["not checked"]
-    print(f"   {(total['killed'] + total['timeout']) / max(done, 1):6.1%}")
+        print(
+            f"{mod:32s} {sum(c.values()):7d} "
+            + " ".join(f"{c[k]:11d}" for k in cols)
+            + f"   {_score(c):6.1%}"
+        )
+    print(f"{'all':32s} {sum(total.values()):7d} " + " ".join(f"{total[k]:11d}" for k in cols), end="")
+    print(f"   {_score(total):6.1%}")
+    # (a timeout not yet rerun alone is not a detection: --verify decides it)
     left = [
         k
         for k, s in status.items()
-        if s not in ("killed", "timeout", "not checked") and k not in EQUIVALENT | SAFEGUARDS
+        if s not in _DETECTED + ("not checked",) and k not in EQUIVALENT | SAFEGUARDS
     ]
-    known = [k for k in SAFEGUARDS if status.get(k) not in (None, "killed", "timeout")]
+    known = [k for k in SAFEGUARDS if status.get(k) not in (None, *_DETECTED)]
     if known:
         print("\nnot killed, explained (safeguards no tested lift needs):")
         for k in known:
@@ -295,22 +370,25 @@ def main() -> int:
         action="store_true",
         help="run only the mutants the last run left alive or did not reach (after new tests)",
     )
+    p.add_argument("--verify", action="store_true", help="only rerun the timeouts of the last runs alone")
     p.add_argument("--max-children", type=int, default=os.cpu_count() or 1)
     args = p.parse_args()
     modules = args.module or list(MODULES)
-    if not args.report:
-        # (CI=1: the hypothesis tests draw the same examples for every mutant)
-        env = {**os.environ, "CI": "1"}
-        for module in modules:
-            # (mutmut keeps a mutant's result while its source file is unchanged, whatever the tests)
-            left = [k for k, s in statuses(module).items() if s not in ("killed", "timeout")]
-            left = [k for k in left if k not in EQUIVALENT]
+    for module in [] if args.report else modules:
+        if not args.verify:
+            # (mutmut re-tests every mutant whose function or tests changed, killed or not: --again
+            # names the ones left alive, so that the killed ones are not run again)
+            left = [k for k, s in statuses(module).items() if s not in _DETECTED and k not in EQUIVALENT]
             work = prepare(module)
             if args.again and not left:
                 continue
-            names = left if args.again else []
-            run = [*MUTMUT, "run", "--max-children", str(args.max_children), *names]
-            subprocess.run(run, env=env, cwd=work)
+            # (what mutmut runs again has new tests, so a rerun alone of its old timeout is stale)
+            verified = {k: s for k, s in _verified(module).items() if args.again and k not in left}
+            (work / "verified.json").write_text(json.dumps(verified, indent=1, sort_keys=True))
+            # (CI=1: the hypothesis tests draw the same examples for every mutant)
+            run = [*MUTMUT, "run", "--max-children", str(args.max_children), *(left if args.again else [])]
+            subprocess.run(run, env={**os.environ, "CI": "1"}, cwd=work)
+        verify(module, args.max_children)
     status = {}
     for module in modules:
         status |= statuses(module)

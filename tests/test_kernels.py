@@ -311,3 +311,40 @@ def test_readouts_of_a_closed_form_equal_the_numpy_products(B, F, nz, m, P, seed
     size = (np.abs(psi).sum(axis=1).max() if m else 1.0) * 1e4 * (np.abs(amp).max() if m else 1.0)
     np.testing.assert_allclose(w, ref_w, rtol=0, atol=1e-13 * size)
     np.testing.assert_allclose(p, ref_p, rtol=0, atol=1e-13 * (np.abs(ref_p).max() + 1) * 10)
+
+
+def test_each_kernel_is_compiled_for_one_argument_type_only():
+    """The wrappers hand every kernel one dtype and layout (``hoistdyn._compiled``): a family of pure
+    decays, whose exponents are real, and read-only arrays (``np.broadcast_to``) give the kernels the
+    types every other call gives them. Numba compiles a version per argument type, 5 to 11 s each
+    for the event search's kernels, so a second type would double a first run's compile time.
+    Checked over every version this process has compiled or loaded so far (in a full run, those of
+    all the tests before it on this worker)."""
+    import numba
+
+    import hoistdyn.engine.rise as rise
+    from hoistdyn._compiled import _complex, _index, _real
+
+    fixed = np.arange(3.0)
+    fixed.flags.writeable = False
+    for wrap in (_index, _real, _complex):
+        assert wrap(fixed).flags.writeable and wrap(np.broadcast_to(fixed, (2, 3))).flags.writeable
+    B = 2
+    decay = -np.array([[1.0, 3.0]] * B)  # real exponents, as NumPy gives them for real input
+    w = np.ones((B, 2, 2), complex)
+    fam = ExpPolyFamily(decay, w, np.broadcast_to(np.array([-0.5, 0.0]), (B, 2, 2)), np.ones(B))
+    rise.first_rise(fam, np.zeros((B, 1)), np.ones(B))
+    fam.point_values(np.zeros(1, int), np.zeros(1, int), np.zeros(1), 0)
+    # (a nested kernel may also be typed on an int literal of its caller: those are no argument type)
+    nested = {"_abs_field", "_poly", "_point"}
+    seen = 0
+    for module in (rise, kernels):
+        for name, f in vars(module).items():
+            if not isinstance(f, numba.core.registry.CPUDispatcher) or name in nested:
+                continue
+            seen += len(f.signatures)
+            args = [a for sig in f.signatures for a in sig if isinstance(a, numba.types.Array)]
+            assert not [a for a in args if not a.mutable], (name, f.signatures)
+            if name != "_grown":  # (grown for int64 and float64 tables alike)
+                assert len(f.signatures) <= 1, (name, f.signatures)
+    assert seen >= 2  # (first_rise and points ran above)

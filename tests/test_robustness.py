@@ -388,8 +388,20 @@ def _sigint_state() -> str:
     return f"SIGINT handler {signal.getsignal(signal.SIGINT)!r}; {'; '.join(masks)}"
 
 
+@pytest.fixture(scope="module")
+def long_sweep_case(tmp_path_factory):
+    """The paper case over 30 s, its sweep's kernels compiled: a first, small sweep compiles them, so
+    that no compiling falls into the timed part of the Ctrl-C test in a fresh install (once for its
+    three forms)."""
+    f = tmp_path_factory.mktemp("ctrl_c") / "c.toml"
+    f.write_text(hd.paper_case_text().replace("duration = 3.0", "duration = 30.0"))
+    warm = [sys.executable, "-m", "hoistdyn.cli", "sweep", str(f), "--vary", "hoist.speed=0.4,0.5"]
+    subprocess.run([*warm, "--out", str(f.with_suffix(".csv"))], capture_output=True, timeout=600, check=True)
+    return f
+
+
 @pytest.mark.parametrize("how", ["ctrl_c", "ctrl_c_ignored_by_the_parent", "killed"])
-def test_ctrl_c_stops_a_sweep_at_once(tmp_path, how):
+def test_ctrl_c_stops_a_sweep_at_once(tmp_path, long_sweep_case, how):
     """The issue: the first Ctrl-C was ignored by the worker threads. A chunk of this sweep (500
     cases of 30 s with chattering ropes) takes about 25 s on this machine, so the sweep cannot end
     before the signal even on one several times faster (the test's first form, 250 cases of 8 s,
@@ -405,12 +417,7 @@ def test_ctrl_c_stops_a_sweep_at_once(tmp_path, how):
     import threading
     import time
 
-    f = tmp_path / "c.toml"
-    f.write_text(hd.paper_case_text().replace("duration = 3.0", "duration = 30.0"))
-    # a first, small sweep compiles the kernels a sweep needs, so that no compiling falls into the
-    # timed part in a fresh install
-    warm = [sys.executable, "-m", "hoistdyn.cli", "sweep", str(f), "--vary", "hoist.speed=0.4,0.5"]
-    subprocess.run([*warm, "--out", str(tmp_path / "warm.csv")], capture_output=True, timeout=600, check=True)
+    sweep = [sys.executable, "-m", "hoistdyn.cli", "sweep", str(long_sweep_case)]
     # PYTHONFAULTHANDLER: should the program not end, SIGABRT prints where each of its threads is
     parent = _sigint_state()  # (in the failure message: what the program inherited)
 
@@ -418,7 +425,7 @@ def test_ctrl_c_stops_a_sweep_at_once(tmp_path, how):
         signal.signal(signal.SIGINT, signal.SIG_IGN)
 
     p = subprocess.Popen(
-        [*warm[:-2], "--vary", "hoist.speed=0.4:1.0:1000", "--out", str(tmp_path / "r.csv")],
+        [*sweep, "--vary", "hoist.speed=0.4:1.0:1000", "--out", str(tmp_path / "r.csv")],
         stderr=subprocess.PIPE,
         text=True,
         env={**os.environ, "PYTHONFAULTHANDLER": "1"},

@@ -10,13 +10,19 @@ import numpy as np
 
 _JIT = {"nogil": True, "cache": True, "fastmath": False}
 
-# The wrappers give each kernel one argument type (int64 indices, float64 times, contiguous), so
-# Numba compiles, and caches, a single version of each.
+# The wrappers give each kernel one argument type (int64 indices, float64 times, complex128
+# exponents, contiguous and writeable: Numba types a read-only array apart), so Numba compiles,
+# and caches, a single version of each.
+_ONE_LAYOUT = ("C", "W")
 
 
 def _index(a) -> np.ndarray:
-    return np.ascontiguousarray(a, np.int64)
+    return np.require(a, np.int64, _ONE_LAYOUT)
 
 
 def _real(a) -> np.ndarray:
-    return np.ascontiguousarray(a, np.float64)
+    return np.require(a, np.float64, _ONE_LAYOUT)
+
+
+def _complex(a) -> np.ndarray:
+    return np.require(a, np.complex128, _ONE_LAYOUT)

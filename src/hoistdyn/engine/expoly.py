@@ -15,6 +15,7 @@ from math import factorial
 import numpy as np
 from numpy.typing import NDArray
 
+from .._compiled import _complex, _real
 from . import kernels
 
 #: grid points per shortest period for scans (the bounds make the searches exact; this sets the cost)
@@ -67,7 +68,9 @@ class ExpPolyFamily:
         # trim the polynomial to its highest non-zero power (most read-outs are at most linear)
         nonzero = np.flatnonzero(np.any(p != 0, axis=(0, 1)))
         p = p[:, :, : (nonzero[-1] + 1 if len(nonzero) else 1)]
-        self.lam, self.w, self.p = (np.ascontiguousarray(a) for a in (lam, w, p))
+        # (fixed dtypes: a regime without oscillating modes, whose lam is empty and real, would
+        # otherwise compile every kernel a second time)
+        self.lam, self.w, self.p = _complex(lam), _complex(w), _real(p)
         self.duration = np.asarray(duration, float)
         wmax = np.abs(lam).max(axis=1) if lam.shape[1] else np.zeros(len(lam))
         # a slowly varying function (only polynomial parts) still gets a finite grid

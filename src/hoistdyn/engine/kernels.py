@@ -19,7 +19,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .._compiled import _JIT, _index, _real
+from .._compiled import _JIT, _complex, _index, _real
 
 
 @njit(**_JIT)
@@ -418,9 +418,8 @@ def field_candidates(Y, Yxx, S, Sxx, Q, col, last, tol, gxx, Mtt, x4, xtt, hx, h
 
 def readouts(E0, E1, E2, D, psi, lam, amp, poly) -> tuple[np.ndarray, np.ndarray]:
     """(w, p) of the read-outs of a closed form, see :func:`_readouts`."""
-    c = np.complex128
     args = [_real(a) for a in (E0, E1, E2, D)]
-    return _readouts(*args, *(np.ascontiguousarray(a, c) for a in (psi, lam, amp)), _real(poly))
+    return _readouts(*args, *(_complex(a) for a in (psi, lam, amp)), _real(poly))
 
 
 def grid(lam, w, p, start, h, count: int) -> np.ndarray:
