@@ -554,8 +554,12 @@ def _summary(
     car = np.array([W[node[p]] @ eta for p, _ in d["carriages"]])
     # D3 and the total deflection over the FE nodes, in chunks
     best, best_tot = (0.0, 0, 0), (0.0, 0, 0)
+    # (per sample, the largest over the nodes: when each peak occurs)
+    d_at, tot_at = np.zeros(len(T)), np.zeros(len(T))
     for lo in range(0, eta.shape[1], 20000):
         w = W @ eta[:, lo : lo + 20000]
+        d_at[lo : lo + 20000] = np.abs(w).max(axis=0)
+        tot_at[lo : lo + 20000] = np.abs(w + w_sw[:, None]).max(axis=0)
         j = np.unravel_index(np.argmax(np.abs(w)), w.shape)
         if abs(w[j]) > best[0]:
             best = (abs(w[j]), j[0], lo + j[1])
@@ -568,12 +572,15 @@ def _summary(
     per_load, inertia, m_sw = moments
     rope_nodes = [2 * node[r["x"]] for r in d["ropes"]]
     M_best, M_tot = (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
+    m_at, mtot_at = [], []
     for ts, S_, mode in rows:
         for lo in range(0, len(ts), 20000):
             tt, Sc = ts[lo : lo + 20000], S_[:, lo : lo + 20000]
             Fc = rope(tt, Sc, mode)[2]
             acc = accel(tt, Sc, mode)[0] + 2 * d["zeta"] * om[:, None] * Sc[n : 2 * n]
             Mx = -per_load[:, rope_nodes] @ Fc - inertia @ acc
+            m_at.append(np.abs(Mx).max(axis=0))
+            mtot_at.append(np.abs(Mx + m_sw[:, None]).max(axis=0))
             for M_, tot in ((Mx, False), (Mx + m_sw[:, None], True)):
                 j = np.unravel_index(np.argmax(np.abs(M_)), M_.shape)
                 best_m = M_tot if tot else M_best
@@ -622,6 +629,18 @@ def _summary(
         "first_landing_time": first_landing,
         "slack_events": slack_events,
         "rise_at_end": float(y[-1]),
+        # the sampled histories (after lift-off where the quantity counts only then), to check the
+        # instant of each peak: the largest over the girder of |deflection| and |moment| per sample
+        "history": {
+            "time": T,
+            "after_lift_off": after,
+            "rope_force_sum": fsum,
+            "rope_force": F,
+            "deflection": d_at,
+            "total_deflection": tot_at,
+            "moment": np.concatenate(m_at),
+            "total_moment": np.concatenate(mtot_at),
+        },
         **(
             {}
             if t_rel is None

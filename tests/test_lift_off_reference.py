@@ -19,14 +19,16 @@ rope, inertia and damping loads, M = EI w'' at the element ends), not by modes: 
 the averaged element-end curvature.
 """
 
+import contextlib
+import io
 import json
-import subprocess
-import sys
+import warnings
 
 import numpy as np
 import pytest
 
 import hoistdyn as hd
+from hoistdyn.cli import main
 from lift_off_reference import read_case, reference
 
 CASES = {
@@ -277,13 +279,17 @@ def pair(request, tmp_path_factory):
     text = CASES[request.param]
     f = tmp_path_factory.mktemp("case") / "case.toml"
     f.write_text(text)
-    p = subprocess.run(
-        [sys.executable, "-m", "hoistdyn.cli", "run", str(f), "--json"],
-        capture_output=True,
-        text=True,
-        check=True,
-    )
-    return request.param, json.loads(p.stdout), reference(read_case(text))
+    # (the command run in this process, so that a mutant of the engine or the metrics is the code
+    # it runs: a subprocess imports the package afresh)
+    out = io.StringIO()
+    with (
+        contextlib.redirect_stdout(out),
+        contextlib.redirect_stderr(io.StringIO()),
+        warnings.catch_warnings(),
+    ):
+        warnings.simplefilter("ignore")
+        assert main(["run", str(f), "--json"]) == 0
+    return request.param, json.loads(out.getvalue()), reference(read_case(text))
 
 
 def test_frequencies(pair):
@@ -322,6 +328,35 @@ def test_every_summary_quantity(pair):
         assert ours["first_landing_time"] is None
     else:
         assert ours["first_landing_time"] == pytest.approx(ref["first_landing_time"], rel=1e-4)
+
+
+def test_each_peak_occurs_when_the_reference_has_it(pair):
+    """The ``*_time`` keys: the reference's sampled history, within two of its 2e-5 s steps of our
+    instant, reaches our peak to 1e-4 (the samples miss a peak by (omega dt)^2 / 8 ~ 1e-5; a window,
+    because a damped rope's force jumps at an impact, where an instant has two values). A peak
+    reported at the wrong instant, even one regime's start off, finds a smaller value there."""
+    name, ours, ref = pair
+    h = ref["history"]
+    T, after = h["time"], h["after_lift_off"]
+
+    def near(t, y, pick=np.max, mask=True):
+        return pick(y[(np.abs(T - t) <= 2 * 2e-5 + 1e-12) & mask])
+
+    checks = [
+        ("max_rope_force_sum", h["rope_force_sum"]),
+        ("max_beam_deflection", h["deflection"]),
+        ("max_bending_moment", h["moment"]),
+        ("total_max_bending_moment", h["total_moment"]),
+    ]
+    for key, y in checks:
+        assert near(ours[f"{key}_time"], y) == pytest.approx(ours[key], rel=1e-4), key
+    top = np.max(h["rope_force"])
+    for i in range(2):
+        F = h["rope_force"][:, i]
+        assert near(ours["max_rope_force_time"][i], F) == pytest.approx(ours["max_rope_force"][i], rel=1e-4)
+        # the least force after lift-off (a slack rope's 0: the first instant it is slack)
+        least = near(ours["min_rope_force_time"][i], F, np.min, after)
+        assert least == pytest.approx(ours["min_rope_force"][i], abs=1e-4 * top), (name, i)
 
 
 def test_the_cases_exercise_what_they_are_named_for(pair):
