@@ -220,6 +220,12 @@ SAFEGUARDS: dict[str, str] = {
 }
 
 
+def _environment() -> dict[str, str]:
+    """The tests' environment: the hypothesis tests draw the same examples for every mutant (CI=1),
+    and the independent lift-off reference, which no mutant can change, is computed once."""
+    return {**os.environ, "CI": "1", "HOISTDYN_REFERENCE_CACHE": str(WORK / "reference-cache")}
+
+
 def prepare(module: str) -> pathlib.Path:
     """The module's copy of the tree, its pyproject.toml saying what to mutate and which tests to run."""
     source, tests = MODULES[module]
@@ -287,7 +293,7 @@ def verify(module: str, children: int) -> None:
         return
     reach = json.loads((work / "mutants" / "mutmut-stats.json").read_text())["tests_by_mangled_function_name"]
     args = tomllib.loads((work / "pyproject.toml").read_text())["tool"]["mutmut"]["pytest_add_cli_args"]
-    env = {**os.environ, "CI": "1", "PYTHONPATH": "src"}
+    env = {**_environment(), "PYTHONPATH": "src"}
 
     def rerun(name: str) -> str:
         tests = sorted(reach.get(name.rsplit("__mutmut_", 1)[0], ()))
@@ -385,9 +391,8 @@ def main() -> int:
             # (what mutmut runs again has new tests, so a rerun alone of its old timeout is stale)
             verified = {k: s for k, s in _verified(module).items() if args.again and k not in left}
             (work / "verified.json").write_text(json.dumps(verified, indent=1, sort_keys=True))
-            # (CI=1: the hypothesis tests draw the same examples for every mutant)
             run = [*MUTMUT, "run", "--max-children", str(args.max_children), *(left if args.again else [])]
-            subprocess.run(run, env={**os.environ, "CI": "1"}, cwd=work)
+            subprocess.run(run, env=_environment(), cwd=work)
         verify(module, args.max_children)
     status = {}
     for module in modules:

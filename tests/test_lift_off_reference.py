@@ -20,8 +20,12 @@ the averaged element-end curvature.
 """
 
 import contextlib
+import hashlib
 import io
 import json
+import os
+import pathlib
+import pickle
 import warnings
 
 import numpy as np
@@ -289,7 +293,29 @@ def pair(request, tmp_path_factory):
     ):
         warnings.simplefilter("ignore")
         assert main(["run", str(f), "--json"]) == 0
-    return request.param, json.loads(out.getvalue()), reference(read_case(text))
+    return request.param, json.loads(out.getvalue()), _reference(text)
+
+
+def _reference(text: str) -> dict:
+    """The reference's results; kept on disk under $HOISTDYN_REFERENCE_CACHE if it is set (by
+    scripts/mutation.py: the reference shares nothing with hoistdyn, so a mutant cannot change it,
+    and it takes some 15 s a case), keyed by the case and the reference's own source."""
+    cache = os.environ.get("HOISTDYN_REFERENCE_CACHE")
+    if not cache:
+        return reference(read_case(text))
+    here = pathlib.Path(__file__).parent
+    key = hashlib.sha256(
+        (text + "".join((here / f).read_text() for f in ("lift_off_reference.py", "fe_beam.py"))).encode()
+    ).hexdigest()
+    path = pathlib.Path(cache) / f"{key}.pickle"
+    if path.is_file():
+        return pickle.loads(path.read_bytes())
+    ref = reference(read_case(text))
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(f".{os.getpid()}")
+    tmp.write_bytes(pickle.dumps(ref))
+    tmp.replace(path)  # (atomic: mutmut's children may write the same key at once)
+    return ref
 
 
 def test_frequencies(pair):
