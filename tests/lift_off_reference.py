@@ -552,6 +552,8 @@ def _summary(
     # instant, e.g. a rope still slack whose taking load is the lift-off)
     after = np.concatenate([np.full(len(ts), a >= t1 - 1e-12) for (ts, _, _), (a, *_) in zip(rows, segments)])
     car = np.array([W[node[p]] @ eta for p, _ in d["carriages"]])
+    i1 = int(np.flatnonzero(after)[0])  # the lift-off instant (the first sample from t1 on)
+    at_carriages = np.array([W[node[p]] for p, _ in d["carriages"]])
     # D3 and the total deflection over the FE nodes, in chunks
     best, best_tot = (0.0, 0, 0), (0.0, 0, 0)
     # (per sample, the largest over the nodes: when each peak occurs)
@@ -629,6 +631,13 @@ def _summary(
         "first_landing_time": first_landing,
         "slack_events": slack_events,
         "rise_at_end": float(y[-1]),
+        "carriage_displacement_at_lift_off": (at_carriages @ S[:n, i1]).tolist(),
+        "carriage_velocity_at_lift_off": (at_carriages @ S[n : 2 * n, i1]).tolist(),
+        "min_payload_rise": float(y[after].min()),
+        # a rope slack in a regime after lift-off
+        "rope_went_slack": [
+            any(not mode["taut"][i] for a, _, _, mode in segments if a >= t1 - 1e-12) for i in (0, 1)
+        ],
         # the sampled histories (after lift-off where the quantity counts only then), to check the
         # instant of each peak: the largest over the girder of |deflection| and |moment| per sample
         "history": {

@@ -339,8 +339,16 @@ def test_every_summary_quantity(pair):
     for key in ("max_bending_moment_position", "total_max_bending_moment_position"):
         # the reference reads its moments at the FE nodes only, 1/12 m apart
         assert ours[key] == pytest.approx(ref[key], abs=1 / 12), key
-    for key in ("landings", "slack_events"):
+    for key in ("landings", "slack_events", "rope_went_slack"):
         assert ours[key] == ref[key], key
+    # the state at lift-off: the carriages' displacement and velocity, against the largest of each
+    for key in ("carriage_displacement_at_lift_off", "carriage_velocity_at_lift_off"):
+        scale = max(np.max(np.abs(ref[key])), 1e-12)
+        np.testing.assert_allclose(ours[key], ref[key], rtol=0, atol=1e-4 * scale, err_msg=key)
+    # the payload's lowest point after lift-off (0 at lift-off itself; below: through the ground)
+    assert ours["min_payload_rise"] == pytest.approx(
+        ref["min_payload_rise"], abs=1e-4 * abs(ref["rise_at_end"])
+    )
     if "release_time" in ref:
         for key in ("release_time", "phi3"):
             assert ours[key] == pytest.approx(ref[key], rel=1e-4), key

@@ -188,3 +188,25 @@ def test_the_output_budget_counts_the_values_the_dataset_stores(name, modes):
     stored = sum(v.size for v in ds.data_vars.values() if "time" in v.dims) / ds.sizes["time"]
     # exact with two roped carriages; an unroped one has no rope series (counted: the estimate errs high)
     assert stored <= values_per_instant(case) <= 1.05 * stored
+
+
+def test_linear_ropes_never_go_slack(paper):
+    """The paper's linear ropes carry load (or push) in every regime; the engine does not track
+    their taut flags, and the summary read them as 'slack' after lift-off: rope_went_slack was
+    [True, True] and the dataset's regimes said "ropes 1 and 2 slack" for every linear-rope run
+    (found by the independent reference's release_linear_ropes case)."""
+    import warnings
+
+    linear = paper.replace(analysis={"ropes": "linear"})
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PlausibilityWarning)
+        result = hd.simulate(linear)
+    assert result.summary["rope_went_slack"] == [False, False]
+    assert min(result.summary["min_rope_force"]) > 0  # (this lift's ropes stay in tension)
+    ds = result.to_xarray()
+    assert set(ds["regime"].values.tolist()) == {"held on the ground", "free"}
+    assert ds["rope_taut"].values.all()
+    # and a sweep's rows say the same
+    row = hd.sweep(linear, {"hoist.speed": [linear.hoist.speed]}).iloc[0]
+    flags = [k for k in row.index if k.startswith("rope_went_slack")]
+    assert len(flags) == 2 and not row[flags].any()

@@ -54,8 +54,13 @@ def to_dataset(traj: Trajectory, output: OutputGrid, positions: int = DATASET_PO
     ground = case.ground.kind
     starts = np.array([a for a, _, _ in traj.regimes])
     which = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, len(starts) - 1)
-    regimes = [traj.regimes[k][2] for k in which]
-    taut = np.array([r.taut if traj.run.model.tension_only else (True, True) for r in regimes], bool)
+    # (linear ropes carry load in every regime: the engine does not track their taut flags)
+    linear = not traj.run.model.tension_only
+    regimes = [
+        traj.regimes[k][2]._replace(**dict.fromkeys(("taut_1", "taut_2"), True) if linear else {})
+        for k in which
+    ]
+    taut = np.array([r.taut for r in regimes], bool)
     contact = np.array([(r.hold, r.hold) if ground == "release" else r.contact for r in regimes], bool)
 
     def var(dims, data, units, long_name):

@@ -172,7 +172,7 @@ def summary_columns(
         peaks["react"].merge(rows, val[:, c + 5 : c + 7], t[:, c + 5 : c + 7])
         for i, name in enumerate(("vmin", "vmax", "amin", "amax")):
             peaks[name].merge(rows, val[:, c + 7 + i], t[:, c + 7 + i])
-        for i, taut in enumerate(seg.regime.taut):
+        for i, taut in enumerate(md.taut(seg.regime)):  # (linear ropes: always taut)
             if not taut:  # the first instant each rope is slack after lift-off
                 first_slack[rows, i] = np.where(
                     lift, np.fmin(first_slack[rows, i], seg.t0), first_slack[rows, i]
