@@ -22,8 +22,9 @@ The score is detected / (mutants - equivalent). A mutant is detected when a test
 makes a test hang: mutmut's time limit is set from the unmutated tests' durations and is unreliable
 on a loaded machine (on design.py 16 of 20 of its timeouts were survivors), so each mutant that
 mutmut timed out is rerun alone afterwards, with the tests that reach its function and a limit of
-:data:`VERIFY_LIMIT` (``build/mutation/<module>/verified.json``); only one that still runs past it
-counts as detected ("hangs"), and a timeout not yet verified counts as not detected.
+ten times those tests' usual time plus a minute (``build/mutation/<module>/verified.json``); only one
+that still runs past it counts as detected ("hangs"), and a timeout not yet verified counts as not
+detected.
 mutmut cannot see a mutant through a subprocess (the CLI tests run ``python -m hoistdyn.cli``,
 which imports the unmutated package) nor mutate module-level constants (the codes' tables, pinned
 by hand in tests/test_codes.py and made to slip by scripts/slips.py instead).
@@ -71,8 +72,9 @@ MODULES: dict[str, tuple[str, list[str]]] = {
 #: mutmut of this interpreter's environment (the script works without the venv activated)
 MUTMUT = [sys.executable, "-m", "mutmut"]
 
-#: the limit of a timed-out mutant's rerun (s): a test that takes this long alone hangs
-VERIFY_LIMIT = 900.0
+#: the wall-clock limit of a timed-out mutant's rerun alone: this many times its tests' usual time
+#: (mutmut's own measure, from its stats run) plus VERIFY_SLACK seconds; past it, the mutant hangs
+VERIFY_FACTOR, VERIFY_SLACK = 10.0, 60.0
 
 #: mutants that change nothing observable, with why (names as ``mutmut results`` prints them)
 _DTYPE = "np.asarray(speed, float) -> np.asarray(speed[, None]): a float multiply follows"
@@ -286,25 +288,27 @@ def _verified(module: str) -> dict[str, str]:
 
 
 def verify(module: str, children: int) -> None:
-    """Rerun each of mutmut's timeouts alone with the tests that reach its function (VERIFY_LIMIT)."""
+    """Rerun each of mutmut's timeouts alone with the tests that reach its function (VERIFY_FACTOR)."""
     work = WORK / module
     todo = [k for k, s in statuses(module).items() if s == "timeout" and k not in EQUIVALENT]
     if not todo:
         return
-    reach = json.loads((work / "mutants" / "mutmut-stats.json").read_text())["tests_by_mangled_function_name"]
+    stats = json.loads((work / "mutants" / "mutmut-stats.json").read_text())
+    reach, usual = stats["tests_by_mangled_function_name"], stats["duration_by_test"]
     args = tomllib.loads((work / "pyproject.toml").read_text())["tool"]["mutmut"]["pytest_add_cli_args"]
     env = {**_environment(), "PYTHONPATH": "src"}
 
     def rerun(name: str) -> str:
         tests = sorted(reach.get(name.rsplit("__mutmut_", 1)[0], ()))
         run = [sys.executable, "-m", "pytest", "-x", "-q", *args, *tests]
+        limit = VERIFY_SLACK + VERIFY_FACTOR * sum(usual.get(t, 0.0) for t in tests)
         try:
             done = subprocess.run(
                 run,
                 cwd=work / "mutants",
                 env={**env, "MUTANT_UNDER_TEST": name},
                 capture_output=True,
-                timeout=VERIFY_LIMIT,
+                timeout=limit,
             )
         except subprocess.TimeoutExpired:
             return "hangs"
