@@ -224,8 +224,11 @@ SAFEGUARDS: dict[str, str] = {
 
 def _environment() -> dict[str, str]:
     """The tests' environment: the hypothesis tests draw the same examples for every mutant (CI=1),
-    and the independent lift-off reference, which no mutant can change, is computed once."""
-    return {**os.environ, "CI": "1", "HOISTDYN_REFERENCE_CACHE": str(WORK / "reference-cache")}
+    every test makes its own fixtures (tests/shared.py: mutmut credits a shared fixture's work to
+    the first test that uses it, and would run no other against a mutant), and the independent
+    lift-off reference, which no mutant can change, is computed once."""
+    cache = str(WORK / "reference-cache")
+    return {**os.environ, "CI": "1", "HOISTDYN_MUTATION": "1", "HOISTDYN_REFERENCE_CACHE": cache}
 
 
 def prepare(module: str) -> pathlib.Path:

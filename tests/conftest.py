@@ -5,6 +5,7 @@ import pytest
 from hypothesis import settings
 
 import hoistdyn as hd
+import shared
 
 # CI draws the same examples on every run (a failure there is reproducible); a local run explores
 settings.register_profile("ci", derandomize=True, print_blob=True)
@@ -12,12 +13,12 @@ settings.register_profile("dev", print_blob=True)
 settings.load_profile("ci" if os.environ.get("CI") else "dev")
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope=shared.session)
 def paper():
     return hd.paper_case()
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope=shared.session)
 def paper_result(paper):
     return hd.simulate(paper)
 
@@ -33,6 +34,6 @@ def edit(case, **sections):
     return hd.case_from_dict(data)
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope=shared.session)
 def rng():
     return np.random.default_rng(20261213)

@@ -19,6 +19,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import hoistdyn as hd
+import shared
 from hoistdyn.cli import main
 from hoistdyn.model.channels import parse_channel
 from hoistdyn.results.channels import channel_values
@@ -91,7 +92,7 @@ def _record(case, names, t, noise=None, seed=0) -> pd.DataFrame:
     return pd.DataFrame({"time": t, **{n: clean[:, k] for k, n in enumerate(names)}})
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope=shared.module)
 def run_record(tmp_path_factory):
     """histories.csv and results.nc of ``hoistdyn run --out`` on the damped truth."""
     d = tmp_path_factory.mktemp("run")
@@ -334,7 +335,7 @@ def test_a_parameter_without_effect_is_named():
 # --- bad input -------------------------------------------------------------------------------------
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope=shared.module)
 def small_record():
     truth = _truth(duration=1.0)
     return truth, _record(truth, ["rope_force_1", "rope_force_2"], np.arange(0.0, 1.0, 0.004))

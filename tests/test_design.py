@@ -8,6 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import hoistdyn as hd
+import shared
 from hoistdyn.cli import main
 from hoistdyn.studies import codes
 from hoistdyn.studies.design import design, design_inputs, drive_profile, profile_case
@@ -39,12 +40,12 @@ def test_other_codes_by_hand():
     assert codes.hoisting_class_of(1.30, V_MAX) == "above HC4"
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope=shared.module)
 def ground():
     return hd.builtin_case("paper-on-ground").replace(hoist={"acceleration": 0.3})
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope=shared.module)
 def all_classes(ground):
     return design(ground.replace(design={"creep_speed": 0.0133}))
 

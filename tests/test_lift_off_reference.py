@@ -32,6 +32,7 @@ import numpy as np
 import pytest
 
 import hoistdyn as hd
+import shared
 from hoistdyn.cli import main
 from lift_off_reference import read_case, reference
 
@@ -278,7 +279,7 @@ LISTS = ["support_lift_off_times", "max_carriage_displacement", "max_rope_force"
 RANGES = ["payload_velocity_range", "payload_angle_range_deg", "min_rope_force"]
 
 
-@pytest.fixture(scope="module", params=list(CASES))
+@pytest.fixture(scope=shared.module, params=list(CASES))
 def pair(request, tmp_path_factory):
     text = CASES[request.param]
     f = tmp_path_factory.mktemp("case") / "case.toml"

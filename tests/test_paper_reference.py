@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 import hoistdyn as hd
+import shared
 from lift_off_reference import read_case
 from paper_reference import paper_reference
 from test_lift_off_reference import CASES as LIFT_OFF
@@ -31,7 +32,7 @@ SCALARS = ["lift_off_time", "max_rope_force_sum", "phi2", "max_beam_deflection",
 LISTS = ["frequencies_hz", "max_rope_force", "max_carriage_displacement"]
 
 
-@pytest.fixture(scope="module", params=list(CASES))
+@pytest.fixture(scope=shared.module, params=list(CASES))
 def pair(request):
     text = CASES[request.param]
     return hd.simulate(hd.loads_case(text)).summary, paper_reference(read_case(text))

@@ -210,3 +210,30 @@ def test_linear_ropes_never_go_slack(paper):
     row = hd.sweep(linear, {"hoist.speed": [linear.hoist.speed]}).iloc[0]
     flags = [k for k in row.index if k.startswith("rope_went_slack")]
     assert len(flags) == 2 and not row[flags].any()
+
+
+def test_the_phi2_read_out_alone_equals_the_full_summary(paper):
+    """``quantities="phi2"`` (the design check's Monte Carlo) reads F1 + F2 alone: the same read-out
+    and peak search as the full summary, so lift_off_time, max_rope_force_sum and phi2 agree to
+    roundoff; also for the paper formulation, whose eq. 33 counts the lifting phase only, and on
+    supports, where the load is carried off the ground in several regimes."""
+    import warnings
+
+    from hoistdyn.results.batch import summary_columns
+    from hoistdyn.results.metrics import PHI2_KEYS
+
+    cases = [
+        paper.replace(hoist={"speed": v}, analysis={"formulation": f})
+        for v in (0.1, 0.4)
+        for f in ("consistent", "paper")
+    ] + [hd.builtin_case("paper-on-ground").replace(hoist={"speed": v}) for v in (0.1, 0.4)]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        full, _ = summary_columns(cases)
+        alone, errors = summary_columns(cases, quantities="phi2")
+    assert set(alone) == set(PHI2_KEYS) and errors == [None] * len(cases)
+    for key in PHI2_KEYS:
+        np.testing.assert_allclose(alone[key], full[key], rtol=1e-13, atol=0, err_msg=key)
+    # (phi2 = max (F1 + F2) / (m g), eq. 33)
+    weight = np.array([c.payload.mass * c.analysis.gravity for c in cases])
+    np.testing.assert_allclose(alone["phi2"], alone["max_rope_force_sum"] / weight, rtol=1e-14)
