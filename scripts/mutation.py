@@ -214,6 +214,22 @@ EQUIVALENT: dict[str, str] = {
         "peak to 3e-7 (the test allows 1e-6 for a peak between grid points)"
         for k, what in ((13, "from 1 m instead of 0"), (14, "one point finer"))
     },
+    "hoistdyn.results.metrics.xǁ_Peakǁ__init____mutmut_10": "a peak's time array of None: every "
+    "summary column is made float at the end, which turns a None into the same NaN",
+    "hoistdyn.results.metrics.xǁ_Peakǁmerge__mutmut_2": "value > best -> >=: a tie takes the later "
+    "segment's instant, which ties only where two segments meet (the same instant) or at -inf (a "
+    "read-out that does not count, whose time is not reported)",
+    "hoistdyn.results.metrics.x__phi2_columns__mutmut_25": "the mark of a regime left out, -1 -> -2: "
+    "the search leaves out every negative group",
+    **{
+        f"hoistdyn.results.metrics.x__phi2_columns__mutmut_{k}": "the phi2 peak's instant: the phi2 "
+        "read-out reports no time"
+        for k in (45, 50)
+    },
+    **{
+        f"hoistdyn.results.metrics.x__phi2_columns__mutmut_{k}": _DTYPE.replace("speed", "v")
+        for k in (73, 75)
+    },
 }
 #: not killed, and not equivalent: each weakens a safeguard that no test needs (the bisection's
 #: side and bracket are tested by test_a_turn_sharper_than_a_sample_is_found_by_the_safeguard)

@@ -227,13 +227,53 @@ def test_the_phi2_read_out_alone_equals_the_full_summary(paper):
         for v in (0.1, 0.4)
         for f in ("consistent", "paper")
     ] + [hd.builtin_case("paper-on-ground").replace(hoist={"speed": v}) for v in (0.1, 0.4)]
+    # a load that leaves the ground at once (one regime only), and one that cannot within its bound
+    cases += [hd.loads_case(CASES["dashpots_lift_the_load_at_once"]), paper]
+    bounds = np.r_[np.full(len(cases) - 1, 60.0), 0.05]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        full, _ = summary_columns(cases)
-        alone, errors = summary_columns(cases, quantities="phi2")
-    assert set(alone) == set(PHI2_KEYS) and errors == [None] * len(cases)
+        full, _ = summary_columns(cases, bounds=bounds)
+        alone, errors = summary_columns(cases, quantities="phi2", bounds=bounds)
+        one = summary_columns(cases[-2:-1], quantities="phi2")[0]
+    assert set(alone) == set(PHI2_KEYS) and errors[:-1] == [None] * (len(cases) - 1)
+    assert "does not leave the ground within 0.05 s" in errors[-1]
     for key in PHI2_KEYS:
+        assert alone[key].dtype == float and np.isnan(alone[key][-1]), key
         np.testing.assert_allclose(alone[key], full[key], rtol=1e-13, atol=0, err_msg=key)
+        assert one[key] == pytest.approx(alone[key][-2], rel=1e-13)  # (alone in its batch)
     # (phi2 = max (F1 + F2) / (m g), eq. 33)
     weight = np.array([c.payload.mass * c.analysis.gravity for c in cases])
     np.testing.assert_allclose(alone["phi2"], alone["max_rope_force_sum"] / weight, rtol=1e-14)
+
+
+def test_a_summary_row_has_the_types_of_the_json():
+    """``column_row``: counts are ints, flags bools, an absent value None, per-carriage lists keep
+    a failed case's NaN, and a sweep's frequencies (padded with NaN to the batch's largest mode
+    count) lose the padding; a failed case's flag is None, not True (bool(nan) is True)."""
+    from hoistdyn.results.metrics import column_row
+
+    cols = {
+        "modes": np.array([3.0, np.nan]),
+        "landings": np.array([2.0, np.nan]),
+        "rope_went_slack": np.array([[0.0, 1.0], [np.nan, np.nan]]),
+        "frequencies_hz": np.array([[1.5, 4.0, np.nan], [np.nan, np.nan, np.nan]]),
+        "max_rope_force": np.array([[1.0, 2.0], [np.nan, np.nan]]),
+        "phi3": np.array([np.nan, np.nan]),
+        "phi2": np.array([1.25, np.nan]),
+    }
+    row = column_row(cols, 0)
+    assert row == {
+        "modes": 3,
+        "landings": 2,
+        "rope_went_slack": [False, True],
+        "frequencies_hz": [1.5, 4.0],
+        "max_rope_force": [1.0, 2.0],
+        "phi3": None,
+        "phi2": 1.25,
+    }
+    assert [type(row[k]) for k in ("modes", "landings", "phi2")] == [int, int, float]
+    assert all(type(e) is bool for e in row["rope_went_slack"])
+    failed = column_row(cols, 1)
+    assert failed["modes"] is None and failed["landings"] is None and failed["phi3"] is None
+    assert failed["rope_went_slack"] == [None, None] and failed["frequencies_hz"] == []
+    assert np.isnan(failed["phi2"]) and all(np.isnan(failed["max_rope_force"]))
