@@ -227,7 +227,8 @@ EQUIVALENT: dict[str, str] = {
         for k in (45, 50)
     },
     **{
-        f"hoistdyn.results.metrics.x__phi2_columns__mutmut_{k}": _DTYPE.replace("speed", "v")
+        f"hoistdyn.results.metrics.x__phi2_columns__mutmut_{k}": "np.asarray(v, float) -> "
+        "np.asarray(v[, None]): the three columns are float arrays already"
         for k in (73, 75)
     },
 }
