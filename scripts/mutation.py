@@ -219,6 +219,17 @@ EQUIVALENT: dict[str, str] = {
     "hoistdyn.results.metrics.xǁ_Peakǁmerge__mutmut_2": "value > best -> >=: a tie takes the later "
     "segment's instant, which ties only where two segments meet (the same instant) or at -inf (a "
     "read-out that does not count, whose time is not reported)",
+    **{
+        f"hoistdyn.results.metrics.x__field_x__mutmut_{k}": "the girder field search's first x lines "
+        "a few more or fewer: it bounds and refines every interval between its lines, so the peak is "
+        "the same to its tolerance"
+        for k in (10, 11, 16, 17, 18, 19, 20)
+    },
+    **{
+        f"hoistdyn.results.metrics.x_summary_columns__mutmut_{k}": "the default 'all' renamed: every "
+        "value but 'phi2' reads the whole summary"
+        for k in (1, 2)
+    },
     "hoistdyn.results.metrics.x__phi2_columns__mutmut_25": "the mark of a regime left out, -1 -> -2: "
     "the search leaves out every negative group",
     **{
@@ -236,6 +247,12 @@ EQUIVALENT: dict[str, str] = {
 #: side and bracket are tested by test_a_turn_sharper_than_a_sample_is_found_by_the_safeguard)
 SAFEGUARDS: dict[str, str] = {
     "hoistdyn.results.reversals.x_moment_turning_points__mutmut_44": "a bracket one sample wider",
+    **{
+        f"hoistdyn.results.metrics.x__field_x__mutmut_{k}": f"the girder field search's first x lines "
+        f"over {what} only (with the carriages): a peak in the part left out would be missed; the "
+        "deflection and the moment peak between the loads or near mid-span, inside on every tested girder"
+        for k, what in ((8, "[17 m, span]"), (9, "[0, 17 m]"))
+    },
 }
 
 

@@ -261,6 +261,11 @@ acceleration = 0.5
 [analysis]
 duration = 1.6
 """
+# the same grab letting a fifth go: the hoist load falls, the ropes stay taut (phi3 well above 0,
+# where the case above has it at 0: a slack rope's least force)
+CASES["grab_release_partial"] = CASES["grab_release_slack"].replace(
+    'name = "grab lets 65 % go after lift-off"', 'name = "grab lets 20 % go after lift-off"'
+).replace("release = { mass = 7.8e3, at = 0.6 }", "release = { mass = 2.4e3, at = 0.6 }")
 
 EXACT = [
     "lift_off_time",
@@ -406,6 +411,8 @@ def test_the_cases_exercise_what_they_are_named_for(pair):
     if name == "slack_dashpots_compliant_creep":
         a, b = ours["support_lift_off_times"]
         assert a != b and ours["lift_off_time"] == pytest.approx(max(a, b))
+    if name == "grab_release_partial":
+        assert ours["slack_events"] == 0 and 0.3 < ours["phi3"] < 1.0
     if name == "grab_release_slack":
         # the release is what brings a rope to slack: phi3 well below the code's rapid release
         assert ours["slack_events"] >= 1 and ours["phi3"] < 1 - 0.65 * 1.5
