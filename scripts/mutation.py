@@ -230,6 +230,8 @@ EQUIVALENT: dict[str, str] = {
         "value but 'phi2' reads the whole summary"
         for k in (1, 2)
     },
+    "hoistdyn.results.metrics.x__phi2_columns__mutmut_68": "a failed case's None instead of NaN: the "
+    "batch makes every column float as it assembles them (results/batch.py), None becoming NaN",
     "hoistdyn.results.metrics.x__phi2_columns__mutmut_25": "the mark of a regime left out, -1 -> -2: "
     "the search leaves out every negative group",
     **{

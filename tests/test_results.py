@@ -276,4 +276,5 @@ def test_a_summary_row_has_the_types_of_the_json():
     failed = column_row(cols, 1)
     assert failed["modes"] is None and failed["landings"] is None and failed["phi3"] is None
     assert failed["rope_went_slack"] == [None, None] and failed["frequencies_hz"] == []
-    assert np.isnan(failed["phi2"]) and all(np.isnan(failed["max_rope_force"]))
+    assert np.isnan(failed["phi2"]) and len(failed["max_rope_force"]) == 2
+    assert all(np.isnan(failed["max_rope_force"]))  # (a carriage's entry stays, as NaN)
