@@ -230,6 +230,24 @@ EQUIVALENT: dict[str, str] = {
         "value but 'phi2' reads the whole summary"
         for k in (1, 2)
     },
+    **{
+        f"hoistdyn.results.metrics.x_summary_columns__mutmut_{k}": "moment_field without the girder's "
+        "mode shapes: it computes the same shapes itself (they are passed to save that)"
+        for k in (139, 142)
+    },
+    **{
+        f"hoistdyn.results.metrics.x_summary_columns__mutmut_{k}": "the branch for a run without "
+        "release times: engine/loop.py, which makes every run, always gives them (NaN: no release); "
+        "a dead branch, to go when metrics.py next changes"
+        for k in (149, 151, 152, 153, 154)
+    },
+    "hoistdyn.results.metrics.x_summary_columns__mutmut_190": "coordinate(n + 1, 0, 1.0) -> without "
+    "the 1.0: its default scale",
+    **{
+        f"hoistdyn.results.metrics.x_summary_columns__mutmut_{k}": "the all-regimes mask as float ones "
+        "instead of booleans: used only as a truth value"
+        for k in (197, 199)
+    },
     "hoistdyn.results.metrics.x__phi2_columns__mutmut_68": "a failed case's None instead of NaN: the "
     "batch makes every column float as it assembles them (results/batch.py), None becoming NaN",
     "hoistdyn.results.metrics.x__phi2_columns__mutmut_25": "the mark of a regime left out, -1 -> -2: "
