@@ -5,6 +5,7 @@
     python scripts/mutation.py --module metrics    # one module (repeat the flag for more)
     python scripts/mutation.py --again             # only what the last run left alive (after new tests)
     python scripts/mutation.py --verify            # only rerun mutmut's timeouts, one at a time
+    python scripts/mutation.py --module metrics --check NAME ...   # rerun these alone, today's tests
     python scripts/mutation.py --report            # the score of the last runs only
 
 mutmut (configured in pyproject.toml, ``[tool.mutmut]``) makes one small change at a time in a copy
@@ -248,6 +249,21 @@ EQUIVALENT: dict[str, str] = {
         "instead of booleans: used only as a truth value"
         for k in (197, 199)
     },
+    "hoistdyn.results.metrics.x_summary_columns__mutmut_204": "F1 + F2 searched in the lifting regimes "
+    "only in the consistent form too: before lift-off the hoist load stays below m g, after it it "
+    "reaches m g at least, so the peak is the same",
+    "hoistdyn.results.metrics.x_summary_columns__mutmut_269": "the mark of a read-out left out, -1 -> "
+    "-2: the search leaves out every negative group",
+    **{
+        f"hoistdyn.results.metrics.x_summary_columns__mutmut_{k}": "the girder field searches without "
+        "their groups: each segment is certified on its own, the same maxima with more work"
+        for k in (277, 285, 297, 305)
+    },
+    **{
+        f"hoistdyn.results.metrics.x_summary_columns__mutmut_{k}": "the instant of a carriage's largest "
+        "displacement: the summary reports no such time"
+        for k in (330, 331, 332, 333, 337)
+    },
     "hoistdyn.results.metrics.x__phi2_columns__mutmut_68": "a failed case's None instead of NaN: the "
     "batch makes every column float as it assembles them (results/batch.py), None becoming NaN",
     "hoistdyn.results.metrics.x__phi2_columns__mutmut_25": "the mark of a regime left out, -1 -> -2: "
@@ -272,6 +288,12 @@ SAFEGUARDS: dict[str, str] = {
         f"over {what} only (with the carriages): a peak in the part left out would be missed; the "
         "deflection and the moment peak between the loads or near mid-span, inside on every tested girder"
         for k, what in ((8, "[17 m, span]"), (9, "[0, 17 m]"))
+    },
+    **{
+        f"hoistdyn.results.metrics.x_summary_columns__mutmut_{k}": "the girder field searches without "
+        "the carriages as kinks: their interval bounds take the field as smooth there, where its "
+        "x-derivative jumps; no tested girder's peak is missed for it"
+        for k in (278, 286, 298, 306)
     },
 }
 
@@ -316,7 +338,7 @@ def statuses(module: str) -> dict[str, str]:
     out = subprocess.run(
         [*MUTMUT, "results", "--all", "true"], capture_output=True, text=True, check=True, cwd=work
     ).stdout
-    mine = "hoistdyn." + MODULES[module][0].removesuffix(".py").replace("/", ".")
+    mine = module_of_file(module)
     found = dict(re.findall(r"^\s*(\S+__mutmut_\d+): (.+)$", out, flags=re.M))
     # mutmut run with names forgets the results of every other mutant of the file (mutmut 3.10):
     # the ledger keeps each result while its function's source is the same
@@ -333,7 +355,7 @@ def statuses(module: str) -> dict[str, str]:
     found = {name: ledger[name][0] for name in found}
     verified = _verified(module)
     return {
-        name: verified.get(name, s) if s == "timeout" else s
+        name: verified.get(name, s) if s in ("timeout", "survived") else s
         for name, s in found.items()
         if module_of(name) == mine
     }
@@ -344,12 +366,17 @@ def _verified(module: str) -> dict[str, str]:
     return json.loads(path.read_text()) if path.is_file() else {}
 
 
-def verify(module: str, children: int) -> None:
-    """Rerun each of mutmut's timeouts alone with the tests that reach its function (VERIFY_FACTOR)."""
+def verify(module: str, children: int, names: list[str] | None = None) -> None:
+    """Rerun each of mutmut's timeouts (or ``names``, with today's tests) alone with the tests that
+    reach its function (VERIFY_FACTOR); a survivor killed so keeps that while its function's source
+    is unchanged (the tests only ever get stricter)."""
     work = WORK / module
-    todo = [k for k, s in statuses(module).items() if s == "timeout" and k not in EQUIVALENT]
+    todo = names or [k for k, s in statuses(module).items() if s == "timeout" and k not in EQUIVALENT]
     if not todo:
         return
+    if names:  # (today's tests, in the copy mutmut made)
+        skip = shutil.ignore_patterns("__pycache__", ".hypothesis")
+        shutil.copytree(ROOT / "tests", work / "mutants" / "tests", ignore=skip, dirs_exist_ok=True)
     stats = json.loads((work / "mutants" / "mutmut-stats.json").read_text())
     reach, usual = stats["tests_by_mangled_function_name"], stats["duration_by_test"]
     args = tomllib.loads((work / "pyproject.toml").read_text())["tool"]["mutmut"]["pytest_add_cli_args"]
@@ -374,10 +401,14 @@ def verify(module: str, children: int) -> None:
     verified = _verified(module)
     with concurrent.futures.ThreadPoolExecutor(children) as pool:
         for name, s in zip(todo, pool.map(rerun, todo)):
-            print(f"  {name}: timeout, rerun alone: {s}", flush=True)
+            print(f"  {name}: rerun alone: {s}", flush=True)
             verified[name] = s
             # (after each: a run stopped early keeps what it verified)
             (work / "verified.json").write_text(json.dumps(verified, indent=1, sort_keys=True))
+
+
+def module_of_file(module: str) -> str:
+    return "hoistdyn." + MODULES[module][0].removesuffix(".py").replace("/", ".")
 
 
 def module_of(name: str) -> str:
@@ -438,10 +469,16 @@ def main() -> int:
         help="run only the mutants the last run left alive or did not reach (after new tests)",
     )
     p.add_argument("--verify", action="store_true", help="only rerun the timeouts of the last runs alone")
+    p.add_argument("--check", nargs="+", metavar="NAME", help="rerun these mutants alone with today's tests")
     p.add_argument("--max-children", type=int, default=os.cpu_count() or 1)
     args = p.parse_args()
     modules = args.module or list(MODULES)
-    for module in [] if args.report else modules:
+    if args.check:
+        for module in modules:
+            verify(
+                module, args.max_children, [k for k in args.check if module_of(k) == module_of_file(module)]
+            )
+    for module in [] if args.report or args.check else modules:
         if not args.verify:
             # (mutmut re-tests every mutant whose function or tests changed, killed or not: --again
             # names the ones left alive, so that the killed ones are not run again)

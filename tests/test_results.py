@@ -241,6 +241,14 @@ def test_the_phi2_read_out_alone_equals_the_full_summary(paper):
         assert alone[key].dtype == float and np.isnan(alone[key][-1]), key
         np.testing.assert_allclose(alone[key], full[key], rtol=1e-13, atol=0, err_msg=key)
         assert one[key] == pytest.approx(alone[key][-2], rel=1e-13)  # (alone in its batch)
+    # the whole summary of a batch whose cases change regime at different instants, case by case as
+    # each alone (the peaks are merged per case over the segments each case is in)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for b, case in enumerate(cases[:-1]):
+            single = summary_columns([case])[0]
+            for key, v in full.items():
+                np.testing.assert_allclose(v[b], single[key][0], rtol=1e-9, atol=1e-12, err_msg=key)
     # (phi2 = max (F1 + F2) / (m g), eq. 33)
     weight = np.array([c.payload.mass * c.analysis.gravity for c in cases])
     np.testing.assert_allclose(alone["phi2"], alone["max_rope_force_sum"] / weight, rtol=1e-14)
