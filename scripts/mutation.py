@@ -383,9 +383,11 @@ def verify(module: str, children: int, names: list[str] | None = None) -> None:
     env = {**_environment(), "PYTHONPATH": "src"}
 
     def rerun(name: str) -> str:
-        tests = sorted(reach.get(name.rsplit("__mutmut_", 1)[0], ()))
+        # (named: the module's whole selection, for mutmut's map of the tests that reach a
+        # function knows only the tests of its own run)
+        tests = MODULES[module][1] if names else sorted(reach.get(name.rsplit("__mutmut_", 1)[0], ()))
         run = [sys.executable, "-m", "pytest", "-x", "-q", *args, *tests]
-        limit = VERIFY_SLACK + VERIFY_FACTOR * sum(usual.get(t, 0.0) for t in tests)
+        limit = VERIFY_SLACK + VERIFY_FACTOR * sum(v for t, v in usual.items() if t.startswith(tuple(tests)))
         try:
             done = subprocess.run(
                 run,
