@@ -371,10 +371,13 @@ def verify(module: str, children: int, names: list[str] | None = None) -> None:
     reach its function (VERIFY_FACTOR); a survivor killed so keeps that while its function's source
     is unchanged (the tests only ever get stricter)."""
     work = WORK / module
-    todo = names or [k for k, s in statuses(module).items() if s == "timeout" and k not in EQUIVALENT]
+    if names is None:
+        todo = [k for k, s in statuses(module).items() if s == "timeout" and k not in EQUIVALENT]
+    else:
+        todo = names
     if not todo:
         return
-    if names:  # (today's tests, in the copy mutmut made)
+    if names is not None:  # (today's tests, in the copy mutmut made)
         skip = shutil.ignore_patterns("__pycache__", ".hypothesis")
         shutil.copytree(ROOT / "tests", work / "mutants" / "tests", ignore=skip, dirs_exist_ok=True)
     stats = json.loads((work / "mutants" / "mutmut-stats.json").read_text())
@@ -385,9 +388,13 @@ def verify(module: str, children: int, names: list[str] | None = None) -> None:
     def rerun(name: str) -> str:
         # (named: the module's whole selection, for mutmut's map of the tests that reach a
         # function knows only the tests of its own run)
-        tests = MODULES[module][1] if names else sorted(reach.get(name.rsplit("__mutmut_", 1)[0], ()))
+        tests = (
+            MODULES[module][1] if names is not None else sorted(reach.get(name.rsplit("__mutmut_", 1)[0], ()))
+        )
         run = [sys.executable, "-m", "pytest", "-x", "-q", *args, *tests]
-        limit = VERIFY_SLACK + VERIFY_FACTOR * sum(v for t, v in usual.items() if t.startswith(tuple(tests)))
+        # (a test's id, or every test of a file)
+        usual_time = sum(v for t, v in usual.items() if t in tests or t.split("::")[0] in tests)
+        limit = VERIFY_SLACK + VERIFY_FACTOR * usual_time
         try:
             done = subprocess.run(
                 run,

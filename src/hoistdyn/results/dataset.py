@@ -54,12 +54,11 @@ def to_dataset(traj: Trajectory, output: OutputGrid, positions: int = DATASET_PO
     ground = case.ground.kind
     starts = np.array([a for a, _, _ in traj.regimes])
     which = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, len(starts) - 1)
-    # (linear ropes carry load in every regime: the engine does not track their taut flags)
-    linear = not traj.run.model.tension_only
-    regimes = [
-        traj.regimes[k][2]._replace(**dict.fromkeys(("taut_1", "taut_2"), True) if linear else {})
-        for k in which
-    ]
+    # each regime with its ropes as the model acts on them (linear ropes, whose taut flags the engine
+    # does not track, always taut), once per regime
+    md = traj.run.model
+    acting = [r._replace(**dict(zip(("taut_1", "taut_2"), md.taut(r)))) for _, _, r in traj.regimes]
+    regimes = [acting[k] for k in which]
     taut = np.array([r.taut for r in regimes], bool)
     contact = np.array([(r.hold, r.hold) if ground == "release" else r.contact for r in regimes], bool)
 
