@@ -59,7 +59,13 @@ MODULES: dict[str, tuple[str, list[str]]] = {
     "reversals": ("results/reversals.py", ["tests/test_fatigue.py"]),
     "loop": (
         "engine/loop.py",
-        ["tests/test_engine_errors.py", "tests/test_contact.py", "tests/test_lift_off_reference.py"],
+        [
+            "tests/test_engine_errors.py",
+            "tests/test_contact.py",
+            "tests/test_lift_off_reference.py",
+            "tests/test_paper_reference.py",  # (the paper formulation's restart at lift-off)
+            "tests/test_dynamics.py::test_energy_balance_with_plastic_landings",  # (the impacts' loss)
+        ],
     ),
     "metrics": (
         "results/metrics.py",

@@ -2,7 +2,7 @@ import os
 
 import numpy as np
 import pytest
-from hypothesis import settings
+from hypothesis import Phase, settings
 
 import hoistdyn as hd
 import shared
@@ -10,7 +10,12 @@ import shared
 # CI draws the same examples on every run (a failure there is reproducible); a local run explores
 settings.register_profile("ci", derandomize=True, print_blob=True)
 settings.register_profile("dev", print_blob=True)
-settings.load_profile("ci" if os.environ.get("CI") else "dev")
+# mutation testing (scripts/mutation.py) needs only whether a test fails: no shrinking of a failure
+settings.register_profile("mutation", derandomize=True, phases=[Phase.explicit, Phase.reuse, Phase.generate])
+if os.environ.get("HOISTDYN_MUTATION"):
+    settings.load_profile("mutation")
+else:
+    settings.load_profile("ci" if os.environ.get("CI") else "dev")
 
 
 @pytest.fixture(scope=shared.session)

@@ -147,3 +147,128 @@ def test_no_support_goes_below_the_ground_and_phi2_converges_with_the_modes(
         assert _lowest_support(r, t) >= -1e-9
         phi2.append(r.summary["phi2"])
     assert abs(phi2[1] - phi2[0]) < 5e-3
+
+
+# -- the impact law alone (engine.loop.impact_velocities), against Newton's law of impact -----------
+
+
+def _impact(m, inertia, centre, supports, e, rates, landing, closed):
+    """The engine's impact of the FAST crane's girder with this payload: (post rates (2,) of the
+    payload [m/s, rad/s], support impulses [N s] (2,), energy lost [J], parting (2,), the model)."""
+    from hoistdyn.engine.loop import impact_velocities
+    from hoistdyn.model.crane import crane_model
+    from hoistdyn.model.modes import beam_modes
+
+    case = hd.loads_case(FAST).replace(
+        payload={"mass": m, "rotary_inertia": inertia, "centre": centre},
+        ground={"supports": list(supports), "restitution": e},
+    )
+    model = crane_model([case], beam_modes(case))
+    n, lb = model.n, case.beam.span
+    zd = np.zeros((1, model.nz))
+    zd[0, :n] = np.linspace(0.1, 0.3, n)  # girder rates: an impact must leave them as they are
+    zd[0, n:] = rates[0] / lb, rates[1]  # eta = y / l_b; theta in rad
+    out, loss, parting = impact_velocities(model, zd, np.array([closed]), np.array([landing]))
+    np.testing.assert_array_equal(out[0, :n], zd[0, :n])
+    post = np.array([out[0, n] * lb, out[0, n + 1]])
+    # the impulse from the change of momentum [N s]: m dy' = P_a + P_b, I dtheta' = sum (x_c - x_s) P_s
+    arms = centre - np.asarray(supports)
+    impulse = np.linalg.solve(
+        np.array([[1.0, 1.0], arms]), [m * (post[0] - rates[0]), inertia * (post[1] - rates[1])]
+    )
+    return post, impulse, loss[0], parting[0]
+
+
+def _point_rates(rates, centre, supports):
+    return np.array([rates[0] + (centre - x) * rates[1] for x in supports])
+
+
+@settings(max_examples=60, deadline=None, derandomize=True)
+@given(
+    m=st.floats(2e3, 5e4),
+    radius=st.floats(0.3, 2.0),
+    centre=st.floats(3.0, 5.0),
+    a=st.floats(-1.5, -0.2),
+    b=st.floats(0.2, 1.5),
+    e=st.sampled_from([0.0, 0.3, 0.6, 0.95]),
+    down=st.floats(0.01, 1.0),
+    spin=st.floats(-0.5, 0.5),
+    pattern=st.sampled_from(
+        ["a lands, b open", "b lands, a open", "both land", "a lands, b stands", "b lands, a stands"]
+    ),
+    scale=st.sampled_from([1e-7, 1.0, 1e3]),
+)
+def test_an_impact_obeys_newtons_law_at_every_support(m, radius, centre, a, b, e, down, spin, pattern, scale):
+    """Newton's impact law with unilateral supports (LIFT-OFF-PHYSICS "Ground"), checked from the
+    post-impact rates alone: each support's impulse is >= 0 and acts only where it touches; a landing
+    support leaves at >= -e times its approach rate, and at exactly that where it is pushed; a support
+    that stands stays on the ground (rate >= 0), and at rest where it is pushed; the momentum balance
+    gives the impulses; the energy lost is the kinetic energy's fall [J] (by hand from m and I); and
+    the law is the same at every speed (homogeneous of degree 1, the loss of degree 2)."""
+    supports = (centre + a, centre + b)
+    inertia = m * radius**2
+    landing = [
+        pattern.startswith("a") or pattern == "both land",
+        pattern.startswith("b") or pattern == "both land",
+    ]
+    closed = [pattern == "b lands, a stands", pattern == "a lands, b stands"]
+    # rates that bring every landing support down and leave a standing one at rest
+    # (y' + (x_c - x_s) w at each support point; solved for the pattern)
+    if all(landing):
+        rates = np.array([-down, spin * down])
+    else:
+        s = supports[0] if closed[0] else supports[1] if closed[1] else None
+        w = spin if s is None else down  # about the standing support: y' = -(x_c - x_s) w
+        y = -down if s is None else -(centre - s) * w
+        rates = np.array([y, w])
+        p = _point_rates(rates, centre, supports)
+        if s is not None and p[landing.index(True)] >= 0:
+            rates = -rates  # (turn the rotation so that the landing support comes down)
+    p0 = _point_rates(rates, centre, supports)
+    for i in range(2):
+        if landing[i] and p0[i] >= 0:
+            return  # (a spin that lifts the landing support: not a landing)
+    rates = rates * scale
+    post, impulse, loss, parting = _impact(m, inertia, centre, supports, e, rates, landing, closed)
+    p0, p1 = _point_rates(rates, centre, supports), _point_rates(post, centre, supports)
+    unit = m * np.abs(rates).max() * (1 + radius)  # a momentum scale [N s]
+    tol, vtol = 1e-9 * unit, 1e-9 * np.abs(p0).max()
+    involved = np.array(landing) | np.array(closed)
+    for i in range(2):
+        assert impulse[i] >= -tol
+        if not involved[i]:
+            assert abs(impulse[i]) <= tol
+            continue
+        least = -e * p0[i] if landing[i] else 0.0
+        assert p1[i] >= least - vtol
+        if impulse[i] > tol:  # pushed: exactly the law's rate (complementarity)
+            assert p1[i] == pytest.approx(least, abs=vtol)
+        # parting: the support leaves the ground after the impulse
+        assert parting[i] == (p1[i] > 1e-6 * np.abs(p0).max())
+    # the energy lost [J]: the kinetic energy's fall, by hand
+    ke = lambda r: 0.5 * m * r[0] ** 2 + 0.5 * inertia * r[1] ** 2  # noqa: E731
+    assert loss == pytest.approx(ke(rates) - ke(post), rel=1e-9, abs=1e-12 * ke(rates))
+    assert loss >= -1e-12 * ke(rates)
+    # the same impact at another speed: rates in proportion, loss as the square
+    k = 1e-5
+    post_k, _, loss_k, parting_k = _impact(m, inertia, centre, supports, e, k * rates, landing, closed)
+    np.testing.assert_allclose(post_k, k * post, rtol=1e-9, atol=1e-12 * k * np.abs(rates).max())
+    assert loss_k == pytest.approx(k * k * loss, rel=1e-7, abs=1e-12 * ke(rates) * k * k)
+    np.testing.assert_array_equal(parting_k, parting)
+
+
+def test_a_single_support_landing_has_the_closed_form():
+    """One support lands, the other is off the ground: the impulse P = (1 + e) m_eff v_approach with
+    the effective mass 1 / m_eff = 1/m + (x_c - x_s)^2 / I, and the energy lost (1 - e^2) m_eff v^2 / 2."""
+    m, inertia, centre, supports = 1.0e4, 3858.147737660799, 4.3, (2.0, 5.7)
+    for e in (0.0, 0.6):
+        rates = np.array([-0.2, 0.05])  # support b: -0.2 + (4.3 - 5.7) 0.05 = -0.27 m/s
+        v = -0.27
+        post, impulse, loss, parting = _impact(
+            m, inertia, centre, supports, e, rates, [False, True], [False, False]
+        )
+        m_eff = 1.0 / (1.0 / m + (centre - supports[1]) ** 2 / inertia)
+        assert impulse[1] == pytest.approx(-(1 + e) * m_eff * v, rel=1e-12)
+        assert impulse[0] == pytest.approx(0.0, abs=1e-9)
+        assert loss == pytest.approx(0.5 * (1 - e * e) * m_eff * v * v, rel=1e-12)
+        assert list(parting) == [False, e > 0]

@@ -35,7 +35,13 @@ def test_no_lift_off_within_the_bound():
     """The paper case lifts off at 0.17 s: a bound of 0.05 s ends it with the no-lift-off words."""
     run = _run([hd.paper_case(), hd.paper_case()], bounds=np.array([0.05, 10.0]))
     assert run.errors[0] == loop.no_lift_off_message(0.05)
-    assert "does not leave the ground within 0.05 s" in run.errors[0]
+    # the words a user reads: what happened, and the two usual causes
+    for words in (
+        "the payload does not leave the ground within 0.05 s: the ropes cannot lift it",
+        "the paper formulation's eq. 21 with ropes stiffer than the girder never reaches the payload weight",
+        "or the hoist creeps too slowly",
+    ):
+        assert words in run.errors[0]
     assert run.errors[1] is None and run.lift_off_time[1] == pytest.approx(
         hd.simulate(hd.paper_case()).lift_off_time
     )

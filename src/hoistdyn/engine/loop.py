@@ -86,10 +86,6 @@ class Run:
         return sorted(out, key=lambda sr: sr[0].t0[sr[1]])
 
 
-def _regime_array(regimes: NDArray) -> list[Regime]:
-    return [Regime(*map(bool, r)) for r in regimes]
-
-
 def initial_regime(model: CraneModel) -> NDArray:
     """At t = 0: the release hold on (release model), every support in contact, ropes to be settled."""
     B = model.B
@@ -378,7 +374,7 @@ def impact_velocities(model: CraneModel, zd: NDArray, closed: NDArray, landing: 
         inv_W = G[b] * inv[None, :]
         W = inv_W @ G[b].T
         pm = G[b] @ v
-        e = model.restitution[b] if model.restitution is not None else 0.0
+        e = model.restitution[b]  # (a rigid ground's model always has it: 0 plastic)
         involved = np.flatnonzero(landing[b] | closed[b])
         target = np.where(landing[b], -e * pm, 0.0)
         # tiny approach rates (a bounce that has died out) land plastically: no Zeno sequence (a
