@@ -263,9 +263,11 @@ duration = 1.6
 """
 # the same grab letting a fifth go: the hoist load falls, the ropes stay taut (phi3 well above 0,
 # where the case above has it at 0: a slack rope's least force)
-CASES["grab_release_partial"] = CASES["grab_release_slack"].replace(
-    'name = "grab lets 65 % go after lift-off"', 'name = "grab lets 20 % go after lift-off"'
-).replace("release = { mass = 7.8e3, at = 0.6 }", "release = { mass = 2.4e3, at = 0.6 }")
+CASES["grab_release_partial"] = (
+    CASES["grab_release_slack"]
+    .replace('name = "grab lets 65 % go after lift-off"', 'name = "grab lets 20 % go after lift-off"')
+    .replace("release = { mass = 7.8e3, at = 0.6 }", "release = { mass = 2.4e3, at = 0.6 }")
+)
 
 EXACT = [
     "lift_off_time",
