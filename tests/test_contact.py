@@ -272,3 +272,26 @@ def test_a_single_support_landing_has_the_closed_form():
         assert impulse[0] == pytest.approx(0.0, abs=1e-9)
         assert loss == pytest.approx(0.5 * (1 - e * e) * m_eff * v * v, rel=1e-12)
         assert list(parting) == [False, e > 0]
+
+
+def test_a_creep_until_lift_off_ends_at_once_when_the_dashpots_lift_the_load_at_t_0():
+    """The rope dashpots' pull c v takes a light load off both supports at t = 0, even at the creep
+    speed (0.24 of 0.25 m/s): lift-off is at once, so the creep until lift-off ends there (EN 13001-2 HD3: the creep
+    lasts until the load is lifted) and the lift is the same lift as at full speed from t = 0, to
+    roundoff (every summary quantity); the hoist runs at rated speed from t = 0 on."""
+    at_once = CASES["dashpots_lift_the_load_at_once"]
+    rated = hd.simulate(hd.loads_case(at_once))
+    creep = hd.simulate(
+        hd.loads_case(
+            at_once.replace("speed = 0.25", 'speed = 0.25\ncreep_speed = 0.24\ncreep = "until-lift-off"')
+        )
+    )
+    assert creep.case.hoist.creep_speed == 0.24 and creep.lift_off_time == 0.0
+    t = np.linspace(0.0, creep.trajectory.end_time, 7)[1:]
+    np.testing.assert_allclose(creep.trajectory.hoist_speed(t), 0.25, rtol=1e-12)
+    compared = 0
+    for key, value in rated.summary.items():
+        if isinstance(value, float) or (isinstance(value, list) and isinstance(value[0], float)):
+            np.testing.assert_allclose(creep.summary[key], value, rtol=1e-12, atol=1e-12, err_msg=key)
+            compared += 1
+    assert compared >= 30
