@@ -85,6 +85,7 @@ VERIFY_FACTOR, VERIFY_SLACK = 10.0, 60.0
 
 #: mutants that change nothing observable, with why (names as ``mutmut results`` prints them)
 _DTYPE = "np.asarray(speed, float) -> np.asarray(speed[, None]): a float multiply follows"
+_L = "hoistdyn.engine.loop.x_"  # (the engine loop's mutants)
 EQUIVALENT: dict[str, str] = {
     "hoistdyn.studies.codes.x_hoisting_class_of__mutmut_1": "default 'HD1' renamed: every class but "
     "HD3/HD5 takes Table 2A's phi2,min, so an unknown name acts as HD1",
@@ -283,6 +284,60 @@ EQUIVALENT: dict[str, str] = {
         f"hoistdyn.results.metrics.x__phi2_columns__mutmut_{k}": "np.asarray(v, float) -> "
         "np.asarray(v[, None]): the three columns are float arrays already"
         for k in (73, 75)
+    },
+    # -- engine/loop.py ---------------------------------------------------------------------------
+    **{
+        f"{_L}initial_regime__mutmut_{k}": "the ropes' state at t = 0 changed, or a sixth column: the "
+        "ropes are tied at t = 0, and settle() chooses their state from their event functions (one "
+        "candidate is consistent at a state at rest)"
+        for k in (18, 19, 20, 21)
+    },
+    f"{_L}initial_regime__mutmut_16": "r[:, 1:4] = True: column 3 is set True on the next line anyway",
+    **{
+        f"{_L}run__mutmut_{k}": "releases[:, 1] (the mass after the release) for releases[:, 0] (its "
+        "delay): both are NaN or both are set (results/batch.py _releases)"
+        for k in (16, 167)
+    },
+    **{
+        f"{_L}run__mutmut_{k}": "np.zeros(B, int) / np.asarray(x, float) without its dtype: "
+        "float counters and float inputs give the same numbers (the JSON row makes counts int)"
+        for k in (19, 21, 59, 61, 69, 71, 86, 88, 91, 93, 97, 99, 102, 104, 262, 264)
+    },
+    f"{_L}run__mutmut_148": "tied[:, 3:6]: the regime has five columns",
+    f"{_L}run__mutmut_237": "tie0[:, 3:6]: the regime has five columns",
+    f"{_L}initial_regime__mutmut_20": "r[:, 3:6]: the regime has five columns",
+    f"{_L}run__mutmut_153": "supports tied at t = 0 on every ground: a compliant support at t = 0 is "
+    "compressed by its share (delta0 > 0), so settle() keeps it closed; the release model has none",
+    f"{_L}run__mutmut_154": "reg[:, 2:3] for reg[:, 1:3] at t = 0: both supports are closed then",
+    f"{_L}run__mutmut_184": "reg[:, 2:3] for reg[:, 1:3] at t = 0: both supports are closed then",
+    f"{_L}run__mutmut_218": "a drive without a creep until lift-off given a creep end at t = 0: its "
+    "pieces and speed do not depend on it (model/drive.py)",
+    **{
+        f"{_L}run__mutmut_{k}": "the ropes not re-tied after the dashpots lift the load at t = 0: the "
+        "ropes that lifted it are taut, and the drive's next speed (the end of a creep) is faster, "
+        "so they stay taut (test_a_creep_until_lift_off_ends_at_once_when_the_dashpots_lift_the_load_at_t_0)"
+        for k in (235, 236, 238)
+    },
+    f"{_L}impact_velocities__mutmut_22": "inv = 2 / m: W doubles, the impulses halve, the rates change "
+    "by the same M^-1 G^T lambda",
+    f"{_L}impact_velocities__mutmut_40": "a standing support's target 1 instead of 0: its rate is 0 to "
+    "roundoff, below the plastic cut-off, which sets the target to 0 on the next line",
+    **{
+        f"{_L}impact_velocities__mutmut_{k}": "a comparison made strict, or not, at an exact float"
+        for k in (49, 84, 93, 95, 115)
+    },
+    f"{_L}impact_velocities__mutmut_61": "2 << n subsets for 1 << n: the larger k repeat the same "
+    "subsets after the solution is found",
+    **{
+        f"{_L}impact_velocities__mutmut_{k}": "negative impulses accepted: with two supports the "
+        "subsets are tried smallest first, and a single landing support's impulse is > 0, a standing "
+        "one's 0; a pair is tried last, only when no single one solves the law, so its impulses are >= 0"
+        for k in (85, 87)
+    },
+    **{
+        f"{_L}impact_velocities__mutmut_{k}": "the fallback when no set of supports solves the law: "
+        "unreachable (the law's complementarity problem with W positive definite always has a solution)"
+        for k in (108, 109, 110)
     },
 }
 #: not killed, and not equivalent: each weakens a safeguard that no test needs (the bisection's
