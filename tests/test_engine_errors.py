@@ -59,6 +59,18 @@ def test_the_chattering_guard_ends_the_case_and_spares_the_batch(monkeypatch):
     assert run.lift_off_time[1] == alone  # the case beside the failing one, as a single run computes it
 
 
+def test_the_chattering_guard_counts_each_regime_once(monkeypatch):
+    """The bouncing lift has 34 regimes, so it switches regime 33 times: it passes with
+    MAX_SEGMENTS = 33 and fails with 32 (a guard that counts a regime twice, or fires at its limit,
+    would stop lifts that are within it)."""
+    assert len(hd.simulate(BOUNCING).trajectory.regimes) == 34
+    monkeypatch.setattr(loop, "MAX_SEGMENTS", 33)
+    assert hd.simulate(BOUNCING).summary["landings"] >= 10
+    monkeypatch.setattr(loop, "MAX_SEGMENTS", 32)
+    with pytest.raises(hd.SimulationError, match="more than 32 times"):
+        hd.simulate(BOUNCING)
+
+
 def test_the_guard_on_regimes_of_zero_length(monkeypatch):
     """nzero counts the regimes in a row that end where they start; -1 makes any regime count, so
     the case ends with the first (support a opens at 0.1215 s)."""
