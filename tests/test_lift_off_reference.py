@@ -226,6 +226,12 @@ CASES["light_load_dashpot_pulls_support_off"] = _LIGHT
 # (the second rope is the right one, at 5.7 m)
 _AT = _LIGHT.rindex("slack = 0.0")
 CASES["light_load_dashpot_pulls_support_off_at_taut"] = _LIGHT[:_AT] + "slack = 0.004" + _LIGHT[_AT + 11 :]
+# a timed creep (HD2) whose end steps the speed from 0.02 to 0.25 m/s: the step jumps the dashpots'
+# pull by c dv at that instant, which takes the far support off the ground at once (a drive
+# breakpoint that changes the regime)
+CASES["timed_creep_step_pulls_support_off"] = _LIGHT.replace(
+    "speed = 0.133", "speed = 0.25\ncreep_speed = 0.02\ncreep = 0.01"
+)
 # lighter still and faster: the dashpots' pull c v exceeds both supports' shares at t = 0 and the
 # load leaves the ground at once (t1 = 0)
 CASES["dashpots_lift_the_load_at_once"] = _LIGHT.replace(
@@ -418,6 +424,10 @@ def test_the_cases_exercise_what_they_are_named_for(pair):
     if name == "grab_release_slack":
         # the release is what brings a rope to slack: phi3 well below the code's rapid release
         assert ours["slack_events"] >= 1 and ours["phi3"] < 1 - 0.65 * 1.5
+    if name == "timed_creep_step_pulls_support_off":
+        # support b leaves the ground at the creep's end, a itself later
+        assert ours["support_lift_off_times"][1] == pytest.approx(0.01, abs=1e-12)
+        assert ours["support_lift_off_times"][0] > 0.0101
     if name == "dashpots_lift_the_load_at_once":
         assert ours["lift_off_time"] == 0.0 and ours["support_lift_off_times"] == [0.0, 0.0]
     if name == "light_load_dashpot_pulls_support_off":
