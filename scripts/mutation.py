@@ -339,10 +339,34 @@ EQUIVALENT: dict[str, str] = {
         "unreachable (the law's complementarity problem with W positive definite always has a solution)"
         for k in (108, 109, 110)
     },
+    **{
+        f"{_L}run__mutmut_{k}": "break for continue in the round over the regime groups: the groups left "
+        "are taken through the same regime in the next round (their state has not moved)"
+        for k in (340, 465)
+    },
+    f"{_L}run__mutmut_286": "the damped and undamped groups' labels swapped: the label only keeps them "
+    "apart, each is still solved as its own group",
+    **{f"{_L}run__mutmut_{k}": "a comparison made strict, or not, at an exact float" for k in (397, 406)},
 }
 #: not killed, and not equivalent: each weakens a safeguard that no test needs (the bisection's
 #: side and bracket are tested by test_a_turn_sharper_than_a_sample_is_found_by_the_safeguard)
 SAFEGUARDS: dict[str, str] = {
+    **{
+        f"{_L}run__mutmut_{k}": "the count of regimes of zero length in a row: no tested lift has one "
+        "(settle() decides a tie by the next derivative); the guard itself is tested at its limit -1 "
+        "(test_the_guard_on_regimes_of_zero_length)"
+        for k in (361, 362, 367, 368, 374, 375, 376, 377, 442)
+    },
+    **{
+        f"{_L}run__mutmut_{k}": "the tolerance within which two events fire at once, looser or tighter: "
+        "an event fired too early is undone by settle() (its function is not at 0)"
+        for k in (387, 388, 389, 394)
+    },
+    **{
+        f"{_L}run__mutmut_{k}": "the tolerance of the end of the simulated time, 1e-12 of it: the last "
+        "regime ends there to roundoff"
+        for k in (408, 414)
+    },
     "hoistdyn.results.reversals.x_moment_turning_points__mutmut_44": "a bracket one sample wider",
     **{
         f"hoistdyn.results.metrics.x__field_x__mutmut_{k}": f"the girder field search's first x lines "
