@@ -344,6 +344,12 @@ EQUIVALENT: dict[str, str] = {
         "are taken through the same regime in the next round (their state has not moved)"
         for k in (340, 465)
     },
+    f"{_L}run__mutmut_480": "tie[brk, 3:6]: the regime has five columns",
+    f"{_L}run__mutmut_450": "~done | fired for ~done & fired: a case not done that no event ended is a "
+    "drive breakpoint or a release (brk) anyway, and a done case's new regime is never used",
+    f"{_L}run__mutmut_456": "every case that an event ended also re-ties its ropes (and a rigid ground "
+    "its closed supports): settle() keeps an element's state where its event function says so",
+    f"{_L}run__mutmut_474": "= for |= over the events: each element has one event function in a regime",
     f"{_L}run__mutmut_286": "the damped and undamped groups' labels swapped: the label only keeps them "
     "apart, each is still solved as its own group",
     **{f"{_L}run__mutmut_{k}": "a comparison made strict, or not, at an exact float" for k in (397, 406)},

@@ -226,6 +226,12 @@ CASES["light_load_dashpot_pulls_support_off"] = _LIGHT
 # (the second rope is the right one, at 5.7 m)
 _AT = _LIGHT.rindex("slack = 0.0")
 CASES["light_load_dashpot_pulls_support_off_at_taut"] = _LIGHT[:_AT] + "slack = 0.004" + _LIGHT[_AT + 11 :]
+# its mirror: the slack in the left rope and the load near the right carriage, so that the rope
+# that takes up its slack (and pulls support a off at that instant) is the first
+_LEFT = _LIGHT.index("slack = 0.0")
+CASES["light_load_dashpot_pulls_support_off_at_taut_left"] = (
+    _LIGHT[:_LEFT] + "slack = 0.004" + _LIGHT[_LEFT + 11 :]
+).replace("centre = 2.5", "centre = 5.2")
 # a timed creep (HD2) whose end steps the speed from 0.02 to 0.25 m/s: the step jumps the dashpots'
 # pull by c dv at that instant, which takes the far support off the ground at once (a drive
 # breakpoint that changes the regime)
@@ -424,6 +430,10 @@ def test_the_cases_exercise_what_they_are_named_for(pair):
     if name == "grab_release_slack":
         # the release is what brings a rope to slack: phi3 well below the code's rapid release
         assert ours["slack_events"] >= 1 and ours["phi3"] < 1 - 0.65 * 1.5
+    if name == "light_load_dashpot_pulls_support_off_at_taut_left":
+        # support b leaves first; support a when the left rope takes up its slack, and with it the load
+        b_off, a_off = ours["support_lift_off_times"][1], ours["support_lift_off_times"][0]
+        assert b_off < a_off == ours["lift_off_time"]
     if name == "timed_creep_step_pulls_support_off":
         # support b leaves the ground at the creep's end, a itself later
         assert ours["support_lift_off_times"][1] == pytest.approx(0.01, abs=1e-12)
