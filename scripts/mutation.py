@@ -65,6 +65,8 @@ MODULES: dict[str, tuple[str, list[str]]] = {
             "tests/test_lift_off_reference.py",
             "tests/test_paper_reference.py",  # (the paper formulation's restart at lift-off)
             "tests/test_dynamics.py::test_energy_balance_with_plastic_landings",  # (the impacts' loss)
+            # (a batch whose cases change regime at different instants, case by case against each alone)
+            "tests/test_results.py::test_the_phi2_read_out_alone_equals_the_full_summary",
         ],
     ),
     "metrics": (
@@ -347,8 +349,6 @@ EQUIVALENT: dict[str, str] = {
     f"{_L}run__mutmut_480": "tie[brk, 3:6]: the regime has five columns",
     f"{_L}run__mutmut_450": "~done | fired for ~done & fired: a case not done that no event ended is a "
     "drive breakpoint or a release (brk) anyway, and a done case's new regime is never used",
-    f"{_L}run__mutmut_456": "every case that an event ended also re-ties its ropes (and a rigid ground "
-    "its closed supports): settle() keeps an element's state where its event function says so",
     f"{_L}run__mutmut_474": "= for |= over the events: each element has one event function in a regime",
     f"{_L}run__mutmut_286": "the damped and undamped groups' labels swapped: the label only keeps them "
     "apart, each is still solved as its own group",
