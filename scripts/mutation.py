@@ -64,7 +64,7 @@ MODULES: dict[str, tuple[str, list[str]]] = {
             "tests/test_contact.py",
             "tests/test_lift_off_reference.py",
             "tests/test_paper_reference.py",  # (the paper formulation's restart at lift-off)
-            "tests/test_dynamics.py::test_energy_balance_with_plastic_landings",  # (the impacts' loss)
+            "tests/test_dynamics.py::test_energy_balance_with_landings",  # (the impacts' loss)
             # (a batch whose cases change regime at different instants, case by case against each alone)
             "tests/test_results.py::test_the_phi2_read_out_alone_equals_the_full_summary",
         ],

@@ -416,14 +416,16 @@ def test_acceleration_and_creep_profiles():
     assert t1 == pytest.approx(creep_alone["lift_off_time"], rel=1e-12)
 
 
-def test_energy_balance_with_plastic_landings():
-    """A fast hoist whose slack rope lets the payload come down onto the rigid ground again: the
-    kinetic energy the plastic impacts take (the engine's impact record) closes the balance (1e-6)."""
+@pytest.mark.parametrize("name", ["fast_hoist_plastic_landing", "fast_hoist_bouncing_landing"])
+def test_energy_balance_with_landings(name):
+    """A fast hoist whose slack rope lets the payload come down onto the rigid ground again, landing
+    once (plastic) or bouncing some twenty times (restitution 0.6): the kinetic energy the impacts
+    take (the engine's impact record, summed over them) closes the balance (1e-6)."""
     from test_lift_off_reference import CASES
 
-    case = hd.loads_case(CASES["fast_hoist_plastic_landing"])
+    case = hd.loads_case(CASES[name])
     traj = hd.simulate(case).trajectory
-    assert traj.run.landings[0] >= 1 and traj.run.impact_energy[0] > 0
+    assert traj.run.landings[0] >= (10 if "bouncing" in name else 1) and traj.run.impact_energy[0] > 0
     e0 = _energy(traj, np.array([0.0]))[0]
     t_land = traj.run.first_landing_time[0]
     work = _integral(traj, _work(traj), traj.end_time)
