@@ -205,6 +205,16 @@ CASES["rigid_recontact_before_lift_off"] = (
     .replace("speed = 0.8030316469675963", "speed = 0.17014252650594403")
     .replace("plastic landing", "re-contact before lift-off")
 )
+# the same with restitution 0.5: support b bounces off the ground while support a stands (an impact
+# on one support with the other closed, before lift-off)
+CASES["rigid_recontact_bounce_before_lift_off"] = (
+    CASES["rigid_recontact_before_lift_off"]
+    .replace(
+        "supports = [2.410018390374278, 6.734524530170503]",
+        "supports = [2.410018390374278, 6.734524530170503]\nrestitution = 0.5",
+    )
+    .replace("re-contact before lift-off", "a bounce before lift-off")
+)
 # the paper's crane with its linear ropes (no event after the release: the reference's path without
 # events)
 CASES["release_linear_ropes"] = hd.paper_case_text().replace(
