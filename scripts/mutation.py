@@ -346,7 +346,10 @@ EQUIVALENT: dict[str, str] = {
         "are taken through the same regime in the next round (their state has not moved)"
         for k in (340, 465)
     },
-    f"{_L}run__mutmut_480": "tie[brk, 3:6]: the regime has five columns",
+    **{
+        f"{_L}run__mutmut_{k}": "a slice 3:6 for 3:5: the regime has five columns"
+        for k in (480, 492, 549, 551)
+    },
     f"{_L}run__mutmut_450": "~done | fired for ~done & fired: a case not done that no event ended is a "
     "drive breakpoint or a release (brk) anyway, and a done case's new regime is never used",
     f"{_L}run__mutmut_474": "= for |= over the events: each element has one event function in a regime",
