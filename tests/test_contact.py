@@ -25,11 +25,16 @@ def _with(text: str, extra: str) -> hd.Case:
     return hd.loads_case(text.replace("supports = [2.0, 5.7]", "supports = [2.0, 5.7]\n" + extra))
 
 
+def _point_rates(rates, centre, supports):
+    """Upward rates of the payload's support points from its rates (y', theta'): y' + (x_c - x) theta'."""
+    return np.array([rates[0] + (centre - x) * rates[1] for x in supports])
+
+
 def _support_rates(result, t):
     """Upward rates [m/s] of the payload's two support points at times t (p = y + (x_c - x) theta)."""
     case, tr = result.case, result.trajectory
     _, v, _, w = tr.payload_motion(np.asarray(t, float))
-    return np.stack([v + (case.payload.centre - x) * w for x in case.ground.supports])
+    return _point_rates((v, w), case.payload.centre, case.ground.supports)
 
 
 def _touch_downs(result):
@@ -154,7 +159,7 @@ def test_no_support_goes_below_the_ground_and_phi2_converges_with_the_modes(
 
 def _impact(m, inertia, centre, supports, e, rates, landing, closed):
     """The engine's impact of the FAST crane's girder with this payload: (post rates (2,) of the
-    payload [m/s, rad/s], support impulses [N s] (2,), energy lost [J], parting (2,), the model)."""
+    payload [m/s, rad/s], support impulses [N s] (2,), energy lost [J], parting (2,))."""
     from hoistdyn.engine.loop import impact_velocities
     from hoistdyn.model.crane import crane_model
     from hoistdyn.model.modes import beam_modes
@@ -177,10 +182,6 @@ def _impact(m, inertia, centre, supports, e, rates, landing, closed):
         np.array([[1.0, 1.0], arms]), [m * (post[0] - rates[0]), inertia * (post[1] - rates[1])]
     )
     return post, impulse, loss[0], parting[0]
-
-
-def _point_rates(rates, centre, supports):
-    return np.array([rates[0] + (centre - x) * rates[1] for x in supports])
 
 
 @settings(max_examples=60, deadline=None, derandomize=True)
