@@ -74,7 +74,7 @@ MODULES: dict[str, tuple[str, list[str]]] = {
         ["tests/test_results.py", "tests/test_paper_reference.py", "tests/test_lift_off_reference.py"],
     ),
     "design": ("studies/design.py", ["tests/test_design.py"]),
-    "fatigue": ("studies/fatigue.py", ["tests/test_fatigue.py"]),
+    "fatigue": ("studies/fatigue.py", ["tests/test_fatigue.py", "tests/test_fatigue_result.py"]),
     "calibration": ("studies/calibration.py", ["tests/test_calibration.py"]),
 }
 
@@ -88,6 +88,7 @@ VERIFY_FACTOR, VERIFY_SLACK = 10.0, 60.0
 #: mutants that change nothing observable, with why (names as ``mutmut results`` prints them)
 _DTYPE = "np.asarray(speed, float) -> np.asarray(speed[, None]): a float multiply follows"
 _L = "hoistdyn.engine.loop.x_"  # (the engine loop's mutants)
+_F = "hoistdyn.studies.fatigue.x_"  # (the fatigue study's)
 EQUIVALENT: dict[str, str] = {
     "hoistdyn.studies.codes.x_hoisting_class_of__mutmut_1": "default 'HD1' renamed: every class but "
     "HD3/HD5 takes Table 2A's phi2,min, so an unknown name acts as HD1",
@@ -356,6 +357,41 @@ EQUIVALENT: dict[str, str] = {
     f"{_L}run__mutmut_286": "the damped and undamped groups' labels swapped: the label only keeps them "
     "apart, each is still solved as its own group",
     **{f"{_L}run__mutmut_{k}": "a comparison made strict, or not, at an exact float" for k in (397, 406)},
+    # the fatigue study (studies/fatigue.py)
+    **{
+        f"{_F}{f}__mutmut_{k}": _DTYPE.replace("speed", what)
+        for f, k, what in (
+            ("count_cycles", 10, "cycles"),
+            ("count_cycles", 12, "cycles"),
+            ("_histories", 8, "moduli"),
+            ("_histories", 10, "moduli"),
+        )
+    },
+    f"{_F}count_cycles__mutmut_16": "reshape(-2, 3) for reshape(-1, 3): NumPy takes any negative "
+    "size as the one to infer",
+    f"{_F}lift_cases__mutmut_5": "the lift case dumped with its None fields: validated again, a None "
+    "is the field's default",
+    f"{_F}_lift_damage__mutmut_2": "the sum over no cycles taken anyway: an empty sum is 0.0",
+    f"{_F}_truncated__mutmut_3": "a turning point exactly at the cut kept: the history then repeats "
+    "its value there, which adds no cycle",
+    f"{_F}_follow__mutmut_78": "the tail share compared with >= at exactly 1 %: a float no lift hits",
+    **{
+        f"{_F}_follow__mutmut_{k}": "the number of threads that count the lifts: the counts are "
+        "independent, the same with any number"
+        for k in (83, 88, 89)
+    },
+    **{
+        f"{_F}fatigue__mutmut_{k}": "the stack level of a study warning: only the source line it is "
+        "attributed to, not its words or category"
+        for k in (166, 167)
+    },
+    **{
+        f"{_F}_matrix__mutmut_{k}": "the single mean's test (or its edges) read at another index: "
+        "the 21 edges of linspace(a, a) are all a, and a spread mean's first and last differ anyway"
+        for k in (36, 37, 39, 42)
+    },
+    f"{_F}_detail__mutmut_151": "the proof's Δσ̂ <= Δσ_Rd made strict: differs only at a utilisation of "
+    "exactly 1",
 }
 #: not killed, and not equivalent: each weakens a safeguard that no test needs (the bisection's
 #: side and bracket are tested by test_a_turn_sharper_than_a_sample_is_found_by_the_safeguard)
@@ -389,6 +425,18 @@ SAFEGUARDS: dict[str, str] = {
         "x-derivative jumps; no tested girder's peak is missed for it"
         for k in (278, 286, 298, 306)
     },
+    **{
+        f"{_F}lift_cases__mutmut_{k}": "the spectrum entry named in the error of a lift type that is "
+        "not a valid case: unreachable, the [fatigue] table's validation refuses every such entry first"
+        for k in (62, 63, 64, 65, 66, 67)
+    },
+    f"{_F}_lift_damage__mutmut_9": "a lift without cycles at a detail given a damage of 1: no detail "
+    "strictly inside the span has one (the moment is not 0 there)",
+    f"{_F}_detail__mutmut_144": "the limit range of a detail without cycles (infinite) kept: as "
+    "_lift_damage_9, no detail inside the span has none",
+    f"{_F}_follow__mutmut_45": "the stress at the cut of the half-length history 1e4 times too small: "
+    "the cut is followed by the set-down to 0, so the count differs by one small reversal at most, "
+    "far from the 1 % the criterion tests (0.3 % and 2.5 % in the tested lift)",
 }
 
 
@@ -471,9 +519,10 @@ def verify(module: str, children: int, names: list[str] | None = None) -> None:
         todo = names
     if not todo:
         return
-    if names is not None:  # (today's tests, in the copy mutmut made)
+    if names is not None:  # (today's tests, and the docs' tables they read, in the copy mutmut made)
         skip = shutil.ignore_patterns("__pycache__", ".hypothesis")
-        shutil.copytree(ROOT / "tests", work / "mutants" / "tests", ignore=skip, dirs_exist_ok=True)
+        for tree in ("tests", "docs"):
+            shutil.copytree(ROOT / tree, work / "mutants" / tree, ignore=skip, dirs_exist_ok=True)
     stats = json.loads((work / "mutants" / "mutmut-stats.json").read_text())
     reach, usual = stats["tests_by_mangled_function_name"], stats["duration_by_test"]
     args = tomllib.loads((work / "pyproject.toml").read_text())["tool"]["mutmut"]["pytest_add_cli_args"]
@@ -499,7 +548,11 @@ def verify(module: str, children: int, names: list[str] | None = None) -> None:
             )
         except subprocess.TimeoutExpired:
             return "hangs"
-        return {0: "survived", 1: "killed"}.get(done.returncode, f"pytest exit {done.returncode}")
+        # (-9: the kernel's out-of-memory killer stopped it, as on a lift case whose payload has
+        # 1e-8 of its rotary inertia: its samples outgrow 24 GB)
+        return {0: "survived", 1: "killed", -9: "crashes"}.get(
+            done.returncode, f"pytest exit {done.returncode}"
+        )
 
     verified = _verified(module)
     with concurrent.futures.ThreadPoolExecutor(children) as pool:
@@ -518,7 +571,7 @@ def module_of(name: str) -> str:
     return re.sub(r"\.x[_ǁ].*$", "", name)
 
 
-_DETECTED = ("killed", "hangs")
+_DETECTED = ("killed", "hangs", "crashes")
 
 
 def _score(c: collections.Counter) -> float:
@@ -531,7 +584,7 @@ def report(status: dict[str, str]) -> int:
     per = collections.defaultdict(collections.Counter)
     for name, s in status.items():
         per[module_of(name)]["equivalent" if name in EQUIVALENT else s] += 1
-    cols = ["killed", "hangs", "timeout", "survived", "no tests", "equivalent", "not checked"]
+    cols = ["killed", "hangs", "crashes", "timeout", "survived", "no tests", "equivalent", "not checked"]
     print(f"{'module':32s} {'mutants':>7s} " + " ".join(f"{c:>11s}" for c in cols) + "   score")
     total = collections.Counter()
     for mod in sorted(per):

@@ -300,7 +300,7 @@ def fatigue(case: Case) -> FatigueResult:
             )
         )
     out_details = [_detail(k, d, moduli[k], gammas[k], lifts) for k, d in enumerate(details)]
-    assumptions = _assumptions(case, hc, dc_case, spec, gammas, details)
+    assumptions = _assumptions(hc, dc_case, spec, gammas, details)
     warns = _warnings(lifts, damped)
     for w in warns:
         warnings.warn(w, AssumptionWarning, stacklevel=2)
@@ -370,7 +370,7 @@ def _matrix(lifts: list[LiftResult], k: int, bins: int = 20) -> dict:
     return {"range_edges": r_edges.tolist(), "mean_edges": m_edges.tolist(), "cycles": counts.tolist()}
 
 
-def _assumptions(case, hc, dc, spec, gammas, details) -> list[str]:
+def _assumptions(hc, dc, spec, gammas, details) -> list[str]:
     out = [
         "each lift is counted from the unloaded girder (ropes unstretched) through pre-tensing, "
         "lift-off and the hanging oscillation, closed by the unloaded state: the load is set down "
