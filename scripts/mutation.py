@@ -306,13 +306,13 @@ EQUIVALENT: dict[str, str] = {
         "float counters and float inputs give the same numbers (the JSON row makes counts int)"
         for k in (19, 21, 59, 61, 69, 71, 86, 88, 91, 93, 97, 99, 102, 104, 262, 264)
     },
-    f"{_L}run__mutmut_148": "tied[:, 3:6]: the regime has five columns",
-    f"{_L}run__mutmut_237": "tie0[:, 3:6]: the regime has five columns",
     f"{_L}initial_regime__mutmut_20": "r[:, 3:6]: the regime has five columns",
     f"{_L}run__mutmut_153": "supports tied at t = 0 on every ground: a compliant support at t = 0 is "
     "compressed by its share (delta0 > 0), so settle() keeps it closed; the release model has none",
-    f"{_L}run__mutmut_154": "reg[:, 2:3] for reg[:, 1:3] at t = 0: both supports are closed then",
-    f"{_L}run__mutmut_184": "reg[:, 2:3] for reg[:, 1:3] at t = 0: both supports are closed then",
+    **{
+        f"{_L}run__mutmut_{k}": "reg[:, 2:3] for reg[:, 1:3] at t = 0: both supports are closed then"
+        for k in (154, 184)
+    },
     f"{_L}run__mutmut_218": "a drive without a creep until lift-off given a creep end at t = 0: its "
     "pieces and speed do not depend on it (model/drive.py)",
     **{
@@ -349,7 +349,7 @@ EQUIVALENT: dict[str, str] = {
     },
     **{
         f"{_L}run__mutmut_{k}": "a slice 3:6 for 3:5: the regime has five columns"
-        for k in (480, 492, 549, 551)
+        for k in (148, 237, 480, 492, 549, 551)
     },
     f"{_L}run__mutmut_450": "~done | fired for ~done & fired: a case not done that no event ended is a "
     "drive breakpoint or a release (brk) anyway, and a done case's new regime is never used",

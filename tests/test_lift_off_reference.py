@@ -26,6 +26,7 @@ import json
 import os
 import pathlib
 import pickle
+import re
 import warnings
 
 import numpy as np
@@ -233,15 +234,20 @@ _LIGHT = (
     .replace("duration = 3.0", "duration = 1.0")
 )
 CASES["light_load_dashpot_pulls_support_off"] = _LIGHT
-# (the second rope is the right one, at 5.7 m)
-_AT = _LIGHT.rindex("slack = 0.0")
-CASES["light_load_dashpot_pulls_support_off_at_taut"] = _LIGHT[:_AT] + "slack = 0.004" + _LIGHT[_AT + 11 :]
+
+
+def _slack_in(text: str, rope: int, slack: str = "0.004") -> str:
+    """The case text with ``slack`` in one rope (0: the left, at 2.0 m; 1: the right, at 5.7 m)."""
+    at = [m.start() for m in re.finditer(r"slack = 0\.0\b", text)][rope]
+    return text[:at] + f"slack = {slack}" + text[at + len("slack = 0.0") :]
+
+
+CASES["light_load_dashpot_pulls_support_off_at_taut"] = _slack_in(_LIGHT, 1)
 # its mirror: the slack in the left rope and the load near the right carriage, so that the rope
 # that takes up its slack (and pulls support a off at that instant) is the first
-_LEFT = _LIGHT.index("slack = 0.0")
-CASES["light_load_dashpot_pulls_support_off_at_taut_left"] = (
-    _LIGHT[:_LEFT] + "slack = 0.004" + _LIGHT[_LEFT + 11 :]
-).replace("centre = 2.5", "centre = 5.2")
+CASES["light_load_dashpot_pulls_support_off_at_taut_left"] = _slack_in(_LIGHT, 0).replace(
+    "centre = 2.5", "centre = 5.2"
+)
 # a timed creep (HD2) whose end steps the speed from 0.02 to 0.25 m/s: the step jumps the dashpots'
 # pull by c dv at that instant, which takes the far support off the ground at once (a drive
 # breakpoint that changes the regime)
