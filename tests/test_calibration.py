@@ -305,7 +305,8 @@ def test_ei_split_into_e_and_i_is_not_identifiable():
 
 def test_correlated_pair_names_the_channel_that_separates_them():
     """From the sum of the rope forces the two carriages' masses trade off (correlation -0.986);
-    the warning names an unrecorded channel, and a record of it does tell them apart."""
+    the warning names the unrecorded channel that separates them best and the correlation a record
+    of it too would give, and the record of both does give that (-0.85)."""
     truth = _truth(duration=1.0)
     t = np.arange(0.0, 1.0, 0.004)
     pair = ["carriage[0].mass", "carriage[1].mass"]
@@ -314,8 +315,11 @@ def test_correlated_pair_names_the_channel_that_separates_them():
     (text,) = [w for w in r.warnings if "cannot tell them apart" in w]
     assert text.startswith("carriage[0].mass and carriage[1].mass are correlated -0.98")
     named = text.split("a record of ")[1].split(" ")[0]
+    said = float(text.split("(correlation ")[1].split(",")[0])
     both = _quiet(truth, _record(truth, ["rope_force_sum", named], t), pair, grow_window=False)
-    assert abs(both.correlation[0, 1]) < 0.9
+    # the warning's correlation is the one the record of both gives (noise the same share of each
+    # channel's spread, as here: a noise-free record weighted by its spread)
+    assert both.correlation[0, 1] == pytest.approx(said, abs=0.006) and abs(said) < 0.9
     assert not [w for w in both.warnings if "cannot tell them apart" in w]
 
 
@@ -515,3 +519,83 @@ def test_cli_bad_record_writes_nothing(small_record, tmp_path, capsys):
     assert "--fit: name at least one parameter" in capsys.readouterr().err
     assert main(["calibrate", "paper-on-ground", str(bad), "--fit", "x", "--noise", "a=b"]) == 2
     assert "--noise 'a=b'" in capsys.readouterr().err
+
+
+# --- the result, field by field ------------------------------------------------------------------
+
+
+def _documented_fields() -> dict[str, list[str]]:
+    """docs/calibration.md "What hoistdyn calibrate --json holds": level -> the fields it lists."""
+    import pathlib
+    import re
+
+    text = (pathlib.Path(__file__).parents[1] / "docs" / "calibration.md").read_text()
+    section = text.split("### What `hoistdyn calibrate --json` holds", 1)[1].split("\n## ", 1)[0]
+    levels = re.split(r"^#### (.+)$", section, flags=re.M)[1:]
+    return {
+        head.strip(): re.findall(r"^\| `([a-z0-9_]+)` \|", body, flags=re.M)
+        for head, body in zip(levels[::2], levels[1::2])
+    }
+
+
+def test_the_calibration_json_has_exactly_the_documented_fields_and_says_what_they_are(tmp_path):
+    """Every field of ``hoistdyn calibrate --json`` is the one docs/calibration.md names, and each
+    holds what it says: the record's file, SHA-256 of its bytes, rows, channels and first and last
+    instant; the RMS of each channel's residual by hand; the method in words; the warnings."""
+    import hashlib
+
+    truth = _truth(duration=1.0)
+    t = np.arange(0.0, 1.0, 0.004)
+    f = tmp_path / "rec.csv"
+    _record(truth, ["rope_force_sum"], t).to_csv(f, index=False)
+    pair = ["carriage[0].mass", "carriage[1].mass"]
+    r = _quiet(truth, f, pair, grow_window=False)
+    d = json.loads(json.dumps(r.to_dict(), allow_nan=False))
+    found = {
+        "the top level": list(d),
+        "`record`": list(d["record"]),
+        "`parameters.PATH`": list(d["parameters"][pair[0]]),
+    }
+    documented = _documented_fields()
+    assert set(documented) == set(found)
+    for level, keys in found.items():
+        assert sorted(keys) == sorted(documented[level]), level
+    assert d["case"] == truth.name
+    assert d["record"] == {
+        "source": str(f),
+        "sha256": hashlib.sha256(f.read_bytes()).hexdigest(),
+        "rows": len(t),
+        "channels": ["rope_force_sum"],
+        "time": [float(t[0]), float(t[-1])],
+    }
+    measured = _record(truth, ["rope_force_sum"], t)["rope_force_sum"].to_numpy()
+    rms = float(np.sqrt(np.mean((r.fitted[:, 0] - measured) ** 2)))
+    assert d["residual_rms"] == {"rope_force_sum": {"value": pytest.approx(rms, rel=1e-9), "unit": "N"}}
+    assert d["method"] == (
+        "scipy.optimize.least_squares (trust-region reflective, bounds); Jacobian by central "
+        "differences, one engine batch per iteration; cov = s^2 (J^T J)^-1, 95 % interval "
+        "with Student's t(n - p)"
+    )
+    assert d["warnings"] == r.warnings and any("cannot tell them apart" in w for w in d["warnings"])
+    assert list(d["correlation"]) == pair and all(list(row) == pair for row in d["correlation"].values())
+
+
+def test_the_channels_that_may_separate_a_correlated_pair_are_every_one_not_recorded():
+    """The identifiability warning tries each channel the user could record and has not: the rope
+    forces, every carriage, the supports' reactions (where the load stands on supports), and the
+    girder's deflection and moment at its quarter points. (The supports' reactions were never
+    tried: the test was for a ground kind "supports", which is none of release, rigid, compliant.)"""
+    from hoistdyn.studies.calibration import _candidate_channels
+
+    case = _truth(duration=1.0)
+    girder = [f"{q}@{x:g}" for q in ("beam_deflection", "bending_moment") for x in (4.875, 9.75, 14.625)]
+    every = ["rope_force_1", "rope_force_2", "rope_force_sum", "carriage_displacement_1"]
+    every += ["carriage_displacement_2", "support_reaction_1", "support_reaction_2", *girder]
+    assert [c.name for c in _candidate_channels(case, ["rope_force_sum"])] == [
+        n for n in every if n != "rope_force_sum"
+    ]
+    soft = case.replace(ground={"stiffness": 1.0e9})
+    assert [c.name for c in _candidate_channels(soft, [])] == every
+    held = hd.builtin_case("paper")  # the paper's release: no supports
+    names = [c.name for c in _candidate_channels(held, [])]
+    assert names == [n for n in every if not n.startswith("support")]

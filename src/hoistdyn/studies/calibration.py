@@ -524,7 +524,7 @@ def calibrate(
             f"the residuals are {math.sqrt(s2):.3g} times the given noise levels: the model does not "
             "fit the record to the noise (a parameter not fitted, or the noise levels understated)"
         )
-    messages += _identifiability(params, values, se, corr, alike, model, u, traj)
+    messages += _identifiability(params, values, se, corr, alike, model, u, traj, J, sigma)
     if not sol.success or sol.status == 0:
         messages.append(
             f"the fit stopped after {sol.nfev} evaluations without converging ({sol.message}); "
@@ -616,16 +616,16 @@ def _candidate_channels(case: Case, recorded: list[str]) -> list[Channel]:
     span = case.beam.span
     names = ["rope_force_1", "rope_force_2", "rope_force_sum"]
     names += [f"carriage_displacement_{k + 1}" for k in range(len(case.carriage))]
-    if case.ground.kind == "supports":
+    if case.ground.kind != "release":  # (the load stands on two supports, rigid or compliant)
         names += ["support_reaction_1", "support_reaction_2"]
     names += [f"{q}@{f * span:g}" for q in ("beam_deflection", "bending_moment") for f in (0.25, 0.5, 0.75)]
     return [parse_channel(n, case) for n in names if n not in recorded]
 
 
-def _identifiability(params, values, se, corr, alike, model: _Model, u, traj) -> list[str]:
+def _identifiability(params, values, se, corr, alike, model: _Model, u, traj, J, sigma) -> list[str]:
     """Warnings in words: a parameter the record does not see, a standard error above the value, a
-    pair correlated above the limit (with the unrecorded channel whose sensitivities to the pair
-    are least alike)."""
+    pair correlated above the limit, with the unrecorded channel that, recorded too, would
+    correlate the pair least (:func:`_correlation_with`)."""
     out = []
     idle = ~np.isfinite(np.diag(alike))  # a Jacobian column of zeros
     for p, v, s, no in zip(params, values, se, idle):
@@ -650,25 +650,39 @@ def _identifiability(params, values, se, corr, alike, model: _Model, u, traj) ->
     if not pairs:
         return out
     candidates = _candidate_channels(traj.case, model.record.names) if traj else []
-    sens = _sensitivities(model, u, traj, candidates) if candidates else None
+    if candidates:
+        sens = _sensitivities(model, u, traj, candidates)
+        spread = model.channels_at(traj, u, candidates).std(axis=0)
     for a, b in pairs:
         pa, pb = params[a].path, params[b].path
         text = f"{pa} and {pb} are correlated {corr[a, b]:+.3f} in this record: it cannot tell them apart"
         best = None
         for k, c in enumerate(candidates):
-            da, db = sens[:, k, a], sens[:, k, b]
-            na, nb = np.linalg.norm(da), np.linalg.norm(db)
-            if na == 0 or nb == 0:
-                continue
-            cos = abs(float(da @ db) / (na * nb))
-            if best is None or cos < best[1]:
-                best = (c.name, cos)
-        if best is not None and best[1] < 0.9:
-            text += f"; a record of {best[0]} would (their effects on it are correlated only {best[1]:.2f})"
+            r = _correlation_with(J, sigma, model.record.values, sens[:, k, :], spread[k], a, b)
+            if np.isfinite(r) and (best is None or abs(r) < abs(best[1])):
+                best = (c.name, r)
+        if best is not None and abs(best[1]) < CORRELATION_LIMIT:
+            text += (
+                f"; a record of {best[0]} too would (correlation {best[1]:+.2f}, with its noise the "
+                "same share of its spread as the recorded channels')"
+            )
         else:
             text += "; no other channel of this lift separates them: record another lift (load or speed)"
         out.append(text)
     return out
+
+
+def _correlation_with(J, sigma, measured, sens, spread, a, b) -> float:
+    """The correlation of parameters a and b were one more channel recorded: the weighted Jacobian
+    ``J`` of the record stacked with that channel's sensitivities ``sens`` (instant, parameter)
+    over its noise level, taken as the same share of its spread over the record as the recorded
+    channels' (their median σ / spread). NaN where the channel does not move."""
+    share = float(np.median(sigma / np.maximum(measured.std(axis=0), 1e-300)))
+    if not spread > 0 or not share > 0:
+        return float("nan")
+    stacked = np.vstack([J, sens / (share * spread)])
+    _, corr, _ = _covariance(stacked, 1.0, np.ones(J.shape[1]))
+    return float(corr[a, b])
 
 
 def _sensitivities(
