@@ -421,8 +421,12 @@ def test_bad_options_are_named(small_record):
         calibrate(truth, rec, ["beam.second_moment"], loss="l2")
     with pytest.raises(CalibrationError, match=r"noise\['rope_force_sum'\]: the record has no such channel"):
         calibrate(truth, rec, ["beam.second_moment"], noise={"rope_force_sum": 1.0})
-    with pytest.raises(CalibrationError, match="finite number > 0"):
-        calibrate(truth, rec, ["beam.second_moment"], noise={"rope_force_1": -1.0})
+    for bad in (-1.0, 0.0, True, float("inf")):
+        with pytest.raises(CalibrationError, match="finite number > 0"):
+            calibrate(truth, rec, ["beam.second_moment"], noise={"rope_force_1": bad})
+    # a noise level below 1 in the channel's unit is a noise level
+    r = _quiet(truth, rec, ["beam.second_moment"], noise={"rope_force_1": 0.5}, grow_window=False)
+    assert r.noise[r.record.names.index("rope_force_1")] == 0.5
     with pytest.raises(ValueError, match="max_iterations"):
         calibrate(truth, rec, ["beam.second_moment"], max_iterations=0)
 
@@ -561,6 +565,8 @@ def test_the_calibration_json_has_exactly_the_documented_fields_and_says_what_th
     for level, keys in found.items():
         assert sorted(keys) == sorted(documented[level]), level
     assert d["case"] == truth.name
+    # a mass's bounds are the schema's: above 0, none above (null: an unbounded side)
+    assert all(d["parameters"][p]["bounds"] == [0.0, None] for p in pair)
     assert d["record"] == {
         "source": str(f),
         "sha256": hashlib.sha256(f.read_bytes()).hexdigest(),
@@ -599,3 +605,37 @@ def test_the_channels_that_may_separate_a_correlated_pair_are_every_one_not_reco
     held = hd.builtin_case("paper")  # the paper's release: no supports
     names = [c.name for c in _candidate_channels(held, [])]
     assert names == [n for n in every if not n.startswith("support")]
+
+
+def test_the_growing_windows_end_at_their_multiples_of_the_slowest_period():
+    """The fit's windows: the record up to lift-off plus 0.5, 2 and 8 periods of the lifted crane's
+    slowest mode, each with 8 rows per channel at least and more than the last, then the whole
+    record. That period (the payload's bounce, 2.97 Hz) is the one the hoist load swings with after
+    lift-off: its mean spacing of upward mean crossings, within 3 %."""
+    from hoistdyn.results.record import read_record
+    from hoistdyn.studies.calibration import _slowest_period, _windows
+
+    truth = _truth(duration=3.0)
+    run = hd.simulate(truth)
+    t1, period = run.lift_off_time, _slowest_period(run.trajectory)
+    fine = np.arange(0.0, 3.0, 0.001)
+    load = _record(truth, ["rope_force_sum"], fine)["rope_force_sum"].to_numpy()[fine > t1 + 0.05]
+    load = load - load.mean()
+    up = np.flatnonzero((load[:-1] < 0) & (load[1:] >= 0))
+    assert period == pytest.approx(np.mean(np.diff(up)) * 0.001, rel=0.03)
+    t = np.arange(0.0, 3.0, 0.004)
+    rec = read_record(_record(truth, ["rope_force_1", "rope_force_2"], t), truth)
+    rows = [int(np.searchsorted(t, t1 + k * period, side="right")) for k in (0.5, 2.0, 8.0)]
+    expected = [n for n in rows if 16 <= n < len(t)] + [len(t)]
+    assert len(expected) == 4 and _windows(rec, run.trajectory) == expected
+    # a record that ends within 8 periods of lift-off: the windows it holds, then all of it
+    short = t[t < t1 + 3 * period]
+    rec = read_record(_record(truth, ["rope_force_1", "rope_force_2"], short), truth)
+    assert _windows(rec, run.trajectory) == [*expected[:2], len(short)]
+    # a first window of exactly 8 rows per channel is one; of 7.5, none
+    for rows, kept in ((16, True), (15, False)):
+        step = (t1 + 0.5 * period) / (rows - 0.5)
+        coarse = np.arange(0.0, 3.0, step)
+        rec = read_record(_record(truth, ["rope_force_1", "rope_force_2"], coarse), truth)
+        assert int(np.searchsorted(coarse, t1 + 0.5 * period, side="right")) == rows
+        assert (_windows(rec, run.trajectory)[0] == rows) is kept
