@@ -639,3 +639,63 @@ def test_the_growing_windows_end_at_their_multiples_of_the_slowest_period():
         rec = read_record(_record(truth, ["rope_force_1", "rope_force_2"], coarse), truth)
         assert int(np.searchsorted(coarse, t1 + 0.5 * period, side="right")) == rows
         assert (_windows(rec, run.trajectory)[0] == rows) is kept
+
+
+def test_the_unit_warning_at_its_thresholds_and_its_hint():
+    """A record column whose peak is more than 30 times the start model's (or less than 1/30) warns,
+    with the factor-1000 hint between 300 and 3000 (or 1/3000 and 1/300) only; a column of zeros, or
+    one the start model holds at 0, is skipped, and the columns after it are still checked."""
+    from hoistdyn.results.record import read_record
+    from hoistdyn.studies.calibration import _unit_warnings
+
+    truth = _truth(duration=1.0)
+    t = np.arange(0.0, 0.1, 0.01)
+    # a column of zeros, one the start model holds at 0, then the one under test
+    base = pd.DataFrame({"time": t, "rope_force_1": 0.0, "rope_force_sum": 5.0, "rope_force_2": 1.0 + t})
+    model = np.column_stack([np.ones_like(t), np.zeros_like(t), 1.0 + t])  # peaks: 1, 0 and 1.09 N
+
+    def words(ratio: float) -> list[str]:
+        rec = read_record(base.assign(rope_force_2=ratio * (1.0 + t)), truth)
+        return _unit_warnings(rec, model)
+
+    for ratio in (30.0, 1 / 30, 1.0):
+        assert words(ratio) == [], ratio
+    peak = 1.09
+    for ratio, hint in ((30.01, False), (300.0, False), (300.1, True), (2999.0, True), (3000.0, False)):
+        (w,) = words(ratio)
+        assert w == (
+            f"record column 'rope_force_2' peaks at {ratio * peak:.4g}, {ratio:.3g} times the start "
+            f"model's {peak:.4g} N"
+            + (" (a factor 1000: kN, mm or kN m instead of N, m and N m?)" if hint else "")
+            + "; a record is in SI units (docs/results.md)"
+        ), ratio
+    for ratio, hint in ((1 / 30.01, False), (1 / 300.1, True), (1 / 2999.0, True), (1 / 3000.0, False)):
+        (w,) = words(ratio)
+        assert ("a factor 1000" in w) is hint, ratio
+    assert "a factor 1000" not in words(1 / 300.0)[0]
+
+
+def test_a_central_difference_turns_one_sided_at_a_bound_and_never_steps_past_it():
+    """The Jacobian's points: u ± h inside the bounds; at a finite, nonzero upper bound only the
+    step down, at a lower one only the step up (a run past a bound may be no crane at all)."""
+    from hoistdyn.results.record import read_record
+    from hoistdyn.studies.calibration import DIFFERENCE_STEP, _jacobian_points, _Model, _parameter
+
+    truth = _truth(duration=1.0)
+    rec = read_record(_record(truth, ["rope_force_1"], np.arange(0.0, 0.2, 0.01)), truth)
+    k = truth.carriage[0].rope.stiffness
+    for spec, at in (
+        (("carriage[0].rope.stiffness", 0.5 * k, 2.0 * k), None),
+        (("carriage[0].rope.stiffness", 0.5 * k, k), "upper"),
+        (("carriage[0].rope.stiffness", k, 2.0 * k), "lower"),
+    ):
+        p = _parameter(truth, spec, 1e-3)
+        model = _Model(truth, rec, [p])
+        u = np.array([(k if at is None else (p.upper if at == "upper" else p.lower)) / p.scale])
+        (up, down), ((j, a, b, width),) = _jacobian_points(u, [p], model)
+        h = DIFFERENCE_STEP * max(1.0, abs(u[0]))
+        assert (j, a, b) == (0, 0, 1)
+        assert p.lower <= down[0] * p.scale <= up[0] * p.scale <= p.upper
+        assert up[0] - down[0] == pytest.approx(width, rel=1e-12)
+        expected = {None: (u[0] + h, u[0] - h), "upper": (u[0], u[0] - h), "lower": (u[0] + h, u[0])}[at]
+        assert (up[0], down[0]) == pytest.approx(expected, rel=1e-15), at
