@@ -699,3 +699,65 @@ def test_a_central_difference_turns_one_sided_at_a_bound_and_never_steps_past_it
         assert up[0] - down[0] == pytest.approx(width, rel=1e-12)
         expected = {None: (u[0] + h, u[0] - h), "upper": (u[0], u[0] - h), "lower": (u[0] + h, u[0])}[at]
         assert (up[0], down[0]) == pytest.approx(expected, rel=1e-15), at
+
+
+def test_the_covariance_is_the_inverse_of_the_normal_matrix_and_names_blind_directions():
+    """cov = s² (JᵀJ)⁻¹ scaled to physical units, corr its normalised form and ``alike`` the |cos|
+    of the Jacobian's columns, against NumPy's inverse on a random full-rank J; a parameter the
+    record does not see (a zero column) has an infinite variance, no correlation with the others
+    and 1 with itself; a record that sees nothing, every parameter so."""
+    from hoistdyn.studies.calibration import _covariance
+
+    rng = np.random.default_rng(7)
+    J = rng.normal(size=(40, 3))
+    scales = np.array([2.0, 0.5, 10.0])
+    cov, corr, alike = _covariance(J, 0.3, scales)
+    inv = np.linalg.inv(J.T @ J)
+    np.testing.assert_allclose(cov, 0.3 * inv * np.outer(scales, scales), rtol=1e-12)
+    np.testing.assert_allclose(corr, inv / np.sqrt(np.outer(np.diag(inv), np.diag(inv))), rtol=1e-12)
+    n = np.linalg.norm(J, axis=0)
+    np.testing.assert_allclose(alike, np.abs(J.T @ J) / np.outer(n, n), rtol=1e-12)
+    blind = J.copy()
+    blind[:, 1] = 0.0
+    cov, corr, alike = _covariance(blind, 0.3, scales)
+    assert np.isinf(cov[1, 1]) and corr[1, 1] == 1.0
+    assert np.isnan(corr[1, [0, 2]]).all() and np.isnan(corr[[0, 2], 1]).all()
+    inv = np.linalg.inv(blind[:, [0, 2]].T @ blind[:, [0, 2]])
+    np.testing.assert_allclose(
+        cov[np.ix_([0, 2], [0, 2])], 0.3 * inv * np.outer(scales[[0, 2]], scales[[0, 2]])
+    )
+    assert np.isnan(alike[1, 1])
+    cov, corr, _ = _covariance(np.zeros((40, 2)), 0.3, scales[:2])
+    assert np.isinf(np.diag(cov)).all() and (np.diag(corr) == 1.0).all()
+
+
+def test_a_channel_without_spread_takes_its_own_peak_or_1_as_its_noise_level():
+    """The start noise level of a channel is its spread over the record; a constant channel takes
+    its own largest magnitude (not another channel's), and a channel of zeros 1 in its unit."""
+    from hoistdyn.results.record import read_record
+    from hoistdyn.studies.calibration import _noise_levels
+
+    truth = _truth(duration=1.0)
+    t = np.arange(0.0, 0.1, 0.01)
+    df = pd.DataFrame({"time": t, "rope_force_1": 250.0, "rope_force_2": 0.0, "rope_force_sum": 3e4 * t})
+    levels, given = _noise_levels(read_record(df, truth), {"rope_force_sum": 7.0})
+    np.testing.assert_array_equal(levels, [250.0, 1.0, 7.0])
+    np.testing.assert_array_equal(given, [False, False, True])
+    levels, _ = _noise_levels(read_record(df, truth), None)
+    assert levels[2] == pytest.approx(np.std(3e4 * t), rel=1e-12)
+
+
+def test_a_parameter_known_worse_than_its_own_size_is_named():
+    """A girder damping ratio of 0.002 from 0.4 s of one rope force with 200 N of noise: its
+    standard error (finite) exceeds the fitted value, and the warning says so with both numbers."""
+    truth = _truth(duration=0.4).replace(beam={"damping_ratio": 0.002})
+    t = np.arange(0.0, 0.4, 0.004)
+    r = _quiet(
+        truth, _record(truth, ["rope_force_1"], t, noise=[200.0]), ["beam.damping_ratio"], grow_window=False
+    )
+    (v,), (s,) = r.values, r.std_errors
+    assert np.isfinite(s) and s > abs(v)
+    assert r.warnings == [
+        f"beam.damping_ratio is not identifiable from this record: its standard error ({s:.3g}) is "
+        f"larger than its value ({v:.4g})"
+    ]
