@@ -20,6 +20,7 @@ from hypothesis import strategies as st
 
 import hoistdyn as hd
 import shared
+from doc_tables import documented_fields
 from hoistdyn.cli import main
 from hoistdyn.model.channels import parse_channel
 from hoistdyn.results.channels import channel_values
@@ -528,20 +529,6 @@ def test_cli_bad_record_writes_nothing(small_record, tmp_path, capsys):
 # --- the result, field by field ------------------------------------------------------------------
 
 
-def _documented_fields() -> dict[str, list[str]]:
-    """docs/calibration.md "What hoistdyn calibrate --json holds": level -> the fields it lists."""
-    import pathlib
-    import re
-
-    text = (pathlib.Path(__file__).parents[1] / "docs" / "calibration.md").read_text()
-    section = text.split("### What `hoistdyn calibrate --json` holds", 1)[1].split("\n## ", 1)[0]
-    levels = re.split(r"^#### (.+)$", section, flags=re.M)[1:]
-    return {
-        head.strip(): re.findall(r"^\| `([a-z0-9_]+)` \|", body, flags=re.M)
-        for head, body in zip(levels[::2], levels[1::2])
-    }
-
-
 def test_the_calibration_json_has_exactly_the_documented_fields_and_says_what_they_are(tmp_path):
     """Every field of ``hoistdyn calibrate --json`` is the one docs/calibration.md names, and each
     holds what it says: the record's file, SHA-256 of its bytes, rows, channels and first and last
@@ -557,10 +544,10 @@ def test_the_calibration_json_has_exactly_the_documented_fields_and_says_what_th
     d = json.loads(json.dumps(r.to_dict(), allow_nan=False))
     found = {
         "the top level": list(d),
-        "`record`": list(d["record"]),
-        "`parameters.PATH`": list(d["parameters"][pair[0]]),
+        "record": list(d["record"]),
+        "parameters.PATH": list(d["parameters"][pair[0]]),
     }
-    documented = _documented_fields()
+    documented = documented_fields("calibration.md", "What `hoistdyn calibrate --json` holds")
     assert set(documented) == set(found)
     for level, keys in found.items():
         assert sorted(keys) == sorted(documented[level]), level

@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 
 import hoistdyn as hd
 import shared
+from doc_tables import documented_fields
 from hoistdyn.cli import main
 from hoistdyn.studies import codes
 from hoistdyn.studies.design import design, design_inputs, drive_profile, profile_case
@@ -415,20 +416,6 @@ def test_the_checks_carry_their_units():
     assert units["girder bending moment with self-weight"] == "N m"
 
 
-def _documented_fields() -> dict[str, list[str]]:
-    """docs/design.md "What hoistdyn design --json holds": level -> the fields its table lists."""
-    import pathlib
-    import re
-
-    text = (pathlib.Path(__file__).parents[1] / "docs" / "design.md").read_text()
-    section = text.split("### What `hoistdyn design --json` holds", 1)[1]
-    levels = re.split(r"^#### (.+)$", section, flags=re.M)[1:]
-    return {
-        head.strip("`"): re.findall(r"^\| `([a-z0-9_]+)` \|", body, flags=re.M)
-        for head, body in zip(levels[::2], levels[1::2])
-    }
-
-
 def test_the_design_json_has_exactly_the_documented_fields(ground):
     """Every field of ``hoistdyn design --json`` at every level is the one the user's reference
     (docs/design.md) names and explains, and no other: a renamed or dropped key fails here."""
@@ -452,7 +439,7 @@ def test_the_design_json_has_exactly_the_documented_fields(ground):
         "checks[]": list(d["checks"][0]),
         "phi3": list(d["phi3"]),
     }
-    documented = _documented_fields()
+    documented = documented_fields("design.md", "What `hoistdyn design --json` holds")
     assert set(documented) == set(found)
     for level, keys in found.items():
         assert sorted(keys) == sorted(documented[level]), level

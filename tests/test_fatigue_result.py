@@ -10,8 +10,6 @@ package of the moment sampled densely from the simulated lift.
 from __future__ import annotations
 
 import json
-import pathlib
-import re
 import types
 import warnings
 
@@ -21,23 +19,13 @@ import rainflow
 
 import hoistdyn as hd
 import shared
+from doc_tables import documented_fields
 from hoistdyn.studies import codes
 from hoistdyn.studies import fatigue_codes as fc
 from hoistdyn.studies.fatigue import count_cycles, fatigue, lift_cases
 from test_fatigue import X, _case, _quiet
 
 G = 9.81
-
-
-def _documented_fields() -> dict[str, list[str]]:
-    """docs/fatigue.md "What hoistdyn fatigue --json holds": level -> the fields its table lists."""
-    text = (pathlib.Path(__file__).parents[1] / "docs" / "fatigue.md").read_text()
-    section = text.split("### What `hoistdyn fatigue --json` holds", 1)[1].split("\n## ", 1)[0]
-    levels = re.split(r"^#### (.+)$", section, flags=re.M)[1:]
-    return {
-        head.strip(): re.findall(r"^\| `([a-z0-9_A-Z]+)` \|", body, flags=re.M)
-        for head, body in zip(levels[::2], levels[1::2])
-    }
 
 
 def _with(case: hd.Case, beam=None, rope_damping=None, design=None) -> hd.Case:
@@ -96,12 +84,12 @@ def test_the_fatigue_json_has_exactly_the_documented_fields(study):
     det = d["details"][0]
     found = {
         "the top level": list(d),
-        "`lift_types[]`": list(d["lift_types"][0]),
-        "`details[]`": list(det),
-        "`details[].code_damage.phi2`, `details[].code_damage.phi_fat`": list(det["code_damage"]["phi2"]),
-        "`details[].rainflow_matrix`": list(det["rainflow_matrix"]),
+        "lift_types[]": list(d["lift_types"][0]),
+        "details[]": list(det),
+        "details[].code_damage.phi2, details[].code_damage.phi_fat": list(det["code_damage"]["phi2"]),
+        "details[].rainflow_matrix": list(det["rainflow_matrix"]),
     }
-    documented = _documented_fields()
+    documented = documented_fields("fatigue.md", "What `hoistdyn fatigue --json` holds")
     assert set(documented) == set(found)
     for level, keys in found.items():
         assert sorted(keys) == sorted(documented[level]), level
