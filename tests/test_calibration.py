@@ -301,7 +301,8 @@ def test_ei_split_into_e_and_i_is_not_identifiable():
     r = _quiet(truth, rec, ["beam.second_moment", "beam.elastic_modulus"], grow_window=False)
     text = " ".join(r.warnings)
     assert "not identifiable" in text
-    assert "beam.second_moment and beam.elastic_modulus" in text
+    assert "beam.second_moment and beam.elastic_modulus act alike on this record (|cos| 1.000" in text
+    assert "nan" not in text  # (their correlation is not finite: it was printed as +nan)
 
 
 def test_correlated_pair_names_the_channel_that_separates_them():
@@ -747,4 +748,46 @@ def test_a_parameter_known_worse_than_its_own_size_is_named():
     assert r.warnings == [
         f"beam.damping_ratio is not identifiable from this record: its standard error ({s:.3g}) is "
         f"larger than its value ({v:.4g})"
+    ]
+
+
+def test_which_pairs_and_parameters_the_identifiability_warnings_name():
+    """The rules by themselves (no trajectory: no channel to suggest): a pair warns when its
+    correlation is above 0.98 (not at it), by its Jacobian columns' |cos| where the correlation is
+    not finite; never with a parameter that has no effect; a standard error above the value (not at
+    it) makes a parameter not identifiable."""
+    import types
+
+    from hoistdyn.studies.calibration import _identifiability
+
+    params = [types.SimpleNamespace(path=p) for p in ("a", "b", "c")]
+
+    def said(corr_ab=0.0, alike_ab=0.0, se=(0.1, 0.1, 0.1), idle_c=False):
+        corr = np.eye(3)
+        corr[0, 1] = corr[1, 0] = corr_ab
+        alike = np.eye(3)
+        alike[0, 1] = alike[1, 0] = alike_ab
+        if idle_c:
+            alike[2, :] = alike[:, 2] = np.nan
+            corr[2, :] = corr[:, 2] = np.nan
+        return _identifiability(params, np.ones(3), np.array(se), corr, alike, None, None, None, None, None)
+
+    assert said() == []
+    apart = "; no other channel of this lift separates them: record another lift (load or speed)"
+    assert said(corr_ab=0.99, alike_ab=0.5) == [
+        "a and b are correlated +0.990 in this record: it cannot tell them apart" + apart
+    ]
+    assert said(corr_ab=-0.985) == [
+        "a and b are correlated -0.985 in this record: it cannot tell them apart" + apart
+    ]
+    assert said(corr_ab=0.98) == [] and said(corr_ab=0.5, alike_ab=0.99) == []
+    assert said(corr_ab=np.nan, alike_ab=0.99) == [
+        "a and b act alike on this record (|cos| 0.990 of their effects): it cannot tell them apart" + apart
+    ]
+    assert said(corr_ab=np.nan, alike_ab=0.98) == []
+    assert said(idle_c=True) == ["c has no effect on the recorded channels: this record cannot fit it"]
+    assert said(se=(1.0, 0.1, 0.1)) == []
+    assert said(se=(1.5, 0.1, np.inf)) == [
+        "a is not identifiable from this record: its standard error (1.5) is larger than its value (1)",
+        "c is not identifiable from this record: its standard error (inf) is larger than its value (1)",
     ]

@@ -655,7 +655,11 @@ def _identifiability(params, values, se, corr, alike, model: _Model, u, traj, J,
         spread = model.channels_at(traj, u, candidates).std(axis=0)
     for a, b in pairs:
         pa, pb = params[a].path, params[b].path
-        text = f"{pa} and {pb} are correlated {corr[a, b]:+.3f} in this record: it cannot tell them apart"
+        if np.isfinite(corr[a, b]):
+            text = f"{pa} and {pb} are correlated {corr[a, b]:+.3f} in this record"
+        else:  # (a direction the record does not see: no correlation, their effects alike)
+            text = f"{pa} and {pb} act alike on this record (|cos| {alike[a, b]:.3f} of their effects)"
+        text += ": it cannot tell them apart"
         best = None
         for k, c in enumerate(candidates):
             r = _correlation_with(J, sigma, model.record.values, sens[:, k, :], spread[k], a, b)
