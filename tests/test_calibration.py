@@ -791,3 +791,65 @@ def test_which_pairs_and_parameters_the_identifiability_warnings_name():
         "a is not identifiable from this record: its standard error (1.5) is larger than its value (1)",
         "c is not identifiable from this record: its standard error (inf) is larger than its value (1)",
     ]
+
+
+def test_the_jacobian_is_the_change_of_the_channels_run_by_hand():
+    """The sensitivities the fit uses, column by column: a case parameter's against the channels of
+    two runs made here at EI (1 ± 1e-4) (a central difference, to 1e-5 of the column's size);
+    the time offset's against the channels' own rate, -dF/dt, of a run sampled 1e-5 s either side."""
+    from hoistdyn.results.record import read_record
+    from hoistdyn.studies.calibration import TIME_OFFSET, _Model, _parameter, _sensitivities
+
+    truth = _truth(duration=1.0)
+    t = np.arange(0.0, 1.0, 0.004)
+    names = ["rope_force_1", "rope_force_2"]
+    rec = read_record(_record(truth, names, t), truth)
+    params = [_parameter(truth, "beam.second_moment", 1e-3), _parameter(truth, TIME_OFFSET, 1e-3)]
+    model = _Model(truth, rec, params)
+    u = np.array([1.0, 0.0])
+    (traj,), _ = model.trajectories([u])
+    sens = _sensitivities(model, u, traj, rec.channels, strict=True)
+    i0, d = truth.beam.second_moment, 1e-4
+    runs = [_record(truth.replace(beam={"second_moment": i0 * (1 + s * d)}), names, t) for s in (1, -1)]
+    by_hand = (runs[0][names].to_numpy() - runs[1][names].to_numpy()) / (2 * d)  # per unit of scale
+    np.testing.assert_allclose(sens[:, :, 0], by_hand, rtol=0, atol=1e-5 * np.abs(by_hand).max())
+    h = 1e-5
+    rate = (
+        _record(truth, names, t + h)[names].to_numpy() - _record(truth, names, t - h)[names].to_numpy()
+    ) / (2 * h)
+    scale = params[1].scale
+    np.testing.assert_allclose(sens[:, :, 1], -rate * scale, rtol=0, atol=1e-4 * np.abs(rate * scale).max())
+
+
+def test_a_jacobian_run_that_cannot_be_made_names_the_parameter_to_bound():
+    """A payload centre 1e-7 m inside its right rope: the Jacobian's step past it is no valid case;
+    the fit says which run failed and why, and how to bound it."""
+    truth = _truth(duration=1.0)
+    rec = _record(truth, ["rope_force_1", "rope_force_2"], np.arange(0.0, 1.0, 0.004))
+    start = truth.replace(payload={"centre": 5.7 - 1e-7})
+    with pytest.raises(hd.SimulationError) as err:
+        _quiet(start, rec, ["payload.centre"], grow_window=False)
+    msg = str(err.value)
+    assert msg.startswith("the Jacobian's run at payload.centre = 5.70006 failed: ")
+    assert (
+        msg.endswith("; bound the parameter (payload.centre=lo:hi)") and "centre" in msg.split("failed: ")[1]
+    )
+
+
+def test_the_evaluations_count_every_case_the_fit_ran(monkeypatch):
+    """``evaluations``: the cases simulated (trial points and the Jacobian's), counted here at the
+    engine's batch entry."""
+    import hoistdyn.results.batch as batch
+
+    truth = _truth(duration=1.0)
+    rec = _record(truth, ["rope_force_1", "rope_force_2"], np.arange(0.0, 1.0, 0.004))
+    ran = []
+    solve = batch.solve_group
+
+    def counted(group, solver):
+        ran.append(len(group))
+        return solve(group, solver)
+
+    monkeypatch.setattr(batch, "solve_group", counted)
+    r = _quiet(_off(truth, 1.05), rec, ["beam.second_moment"], grow_window=False)
+    assert r.evaluations == sum(ran) > 3
