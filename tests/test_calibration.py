@@ -9,6 +9,7 @@ Gaussian noise of fixed seeds on them, and the Exudyn multibody model's run of t
 from __future__ import annotations
 
 import json
+import math
 import warnings
 from html.parser import HTMLParser
 
@@ -853,3 +854,31 @@ def test_the_evaluations_count_every_case_the_fit_ran(monkeypatch):
     monkeypatch.setattr(batch, "solve_group", counted)
     r = _quiet(_off(truth, 1.05), rec, ["beam.second_moment"], grow_window=False)
     assert r.evaluations == sum(ran) > 3
+
+
+def test_the_bounds_and_start_of_a_fitted_parameter():
+    """Each parameter's bounds: the schema's own limits (0 <= ζ < 1; a rope's damping >= 0, read
+    through the list of carriages);
+    the user's bounds need lo < hi and the start within them; a start on a bound moves 1 % of the
+    range (or of its scale, unbounded) inside; a parameter at 0 takes its range as its scale. (Every
+    field a fit can name has a lower limit in the schema, so the 0 for one without is not reached.)"""
+    from hoistdyn.studies.calibration import _parameter, _schema_bounds
+    from hoistdyn.studies.sweeps import parse_path
+
+    truth = _truth(duration=1.0)
+    assert _schema_bounds(parse_path("beam.damping_ratio", truth)) == (0.0, 1.0)
+    assert _schema_bounds(parse_path("carriage[0].rope.damping", truth)) == (0.0, math.inf)
+    assert _schema_bounds(parse_path("payload.centre", truth)) == (0.0, math.inf)
+    i = truth.beam.second_moment  # 9e-3
+    p = _parameter(truth, f"beam.second_moment={i}:0.02", 1e-3)
+    assert (p.lower, p.upper, p.scale) == (i, 0.02, i) and p.start == pytest.approx(
+        i + 0.01 * (0.02 - i), rel=1e-15
+    )
+    p = _parameter(truth, f"beam.second_moment={i}:", 1e-3)
+    assert p.upper == math.inf and p.start == pytest.approx(i + 0.01 * i, rel=1e-15)
+    p = _parameter(truth, f"beam.second_moment=0.001:{i}", 1e-3)
+    assert p.start == pytest.approx(i - 0.01 * (i - 0.001), rel=1e-15)
+    p = _parameter(truth, "carriage[0].rope.slack=-0.01:0.01", 1e-3)
+    assert (p.initial, p.scale, p.start) == (0.0, 0.02, 0.0)
+    with pytest.raises(CalibrationError, match="lo < hi"):
+        _parameter(truth, f"beam.second_moment={i}:{i}", 1e-3)
