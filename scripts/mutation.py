@@ -4,6 +4,7 @@
     python scripts/mutation.py                     # every module of MODULES, then the score per module
     python scripts/mutation.py --module metrics    # one module (repeat the flag for more)
     python scripts/mutation.py --again             # only what the last run left alive (after new tests)
+    python scripts/mutation.py --again --reached   # the same, leaving what it did not reach for later
     python scripts/mutation.py --verify            # only rerun mutmut's timeouts, one at a time
     python scripts/mutation.py --module metrics --check NAME ...   # rerun these alone, today's tests
     python scripts/mutation.py --report            # the score of the last runs only
@@ -89,6 +90,7 @@ VERIFY_FACTOR, VERIFY_SLACK = 10.0, 60.0
 _DTYPE = "np.asarray(speed, float) -> np.asarray(speed[, None]): a float multiply follows"
 _L = "hoistdyn.engine.loop.x_"  # (the engine loop's mutants)
 _F = "hoistdyn.studies.fatigue.x_"  # (the fatigue study's)
+_C = "hoistdyn.studies.calibration.x_"  # (the calibration's)
 EQUIVALENT: dict[str, str] = {
     "hoistdyn.studies.codes.x_hoisting_class_of__mutmut_1": "default 'HD1' renamed: every class but "
     "HD3/HD5 takes Table 2A's phi2,min, so an unknown name acts as HD1",
@@ -385,6 +387,32 @@ EQUIVALENT: dict[str, str] = {
         "attributed to, not its words or category"
         for k in (166, 167)
     },
+    # the calibration (studies/calibration.py)
+    f"{_C}_windows__mutmut_12": "searchsorted's side left for right: differs only where a window's end "
+    "is exactly a record instant, a float sum no record hits",
+    f"{_C}_windows__mutmut_24": "a window as long as the last kept again: the same rows fitted twice, "
+    "the second from the first's optimum",
+    f"{_C}_slowest_period__mutmut_4": "the frequencies of every case of the segment, not its row: the "
+    "calibration reads it off a run of one case",
+    **{
+        f"{_C}_covariance__mutmut_{k}": what
+        for k, what in (
+            (5, "svd(full_matrices=None): falsy, as False"),
+            (7, "svd(J) with full_matrices=True: the same S and Vt for J with more rows than columns"),
+            (8, "as _7"),
+            (11, "the guard for an empty or zero J taken always: a zero J's S <= 0 is all True anyway"),
+            (12, "S < S[0] 1e-10 for <=: differs only at exactly the limit"),
+            (15, "as _11"),
+            (17, "as _11"),
+            (31, "the guard of blind directions taken always: Vt[all False] selects nothing, any() is False"),
+            (34, "|Vt| >= 1e-6 for >: differs only at exactly the limit"),
+            (41, "None for NaN into a float array: NumPy stores NaN"),
+            (42, "as _41"),
+            (43, "as _41"),
+        )
+    },
+    f"{_C}_identifiability__mutmut_31": "a pair with one parameter of no effect kept: its |cos| is NaN "
+    "(a zero column), which is never above the limit",
     **{
         f"{_F}_matrix__mutmut_{k}": "the single mean's test (or its edges) read at another index: "
         "the 21 edges of linspace(a, a) are all a, and a spread mean's first and last differ anyway"
@@ -429,6 +457,16 @@ SAFEGUARDS: dict[str, str] = {
         f"{_F}lift_cases__mutmut_{k}": "the spectrum entry named in the error of a lift type that is "
         "not a valid case: unreachable, the [fatigue] table's validation refuses every such entry first"
         for k in (62, 63, 64, 65, 66, 67)
+    },
+    **{
+        f"{_C}_slowest_period__mutmut_{k}": f"{what}: no tested lift has a regime whose lowest mode is "
+        "at rest or below 1 rad/s (the fit's windows are a route to the optimum, not the optimum)"
+        for k, what in (
+            (6, "a zero frequency (a payload in free flight on slack ropes) kept"),
+            (7, "frequencies below 1 rad/s left out"),
+            (9, "the fallback for a lift whose every regime has no frequency taken never"),
+            (14, "as _9, with no fallback"),
+        )
     },
     f"{_F}_lift_damage__mutmut_9": "a lift without cycles at a detail given a damage of 1: no detail "
     "strictly inside the span has one (the moment is not 0 there)",
@@ -624,6 +662,11 @@ def main() -> int:
         action="store_true",
         help="run only the mutants the last run left alive or did not reach (after new tests)",
     )
+    p.add_argument(
+        "--reached",
+        action="store_true",
+        help="with --again: only the mutants the last run reached and left alive, not those it did not reach",
+    )
     p.add_argument("--verify", action="store_true", help="only rerun the timeouts of the last runs alone")
     p.add_argument("--check", nargs="+", metavar="NAME", help="rerun these mutants alone with today's tests")
     p.add_argument("--max-children", type=int, default=os.cpu_count() or 1)
@@ -638,7 +681,8 @@ def main() -> int:
         if not args.verify:
             # (mutmut re-tests every mutant whose function or tests changed, killed or not: --again
             # names the ones left alive, so that the killed ones are not run again)
-            left = [k for k, s in statuses(module).items() if s not in _DETECTED and k not in EQUIVALENT]
+            skip = _DETECTED + (("not checked",) if args.reached else ())
+            left = [k for k, s in statuses(module).items() if s not in skip and k not in EQUIVALENT]
             work = prepare(module)
             if args.again and not left:
                 continue

@@ -809,7 +809,9 @@ def test_the_jacobian_is_the_change_of_the_channels_run_by_hand():
     model = _Model(truth, rec, params)
     u = np.array([1.0, 0.0])
     (traj,), _ = model.trajectories([u])
-    sens = _sensitivities(model, u, traj, rec.channels, strict=True)
+    # (the channels asked for: one recorded, one not, as for the identifiability warning's)
+    names = ["carriage_displacement_1", "rope_force_2"]
+    sens = _sensitivities(model, u, traj, [parse_channel(n, truth) for n in names], strict=True)
     i0, d = truth.beam.second_moment, 1e-4
     runs = [_record(truth.replace(beam={"second_moment": i0 * (1 + s * d)}), names, t) for s in (1, -1)]
     by_hand = (runs[0][names].to_numpy() - runs[1][names].to_numpy()) / (2 * d)  # per unit of scale
@@ -830,10 +832,9 @@ def test_a_jacobian_run_that_cannot_be_made_names_the_parameter_to_bound():
     start = truth.replace(payload={"centre": 5.7 - 1e-7})
     with pytest.raises(hd.SimulationError) as err:
         _quiet(start, rec, ["payload.centre"], grow_window=False)
-    msg = str(err.value)
-    assert msg.startswith("the Jacobian's run at payload.centre = 5.70006 failed: ")
-    assert (
-        msg.endswith("; bound the parameter (payload.centre=lo:hi)") and "centre" in msg.split("failed: ")[1]
+    assert str(err.value) == (
+        "the Jacobian's run at payload.centre = 5.70006 failed: payload.centre = 5.70006 m must lie "
+        "strictly between the roped carriages at 2 m and 5.7 m; bound the parameter (payload.centre=lo:hi)"
     )
 
 
