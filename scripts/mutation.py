@@ -411,6 +411,14 @@ EQUIVALENT: dict[str, str] = {
             (43, "as _41"),
         )
     },
+    **{
+        f"hoistdyn.studies.calibration.xǁ_Modelǁtrajectories__mutmut_{k}": "the run's duration after lift-off changed by its margin "
+        "(shorter by 1e-3 s or a row, or longer): it is the record's span after lift-off, so the run "
+        "outlasts the record by the lift-off time (0.1-0.3 s) anyway"
+        for k in (8, 11, 18, 19, 24, 25, 26)
+    },
+    f"{_C}_sensitivities__mutmut_21": "a Jacobian column of width 1 skipped: the width is two difference "
+    "steps of 1e-5 or one",
     f"{_C}_identifiability__mutmut_31": "a pair with one parameter of no effect kept: its |cos| is NaN "
     "(a zero column), which is never above the limit",
     **{
@@ -457,6 +465,16 @@ SAFEGUARDS: dict[str, str] = {
         f"{_F}lift_cases__mutmut_{k}": "the spectrum entry named in the error of a lift type that is "
         "not a valid case: unreachable, the [fatigue] table's validation refuses every such entry first"
         for k in (62, 63, 64, 65, 66, 67)
+    },
+    **{
+        f"{_C}_sensitivities__mutmut_{k}": f"{what}: only a run of the Jacobian that fails, or a "
+        "parameter whose bounds lie closer than two difference steps, reaches it (the fit's own "
+        "failure is tested, test_a_jacobian_run_that_cannot_be_made_names_the_parameter_to_bound)"
+        for k, what in (
+            (1, "the candidate channels' sensitivities strict (a failed run raises)"),
+            (19, "a column of width 0 divided by"),
+            (22, "the columns after a failed or zero-width one left zero"),
+        )
     },
     **{
         f"{_C}_slowest_period__mutmut_{k}": f"{what}: no tested lift has a regime whose lowest mode is "
