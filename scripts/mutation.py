@@ -412,8 +412,9 @@ EQUIVALENT: dict[str, str] = {
         )
     },
     **{
-        f"hoistdyn.studies.calibration.xǁ_Modelǁtrajectories__mutmut_{k}": "the run's duration after lift-off changed by its margin "
-        "(shorter by 1e-3 s or a row, or longer): it is the record's span after lift-off, so the run "
+        f"hoistdyn.studies.calibration.xǁ_Modelǁtrajectories__mutmut_{k}": "the run's duration after "
+        "lift-off changed by its margin (shorter by 1e-3 s or a row, or longer): it is the record's span "
+        "after lift-off, so the run "
         "outlasts the record by the lift-off time (0.1-0.3 s) anyway"
         for k in (8, 11, 18, 19, 24, 25, 26)
     },
