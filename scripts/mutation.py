@@ -418,6 +418,13 @@ EQUIVALENT: dict[str, str] = {
         "outlasts the record by the lift-off time (0.1-0.3 s) anyway"
         for k in (8, 11, 18, 19, 24, 25, 26)
     },
+    "hoistdyn.studies.calibration.xǁ_Modelǁ__init____mutmut_4": "the case dumped with its None fields: "
+    "validated again, a None is the field's default",
+    **{
+        f"{_C}_jacobian_points__mutmut_{k}": "a step that lands exactly on a bound taken as past it (or "
+        "not): a float sum no fit hits"
+        for k in (18, 20)
+    },
     f"{_C}_sensitivities__mutmut_21": "a Jacobian column of width 1 skipped: the width is two difference "
     "steps of 1e-5 or one",
     f"{_C}_identifiability__mutmut_31": "a pair with one parameter of no effect kept: its |cos| is NaN "
@@ -466,6 +473,11 @@ SAFEGUARDS: dict[str, str] = {
         f"{_F}lift_cases__mutmut_{k}": "the spectrum entry named in the error of a lift type that is "
         "not a valid case: unreachable, the [fatigue] table's validation refuses every such entry first"
         for k in (62, 63, 64, 65, 66, 67)
+    },
+    **{
+        f"{_C}_parameter__mutmut_{k}": "the lower bound 0 of a size the schema leaves unbounded: every "
+        "field a fit can name has a lower limit in the schema (0), so the branch is not reached"
+        for k in (26, 27, 29, 30, 31, 32)
     },
     **{
         f"{_C}_sensitivities__mutmut_{k}": f"{what}: only a run of the Jacobian that fails, or a "

@@ -675,18 +675,21 @@ def test_a_central_difference_turns_one_sided_at_a_bound_and_never_steps_past_it
     k = truth.carriage[0].rope.stiffness
     for spec, at in (
         (("carriage[0].rope.stiffness", 0.5 * k, 2.0 * k), None),
+        (("carriage[0].rope.stiffness", 0.5 * k, 2.0 * k), "far"),
         (("carriage[0].rope.stiffness", 0.5 * k, k), "upper"),
         (("carriage[0].rope.stiffness", k, 2.0 * k), "lower"),
     ):
         p = _parameter(truth, spec, 1e-3)
         model = _Model(truth, rec, [p])
-        u = np.array([(k if at is None else (p.upper if at == "upper" else p.lower)) / p.scale])
+        # (in units of the start value: at it, at 1.8 times it, at a bound)
+        u = np.array([{None: k, "far": 1.8 * k, "upper": p.upper, "lower": p.lower}[at] / p.scale])
         (up, down), ((j, a, b, width),) = _jacobian_points(u, [p], model)
-        h = DIFFERENCE_STEP * max(1.0, abs(u[0]))
+        h = DIFFERENCE_STEP * max(1.0, abs(u[0]))  # (a step relative to the value, 1.8e-5 far off)
         assert (j, a, b) == (0, 0, 1)
         assert p.lower <= down[0] * p.scale <= up[0] * p.scale <= p.upper
         assert up[0] - down[0] == pytest.approx(width, rel=1e-12)
-        expected = {None: (u[0] + h, u[0] - h), "upper": (u[0], u[0] - h), "lower": (u[0] + h, u[0])}[at]
+        both = (u[0] + h, u[0] - h)
+        expected = {None: both, "far": both, "upper": (u[0], u[0] - h), "lower": (u[0] + h, u[0])}[at]
         assert (up[0], down[0]) == pytest.approx(expected, rel=1e-15), at
 
 
@@ -870,6 +873,11 @@ def test_the_bounds_and_start_of_a_fitted_parameter():
     assert _schema_bounds(parse_path("beam.damping_ratio", truth)) == (0.0, 1.0)
     assert _schema_bounds(parse_path("carriage[0].rope.damping", truth)) == (0.0, math.inf)
     assert _schema_bounds(parse_path("payload.centre", truth)) == (0.0, math.inf)
+    # limits inside Optional[...] (0 <= e < 1), and an upper limit that includes its end (γ_mf <= 2)
+    bouncing = truth.replace(ground={"restitution": 0.3})
+    assert _schema_bounds(parse_path("ground.restitution", bouncing)) == (0.0, 1.0)
+    fatigue = hd.builtin_case("paper-fatigue")
+    assert _schema_bounds(parse_path("fatigue.detail[0].partial_factor", fatigue)) == (1.0, 2.0)
     i = truth.beam.second_moment  # 9e-3
     p = _parameter(truth, f"beam.second_moment={i}:0.02", 1e-3)
     assert (p.lower, p.upper, p.scale) == (i, 0.02, i) and p.start == pytest.approx(
