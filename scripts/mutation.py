@@ -407,6 +407,11 @@ EQUIVALENT: dict[str, str] = {
             (31, "the guard of blind directions taken always: Vt[all False] selects nothing, any() is False"),
             (34, "|Vt| >= 1e-6 for >: differs only at exactly the limit"),
             (41, "None for NaN into a float array: NumPy stores NaN"),
+            (47, "np.errstate(invalid=None): only a warning, not a number"),
+            (72, "as _47"),
+            (73, "as _47"),
+            (74, "as _47"),
+            (75, "as _47"),
             (42, "as _41"),
             (43, "as _41"),
         )
@@ -425,6 +430,10 @@ EQUIVALENT: dict[str, str] = {
         "not): a float sum no fit hits"
         for k in (18, 20)
     },
+    f"{_C}_schema_bounds__mutmut_29": "the limits inside Optional[...] replacing the field's own instead "
+    "of adding to them: no field of the schema has limits in both places",
+    f"{_C}_parameter__mutmut_55": "isfinite(upper + lower) for (upper - lower): infinite either way "
+    "where a side is (inf - inf is NaN, not finite, as well)",
     f"{_C}_sensitivities__mutmut_21": "a Jacobian column of width 1 skipped: the width is two difference "
     "steps of 1e-5 or one",
     f"{_C}_identifiability__mutmut_31": "a pair with one parameter of no effect kept: its |cos| is NaN "
@@ -479,6 +488,11 @@ SAFEGUARDS: dict[str, str] = {
         "field a fit can name has a lower limit in the schema (0), so the branch is not reached"
         for k in (26, 27, 29, 30, 31, 32)
     },
+    "hoistdyn.studies.calibration.xǁ_Modelǁtrajectories__mutmut_59": "why a run the engine could not "
+    "carry through, dropped: a start's validation and work budget refuse every such case first (the "
+    "invalid case's why is tested)",
+    f"{_C}_parameter__mutmut_73": "a start on its upper bound without a lower one: no field a fit can "
+    "name lacks a lower limit, and the time offset has no upper one",
     **{
         f"{_C}_sensitivities__mutmut_{k}": f"{what}: only a run of the Jacobian that fails, or a "
         "parameter whose bounds lie closer than two difference steps, reaches it (the fit's own "
