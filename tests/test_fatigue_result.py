@@ -336,8 +336,9 @@ def test_the_display_history_is_the_stress_at_evenly_spaced_samples(study):
         xs = [d.position for d in case.fatigue.detail]
         expected = tr.bending_moment(xs, t) / np.array([0.01, 0.02])
         np.testing.assert_allclose(s, expected, rtol=1e-9, atol=1e-9 * np.abs(expected).max())
-        steps = np.diff(t)
-        assert steps.max() < 1.01 * (t[-1] / (len(t) - 1)) * 2
+        # (evenly spaced among the search's samples, which are near-uniform in time: no gap over
+        # twice the mean one)
+        assert np.diff(t).max() < 2.02 * t[-1] / (len(t) - 1)
 
 
 def test_the_assumptions_say_what_the_study_takes():
