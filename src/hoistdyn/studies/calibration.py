@@ -625,7 +625,7 @@ def _candidate_channels(case: Case, recorded: list[str]) -> list[Channel]:
 def _identifiability(params, values, se, corr, alike, model: _Model, u, traj, J, sigma) -> list[str]:
     """Warnings in words: a parameter the record does not see, a standard error above the value, a
     pair correlated above the limit, with the unrecorded channel that, recorded too, would
-    correlate the pair least (:func:`_correlation_with`)."""
+    correlate the pair least (:func:`_correlations_with`)."""
     out = []
     idle = ~np.isfinite(np.diag(alike))  # a Jacobian column of zeros
     for p, v, s, no in zip(params, values, se, idle):
@@ -650,9 +650,8 @@ def _identifiability(params, values, se, corr, alike, model: _Model, u, traj, J,
     if not pairs:
         return out
     candidates = _candidate_channels(traj.case, model.record.names) if traj else []
-    if candidates:
-        sens = _sensitivities(model, u, traj, candidates)
-        spread = model.channels_at(traj, u, candidates).std(axis=0)
+    # each candidate's correlation matrix, once for all the pairs
+    with_each = _correlations_with(model, u, traj, candidates, J, sigma) if candidates else []
     for a, b in pairs:
         pa, pb = params[a].path, params[b].path
         if np.isfinite(corr[a, b]):
@@ -661,8 +660,8 @@ def _identifiability(params, values, se, corr, alike, model: _Model, u, traj, J,
             text = f"{pa} and {pb} act alike on this record (|cos| {alike[a, b]:.3f} of their effects)"
         text += ": it cannot tell them apart"
         best = None
-        for k, c in enumerate(candidates):
-            r = _correlation_with(J, sigma, model.record.values, sens[:, k, :], spread[k], a, b)
+        for c, corr_c in zip(candidates, with_each):
+            r = float(corr_c[a, b])
             if np.isfinite(r) and (best is None or abs(r) < abs(best[1])):
                 best = (c.name, r)
         if best is not None and abs(best[1]) < CORRELATION_LIMIT:
@@ -676,17 +675,22 @@ def _identifiability(params, values, se, corr, alike, model: _Model, u, traj, J,
     return out
 
 
-def _correlation_with(J, sigma, measured, sens, spread, a, b) -> float:
-    """The correlation of parameters a and b were one more channel recorded: the weighted Jacobian
-    ``J`` of the record stacked with that channel's sensitivities ``sens`` (instant, parameter)
-    over its noise level, taken as the same share of its spread over the record as the recorded
-    channels' (their median σ / spread). NaN where the channel does not move."""
-    share = float(np.median(sigma / np.maximum(measured.std(axis=0), 1e-300)))
-    if not spread > 0 or not share > 0:
-        return float("nan")
-    stacked = np.vstack([J, sens / (share * spread)])
-    _, corr, _ = _covariance(stacked, 1.0, np.ones(J.shape[1]))
-    return float(corr[a, b])
+def _correlations_with(model: _Model, u, traj, candidates, J, sigma) -> list[NDArray]:
+    """The parameters' correlation matrix were each candidate channel recorded too: the weighted
+    Jacobian ``J`` of the record stacked with the channel's sensitivities over its noise level,
+    taken as the same share of its spread over the record as the recorded channels' (their median
+    σ / spread). All NaN for a channel that does not move."""
+    sens = _sensitivities(model, u, traj, candidates)
+    spread = model.channels_at(traj, u, candidates).std(axis=0)
+    share = float(np.median(sigma / np.maximum(model.record.values.std(axis=0), 1e-300)))
+    out = []
+    for k, level in enumerate(share * spread):
+        if not level > 0:
+            out.append(np.full((J.shape[1], J.shape[1]), np.nan))
+            continue
+        _, corr, _ = _covariance(np.vstack([J, sens[:, k, :] / level]), 1.0, np.ones(J.shape[1]))
+        out.append(corr)
+    return out
 
 
 def _sensitivities(
