@@ -91,6 +91,10 @@ _DTYPE = "np.asarray(speed, float) -> np.asarray(speed[, None]): a float multipl
 _L = "hoistdyn.engine.loop.x_"  # (the engine loop's mutants)
 _F = "hoistdyn.studies.fatigue.x_"  # (the fatigue study's)
 _C = "hoistdyn.studies.calibration.x_"  # (the calibration's)
+_STACKLEVEL = (
+    "the stack level of a warning: only the source line it is attributed to, not its words or category"
+)
+_NONE_DUMP = "the case dumped with its None fields: validated again, a None is the field's default"
 EQUIVALENT: dict[str, str] = {
     "hoistdyn.studies.codes.x_hoisting_class_of__mutmut_1": "default 'HD1' renamed: every class but "
     "HD3/HD5 takes Table 2A's phi2,min, so an unknown name acts as HD1",
@@ -187,11 +191,7 @@ EQUIVALENT: dict[str, str] = {
             (29, "f1 < 0.1 Hz"),
         )
     },
-    **{
-        f"hoistdyn.model.plausibility.x_warn__mutmut_{k}": "the stack level of a plausibility "
-        "warning: only the source line it is attributed to, not its words or category"
-        for k in (6, 7)
-    },
+    **{f"hoistdyn.model.plausibility.x_warn__mutmut_{k}": _STACKLEVEL for k in (6, 7)},
     **{
         f"hoistdyn.results.reversals.x_moment_turning_points__mutmut_{k}": "'if sel.any() else []' "
         "-> always the selection: an empty mask selects an empty array, the same as []"
@@ -371,8 +371,7 @@ EQUIVALENT: dict[str, str] = {
     },
     f"{_F}count_cycles__mutmut_16": "reshape(-2, 3) for reshape(-1, 3): NumPy takes any negative "
     "size as the one to infer",
-    f"{_F}lift_cases__mutmut_5": "the lift case dumped with its None fields: validated again, a None "
-    "is the field's default",
+    f"{_F}lift_cases__mutmut_5": _NONE_DUMP,
     f"{_F}_lift_damage__mutmut_2": "the sum over no cycles taken anyway: an empty sum is 0.0",
     f"{_F}_truncated__mutmut_3": "a turning point exactly at the cut kept: the history then repeats "
     "its value there, which adds no cycle",
@@ -382,11 +381,7 @@ EQUIVALENT: dict[str, str] = {
         "independent, the same with any number"
         for k in (83, 88, 89)
     },
-    **{
-        f"{_F}fatigue__mutmut_{k}": "the stack level of a study warning: only the source line it is "
-        "attributed to, not its words or category"
-        for k in (166, 167)
-    },
+    **{f"{_F}fatigue__mutmut_{k}": _STACKLEVEL for k in (166, 167)},
     # the calibration (studies/calibration.py)
     f"{_C}_windows__mutmut_12": "searchsorted's side left for right: differs only where a window's end "
     "is exactly a record instant, a float sum no record hits",
@@ -423,8 +418,7 @@ EQUIVALENT: dict[str, str] = {
         "outlasts the record by the lift-off time (0.1-0.3 s) anyway"
         for k in (8, 11, 18, 19, 24, 25, 26)
     },
-    "hoistdyn.studies.calibration.xǁ_Modelǁ__init____mutmut_4": "the case dumped with its None fields: "
-    "validated again, a None is the field's default",
+    "hoistdyn.studies.calibration.xǁ_Modelǁ__init____mutmut_4": _NONE_DUMP,
     **{
         f"{_C}_jacobian_points__mutmut_{k}": "a step that lands exactly on a bound taken as past it (or "
         "not): a float sum no fit hits"
