@@ -540,7 +540,8 @@ def test_the_calibration_json_has_exactly_the_documented_fields_and_says_what_th
     truth = _truth(duration=1.0)
     t = np.arange(0.0, 1.0, 0.004)
     f = tmp_path / "rec.csv"
-    _record(truth, ["rope_force_sum"], t).to_csv(f, index=False)
+    table = _record(truth, ["rope_force_sum"], t)
+    table.to_csv(f, index=False)
     pair = ["carriage[0].mass", "carriage[1].mass"]
     r = _quiet(truth, f, pair, grow_window=False)
     d = json.loads(json.dumps(r.to_dict(), allow_nan=False))
@@ -563,7 +564,7 @@ def test_the_calibration_json_has_exactly_the_documented_fields_and_says_what_th
         "channels": ["rope_force_sum"],
         "time": [float(t[0]), float(t[-1])],
     }
-    measured = _record(truth, ["rope_force_sum"], t)["rope_force_sum"].to_numpy()
+    measured = table["rope_force_sum"].to_numpy()
     rms = float(np.sqrt(np.mean((r.fitted[:, 0] - measured) ** 2)))
     assert d["residual_rms"] == {"rope_force_sum": {"value": pytest.approx(rms, rel=1e-9), "unit": "N"}}
     assert d["method"] == (
@@ -613,13 +614,14 @@ def test_the_growing_windows_end_at_their_multiples_of_the_slowest_period():
     up = np.flatnonzero((load[:-1] < 0) & (load[1:] >= 0))
     assert period == pytest.approx(np.mean(np.diff(up)) * 0.001, rel=0.03)
     t = np.arange(0.0, 3.0, 0.004)
-    rec = read_record(_record(truth, ["rope_force_1", "rope_force_2"], t), truth)
+    full = _record(truth, ["rope_force_1", "rope_force_2"], t)
+    rec = read_record(full, truth)
     rows = [int(np.searchsorted(t, t1 + k * period, side="right")) for k in (0.5, 2.0, 8.0)]
     expected = [n for n in rows if 16 <= n < len(t)] + [len(t)]
     assert len(expected) == 4 and _windows(rec, run.trajectory) == expected
     # a record that ends within 8 periods of lift-off: the windows it holds, then all of it
-    short = t[t < t1 + 3 * period]
-    rec = read_record(_record(truth, ["rope_force_1", "rope_force_2"], short), truth)
+    short = full[t < t1 + 3 * period]
+    rec = read_record(short, truth)
     assert _windows(rec, run.trajectory) == [*expected[:2], len(short)]
     # a first window of exactly 8 rows per channel is one; of 7.5, none
     for rows, kept in ((16, True), (15, False)):
