@@ -323,16 +323,38 @@ def test_worker_processes_threads_and_one_process_give_the_same_rows(paper, monk
         pd.testing.assert_frame_equal(_pool_sweep(paper, monkeypatch, pool), one, check_exact=True)
 
 
+def test_chunks_hold_every_nth_point_and_the_rows_come_back_in_the_grid_order(paper, monkeypatch):
+    """Neighbouring grid points cost alike, so each chunk takes every n-th (the workers end together);
+    the table is in the grid's order and its rows are those of one chunk (to roundoff: a batch's
+    cases are computed as each alone)."""
+    import hoistdyn.studies.sweeps as sw
+
+    monkeypatch.setattr(sw, "CHUNK", 4)
+    chunks, order = sw._chunks(list(range(10)))
+    assert chunks == [[0, 3, 6, 9], [1, 4, 7], [2, 5, 8]]
+    assert order.tolist() == [0, 3, 6, 9, 1, 4, 7, 2, 5, 8]
+    none, no_order = sw._chunks([])
+    assert none == [] and no_order.size == 0
+    vary = {"hoist.speed": [0.1, 0.3], "payload.centre": np.linspace(2.6, 5.4, 9)}
+    monkeypatch.setattr(sw, "WORKERS", 1)
+    strided = sweep(paper, vary)
+    monkeypatch.setattr(sw, "CHUNK", 500)
+    whole = sweep(paper, vary)
+    grid = [(v, c) for v in vary["hoist.speed"] for c in vary["payload.centre"]]
+    assert list(zip(strided["hoist.speed"], strided["payload.centre"])) == grid
+    pd.testing.assert_frame_equal(strided, whole, check_exact=False, rtol=1e-12, atol=0)
+
+
 _FAILURE = {"how": "raises"}  # (read in the forked worker, which inherits it)
 
 
 def _second_chunk_fails(base, paths, keys, combos, quantities="all"):
-    """run_combinations in which every chunk but the first fails (only the first starts at a centre
-    below 3.5 m: 2.6, then 5.03, 4.63, 4.22 m); at module level, so that the pool can send it to a
-    worker by name."""
+    """run_combinations in which every chunk but the first fails (each holds every fourth point of
+    the grid, and only the first starts at the grid's first centre, 2.6 m); at module level, so
+    that the pool can send it to a worker by name."""
     import os
 
-    if combos[0][1] > 3.5:
+    if combos[0][1] > 2.6:
         if _FAILURE["how"] == "dies":
             os._exit(9)
         raise ZeroDivisionError("a chunk failed")

@@ -24,6 +24,7 @@ from ..model.case import Case, CaseError, case_from_dict
 
 if TYPE_CHECKING:  # pandas loads on first use: `import hoistdyn` and a single run do without it
     import pandas as pd
+    from numpy.typing import NDArray
 
 #: cases per task: the unit of work in-process and on Dask alike, so results are identical (a larger
 #: batch spreads the engine's per-round Python work over more cases: 500 runs ~20 % faster than 250)
@@ -213,6 +214,19 @@ def _client(scheduler):
         raise OSError(f"cannot reach the Dask scheduler at {scheduler!r}: {exc}") from None
 
 
+def _chunks(combos: list[tuple]) -> tuple[list[list[tuple]], NDArray]:
+    """The combinations in chunks of at most :data:`CHUNK`, chunk i holding every n-th from the i-th,
+    and the combination each row of the chunks' tables (concatenated) comes from.
+
+    Neighbouring grid points cost alike (a fast hoist's chattering ropes, an off-centre load), so
+    strided chunks take about the same time each and the workers end together; consecutive ones
+    left a worker with the costliest fifth of the paper sweep alone at the end (0.69 s against 0.5).
+    """
+    n = -(-len(combos) // CHUNK)
+    order = np.array([j for i in range(n) for j in range(i, len(combos), n)], int)
+    return [combos[i::n] for i in range(n)], order
+
+
 def _run(
     case: Case,
     paths: Sequence[str],
@@ -230,14 +244,17 @@ def _run(
         )
     keys = [parse_path(p, case) for p in paths]
     base = case.model_dump(exclude_none=True)
-    chunks = [combos[i : i + CHUNK] for i in range(0, len(combos), CHUNK)]
+    chunks, order = _chunks(combos)
     client = _client(scheduler)
     try:
         frames = _run_chunks(client, base, paths, keys, chunks, progress, quantities)
     finally:
         if client is not None and client is not scheduler:  # we opened it from an address
             client.close()
-    df = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=list(paths))
+    if frames:
+        df = pd.concat(frames, ignore_index=True).iloc[np.argsort(order)].reset_index(drop=True)
+    else:
+        df = pd.DataFrame(columns=list(paths))
     cols = list(paths) + [c for c in df.columns if c not in paths and c != "error"] + ["error"]
     return df[cols]
 
