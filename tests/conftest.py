@@ -18,6 +18,15 @@ else:
     settings.load_profile("ci" if os.environ.get("CI") else "dev")
 
 
+def pytest_configure(config):
+    """A fresh checkout compiles the kernels once, on every core, before the test workers start
+    (each would otherwise compile them all at once, side by side)."""
+    from hoistdyn.cli import _kernels_cached
+
+    if not hasattr(config, "workerinput") and not _kernels_cached():
+        hd.compile_kernels()
+
+
 @pytest.fixture(scope=shared.session)
 def paper():
     return hd.paper_case()

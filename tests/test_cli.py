@@ -98,14 +98,18 @@ def test_modes_and_case(capsys):
 
 
 def test_the_first_run_says_it_compiles(tmp_path, monkeypatch, capsys):
-    """The first run after installing compiled for ~25 s and printed nothing."""
+    """The first run after installing compiled for ~25 s and printed nothing; now it says so and
+    compiles the kernels ahead, on every core."""
     import hoistdyn.cli as cli
 
     assert not cli._kernels_cached(tmp_path)
     (tmp_path / "kernels._point-37.py311.nbi").write_bytes(b"")
     assert cli._kernels_cached(tmp_path)
     monkeypatch.setattr(cli, "_kernels_cached", lambda directory=None: False)
+    compiled = []
+    monkeypatch.setattr("hoistdyn.engine.precompile.compile_kernels", lambda: compiled.append(True))
     assert cli.main(["modes", "-n", "2"]) == 0
-    assert "compiling the numerical kernels" in capsys.readouterr().err
+    assert "compiling the numerical kernels for this machine, on every core" in capsys.readouterr().err
+    assert compiled == [True]  # (side by side on the cores, before the command)
     assert cli.main(["case", "paper"]) == 0
     assert "compiling" not in capsys.readouterr().err

@@ -23,7 +23,7 @@ PUBLIC = {
     "BUILTIN_CASES", "AssumptionWarning", "BeamModes", "CalibrationError", "CalibrationResult", "Case",
     "CaseError", "DesignResult", "Exact", "RecordError", "calibrate",
     "FatigueResult", "OutputGrid", "ParameterPathError", "RK4", "SimulationError", "SimulationResult", "beam_modes",
-    "builtin_case", "builtin_case_text", "case_from_dict", "design", "fatigue", "load_case", "loads_case",
+    "builtin_case", "builtin_case_text", "case_from_dict", "compile_kernels", "design", "fatigue", "load_case", "loads_case",
     "paper_case", "paper_case_text", "sample", "sensitivity", "simulate", "sweep",
 }  # fmt: skip
 

@@ -1,5 +1,6 @@
 """hoistdyn: uprising dynamics of double-carriage overhead cranes (beam, carriages, ropes, payload)."""
 
+from .engine.precompile import compile_kernels
 from .model.case import (
     BUILTIN_CASES,
     Case,
@@ -43,6 +44,7 @@ __all__ = [
     "builtin_case_text",
     "calibrate",
     "case_from_dict",
+    "compile_kernels",
     "design",
     "fatigue",
     "load_case",

@@ -1,4 +1,5 @@
-"""One set of Numba compile options and argument conversions for every compiled kernel of hoistdyn.
+"""One set of Numba compile options and argument conversions for every compiled kernel of hoistdyn,
+and the register of the kernels that Python calls, with their argument types.
 
 Below every stage: it imports nothing of hoistdyn. ``nogil`` lets a sweep's threads run the kernels
 side by side; ``cache`` keeps the compiled code between runs.
@@ -7,6 +8,8 @@ side by side; ``cache`` keeps the compiled code between runs.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
+from numba.core import types as nbtypes
 
 _JIT = {"nogil": True, "cache": True, "fastmath": False}
 
@@ -26,3 +29,36 @@ def _real(a) -> np.ndarray:
 
 def _complex(a) -> np.ndarray:
     return np.require(a, np.complex128, _ONE_LAYOUT)
+
+
+#: every kernel that Python calls, with the argument types its wrapper gives it (:func:`kernel`);
+#: the kernels they call are compiled with them
+KERNELS: list[tuple[object, tuple]] = []
+
+_DTYPES = {"f": nbtypes.float64, "i": nbtypes.int64, "c": nbtypes.complex128, "?": nbtypes.boolean}
+
+
+def argument_types(spec: str) -> tuple:
+    """Numba's argument types of a spec such as ``"c2 f3 i1 f i ?"``: a letter alone is a scalar
+    (f float64, i int64, c complex128, ? bool), a letter and a digit a C-contiguous, writeable array
+    of that many dimensions (what :func:`_real`, :func:`_index` and :func:`_complex` give)."""
+    out = []
+    for token in spec.split():
+        dtype = _DTYPES[token[0]]
+        out.append(dtype if len(token) == 1 else nbtypes.Array(dtype, int(token[1:]), "C"))
+    return tuple(out)
+
+
+def kernel(spec: str, **options):
+    """A kernel that Python calls: compiled with :data:`_JIT` (and ``options``) when first called,
+    and registered in
+    :data:`KERNELS` with its argument types (``spec``, see :func:`argument_types`), so that every
+    kernel can be compiled ahead, side by side on the machine's cores
+    (:func:`hoistdyn.engine.precompile.compile_kernels`)."""
+
+    def register(function):
+        dispatcher = njit(**options, **_JIT)(function)
+        KERNELS.append((dispatcher, argument_types(spec)))
+        return dispatcher
+
+    return register

@@ -888,10 +888,13 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     if args.command != "case" and not _kernels_cached():
         print(
-            "hoistdyn: compiling the numerical kernels for this machine (once after installing, "
-            "about 30 s; later runs load them in about a second)",
+            "hoistdyn: compiling the numerical kernels for this machine, on every core (once after "
+            "installing, some seconds; later runs load them in a fraction of a second)",
             file=sys.stderr,
         )
+        from .engine.precompile import compile_kernels
+
+        compile_kernels()
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:

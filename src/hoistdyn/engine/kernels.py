@@ -19,7 +19,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .._compiled import _JIT, _complex, _index, _real
+from .._compiled import _JIT, _complex, _index, _real, kernel
 
 
 @njit(**_JIT)
@@ -54,7 +54,7 @@ def _point(lam, w, p, b, f0, G, t, orders, out):
                 out[q, g] += (w[b, f0 + g, j] * ek).real
 
 
-@njit(**_JIT)
+@kernel("c2 c3 f3 i1 i1 f1 i1")
 def _points(lam, w, p, b, f, tau, orders):
     """g_{b f}^(k)(tau) for each point n and order k: (len(orders), N, G). With f (N,), G = 1 and the
     function is f[n]; with f empty, G = F and every function of case b[n], from one exponential per
@@ -97,7 +97,7 @@ def _grid_row(lam, w, p, r, start, h, count, out, er, ei, t):
                 o[i] += x * er[j, i] - y * ei[j, i]
 
 
-@njit(**_JIT)
+@kernel("c2 c3 f3 f1 f1 i")
 def _grid(lam, w, p, start, h, count):
     """g at tau = start_b + i h_b, i = 0 .. count - 1: (B, F, count), row by row (:func:`_grid_row`)."""
     B, F, m = w.shape
@@ -108,7 +108,7 @@ def _grid(lam, w, p, start, h, count):
     return out
 
 
-@njit(**_JIT)
+@kernel("f3 i1")
 def _extremes(V, last):
     """Per row r and function f, over the points 0 .. last[r] of V (R, F, W): the index of the
     largest value (the first of equals; the first NaN, as np.argmax), the largest and the least
@@ -153,7 +153,7 @@ def _grown(a, cap):
     return out
 
 
-@njit(**_JIT)
+@kernel("f3 i1 f3 f2 f2")
 def _intervals_above(V, last, bnd, hw, thr):
     """(r, f, j) of the grid intervals j < last[r] of V (R, F, W+1) on which g may exceed thr[r, f]:
     max(g_j, g_j+1) + bnd[r, f, j] hw[r, j]^2 / 8 > thr (bnd (R, F, W), or (R, F, 1) when it is
@@ -177,7 +177,7 @@ def _intervals_above(V, last, bnd, hw, thr):
     return out[:K]
 
 
-@njit(error_model="numpy", **_JIT)
+@kernel("f2 f2 f2 f2 f2 f2 f2 f2 f2 f1 f1 f1 f1 f1 f1", error_model="numpy")
 def _box_widths(f, fx, fxx, ft, ftt, fxt, room, dl, reach, T0, M30, M21, M12, M03, lad):
     """The widest x half-width per point p, side (left, right) and time half-width T0[p] lad[j]
     of a peak box's ladder that passes the tests of :func:`hoistdyn.engine.search.peak_boxes`
@@ -219,7 +219,7 @@ def _abs_field(Y, s, Q, r, t, i):
     return abs(acc + s[i])
 
 
-@njit(**_JIT)
+@kernel("f2 f2 f3 i1")
 def _field_columns(Y, S, Q, last):
     """Per objective o and row r: col[o, r, t] = max over the x lines of |f| at grid point t (0
     past last[r]; NaN if any value is), the grid point of the largest (the first of equals or the
@@ -273,7 +273,7 @@ def _field_columns(Y, S, Q, last):
     return col, it, ix
 
 
-@njit(**_JIT)
+@kernel("f2 f2 f2 f2 f3 f3 i1 f2 f3 f2 f3 f2 f1 f2")
 def _field_candidates(Y, Yxx, S, Sxx, Q, col, last, tol, gxx, Mtt, x4, xtt, hx, ht2):
     """The rectangles [x_i, x_i+1] x [t_j, t_j+1] of a scan window that may hold |f| above tol[o, r]
     (see :func:`hoistdyn.engine.search.maximize_field`): (o, r, j, i, the four corner values |f| at
@@ -331,7 +331,7 @@ def _field_candidates(Y, Yxx, S, Sxx, Q, col, last, tol, gxx, Mtt, x4, xtt, hx, 
     return ints[:K], reals[:K]
 
 
-@njit(**_JIT)
+@kernel("f3 f3 f3 f3 c3 c2 c2 f3")
 def _readouts(E0, E1, E2, D, psi, lam, amp, poly):
     """The closed form's read-outs g = E0 z + E1 z' + E2 z'' + D(tau) as exponential polynomials:
     w (B, F, m) = (E0 Psi + E1 Psi lam + E2 Psi lam^2) amp, p (B, F, max(P, 3)) = sum_d E_d poly^(d)

@@ -21,7 +21,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .._compiled import _JIT, _index, _real
+from .._compiled import _JIT, _index, _real, kernel
 from .kernels import _point, _top
 
 EXPPOLY, CUBICS = 0, 1
@@ -83,7 +83,7 @@ def _hermite_max(va, vc, da, dc, h):
     return out, where
 
 
-@njit(**_JIT)
+@kernel("i c2 c3 f3 f1 i1 f3 i1 f1 f2 f2 f2 i2 i1 i1 f1 f1 f1 f1 f1 f1 ? f f i")
 def _refine(
     kind,
     lam,
@@ -186,7 +186,7 @@ def _refine(
                 da[i], dc[i], bd[i], b4[i] = S[k, 4], S[k, 5], S[k, 6], S[k, 7]
 
 
-@njit(**_JIT)
+@kernel("i c2 c3 f3 f1 i1 f3 i1 f1 f2 f2 f1 i1 i1 i")
 def _polish(kind, lam, w, p, kn, koff, cf, poff, step, best, best_t, hi, b, f, steps):
     """Newton on g' = 0 from best_t[b, f] of each listed function, each step capped at the grid step
     and kept within [0, hi[b]] if it does not lower g; best, best_t updated in place."""
@@ -208,7 +208,7 @@ def _polish(kind, lam, w, p, kn, koff, cf, poff, step, best, best_t, hi, b, f, s
         best[bi, fi], best_t[bi, fi] = v, t
 
 
-@njit(**_JIT)
+@kernel("f1 f1 f1 f1 f1")
 def _hermite_maxima(va, vc, da, dc, h):
     out, where = np.empty(len(va)), np.empty(len(va))
     for i in range(len(va)):

@@ -26,7 +26,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-from .._compiled import _JIT, _real
+from .._compiled import _JIT, _real, kernel
 from .kernels import _grid_row, _poly
 from .search import MAX_LEVELS, RTOL, TTOL
 
@@ -104,7 +104,7 @@ def _bound(lam, w, p, r, f, lo, hi, k):
     return out
 
 
-@njit(**_JIT)
+@kernel("c2 c3 f3 f1 f i")
 def _tie_starts(lam, w, p, step, rtol, orders):
     B, F = w.shape[0], w.shape[1]
     out = np.zeros((B, F // 2))
@@ -211,7 +211,7 @@ def _resolve(lam, w, p, a2, r, f0, a, b, va0, va1, vb0, vb1, stack, scale, h, rt
     return np.inf
 
 
-@njit(**_JIT)
+@kernel("c2 c3 f3 f1 f2 f1 f f i i i")
 def _first_rise(lam, w, p, step, lo, hi, rtol, ttol, levels, w0, w1):
     B, F = w.shape[0], w.shape[1]
     E = F // 2

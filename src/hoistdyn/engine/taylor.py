@@ -12,12 +12,11 @@ from __future__ import annotations
 from math import factorial
 
 import numpy as np
-from numba import njit
 
-from .._compiled import _JIT, _real
+from .._compiled import _real, kernel
 
 
-@njit(**_JIT)
+@kernel("f3 f3 f3 f3 f2 f2 f1 i f3")
 def _series(Minv, Kr, Cr, fr, r0, r1, t, order, T):
     """z^(k), k = 0 .. max(order, 1), (B, max(order, 1) + 1, nz): r'' = Minv (f(t) - Kr r - Cr r')
     differentiated, the load f0 + f1 t + f2 t^2 (fr (B, nr, 3)), and z = T r."""
@@ -61,7 +60,7 @@ def _series(Minv, Kr, Cr, fr, r0, r1, t, order, T):
     return out
 
 
-@njit(**_JIT)
+@kernel("f3 f3 f3 f3 f3 f2 f")
 def _first_signs(E0, E1, E2, D, series, weight, rtol):
     """Sign of the first non-zero g^(k)(0), k = 0 .. K, of each functional (R, F); see
     :func:`first_signs`. g^(k) = sum_d E_d z^(k + d) + k! D_k; weight (R, K + 1) = tau^k / k!."""

@@ -18,11 +18,10 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
-from numba import njit
 from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import brentq
 
-from .._compiled import _JIT, _index, _real
+from .._compiled import _index, _real, kernel
 
 #: segments shorter than this (of the span) take the Krylov basis: the exponential one degenerates
 SHORT_SEGMENT = 0.05
@@ -61,7 +60,7 @@ def _basis_derivatives(beta: float, s: NDArray, length: float) -> NDArray:
     return np.stack([sin_k, cos_k, dec, grow], axis=1)
 
 
-@njit(**_JIT)
+@kernel("f1 f1 f3 f1 i1")
 def _modes_at(nodes, betas, coeffs, xi, orders):
     """Y_j^(o)(xi_p) for each order o, point p and mode j: (len(orders), len(xi), len(betas)).
 
