@@ -330,15 +330,24 @@ def test_chunks_hold_every_nth_point_and_the_rows_come_back_in_the_grid_order(pa
     import hoistdyn.studies.sweeps as sw
 
     monkeypatch.setattr(sw, "CHUNK", 4)
+    monkeypatch.setattr(sw, "MIN_CHUNK", 2)
+    monkeypatch.setattr(sw, "CORES", 1)
     chunks, order = sw._chunks(list(range(10)))
     assert chunks == [[0, 3, 6, 9], [1, 4, 7], [2, 5, 8]]
     assert order.tolist() == [0, 3, 6, 9, 1, 4, 7, 2, 5, 8]
+    # as many chunks as CHUNK needs, raised to a multiple of the cores; a small sweep one per core
+    # while each keeps MIN_CHUNK cases
+    monkeypatch.setattr(sw, "CORES", 2)
+    assert [len(sw._chunks(list(range(n)))[0]) for n in (3, 4, 8, 9, 13, 1)] == [1, 2, 2, 4, 4, 1]
+    monkeypatch.setattr(sw, "CORES", 4)
+    assert [len(sw._chunks(list(range(n)))[0]) for n in (5, 6, 16, 17)] == [2, 3, 4, 8]
     none, no_order = sw._chunks([])
     assert none == [] and no_order.size == 0
     vary = {"hoist.speed": [0.1, 0.3], "payload.centre": np.linspace(2.6, 5.4, 9)}
     monkeypatch.setattr(sw, "WORKERS", 1)
     strided = sweep(paper, vary)
     monkeypatch.setattr(sw, "CHUNK", 500)
+    monkeypatch.setattr(sw, "CORES", 1)
     whole = sweep(paper, vary)
     grid = [(v, c) for v in vary["hoist.speed"] for c in vary["payload.centre"]]
     assert list(zip(strided["hoist.speed"], strided["payload.centre"])) == grid

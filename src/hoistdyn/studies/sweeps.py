@@ -26,9 +26,14 @@ if TYPE_CHECKING:  # pandas loads on first use: `import hoistdyn` and a single r
     import pandas as pd
     from numpy.typing import NDArray
 
-#: cases per task: the unit of work in-process and on Dask alike, so results are identical (a larger
-#: batch spreads the engine's per-round Python work over more cases: 500 runs ~20 % faster than 250)
-CHUNK = 500
+#: the most cases per task, the unit of work in-process and on Dask alike, so results are identical
+#: (a larger batch spreads the engine's per-round Python work over more cases: on the paper sweep
+#: 1,000 run ~5 % faster than 500, 500 ~15 % faster than 250)
+CHUNK = 1000
+#: the fewest cases per task where a sweep is split to keep every core busy
+MIN_CHUNK = 250
+#: the cores a sweep's tasks are cut for (the machine's; fixed, so WORKERS does not change the rows)
+CORES = max(1, os.cpu_count() or 1)
 #: workers for in-process sweeps (the machine has 2 cores): forked processes where the platform
 #: forks (Linux; they start with the package and its kernels loaded), threads elsewhere
 WORKERS = max(1, min(4, os.cpu_count() or 1))
@@ -215,14 +220,20 @@ def _client(scheduler):
 
 
 def _chunks(combos: list[tuple]) -> tuple[list[list[tuple]], NDArray]:
-    """The combinations in chunks of at most :data:`CHUNK`, chunk i holding every n-th from the i-th,
-    and the combination each row of the chunks' tables (concatenated) comes from.
+    """The combinations in n chunks, chunk i holding every n-th from the i-th, and the combination
+    each row of the chunks' tables (concatenated) comes from.
 
+    n: as few as :data:`CHUNK` allows, raised to a multiple of :data:`CORES` (so that the cores end
+    together) or, for a small sweep, to one per core while a chunk keeps :data:`MIN_CHUNK` cases.
     Neighbouring grid points cost alike (a fast hoist's chattering ropes, an off-centre load), so
-    strided chunks take about the same time each and the workers end together; consecutive ones
-    left a worker with the costliest fifth of the paper sweep alone at the end (0.69 s against 0.5).
+    strided chunks take about the same time each; consecutive ones left a worker with the costliest
+    fifth of the paper sweep alone at the end (0.69 s against 0.5).
     """
     n = -(-len(combos) // CHUNK)
+    if n >= CORES:
+        n = -(-n // CORES) * CORES
+    else:
+        n = max(n, min(CORES, len(combos) // MIN_CHUNK))
     order = np.array([j for i in range(n) for j in range(i, len(combos), n)], int)
     return [combos[i::n] for i in range(n)], order
 
