@@ -348,3 +348,34 @@ def test_each_kernel_is_compiled_for_one_argument_type_only():
             if name != "_grown":  # (grown for int64 and float64 tables alike)
                 assert len(f.signatures) <= 1, (name, f.signatures)
     assert seen >= 2  # (first_rise and points ran above)
+
+
+def _largest_by_key_reference(keys, values):
+    """The NumPy code the kernel replaced: a stable sort by key, then value, each key's largest last."""
+    order = np.lexsort((values, keys))
+    k = keys[order]
+    return order[np.append(k[1:] != k[:-1], True)] if len(k) else order
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    st.lists(
+        st.tuples(st.integers(0, 6), st.sampled_from([0.0, 1.0, -1.0, 2.5, np.inf, -np.inf, np.nan])),
+        max_size=60,
+    )
+)
+def test_largest_by_key_equals_a_stable_sort(pairs):
+    """Each key's largest value, the last of equals, NaN above every number: as the stable lexsort
+    it replaced, on keys with gaps, ties, infinities and NaN."""
+    keys = np.array([k for k, _ in pairs], np.int64)
+    values = np.array([v for _, v in pairs], float)
+    np.testing.assert_array_equal(
+        kernels.largest_by_key(keys, values), _largest_by_key_reference(keys, values)
+    )
+
+
+def test_largest_by_key_by_hand():
+    keys = np.array([3, 1, 3, 1, 3, 5])
+    values = np.array([2.0, 7.0, 9.0, 7.0, np.nan, -np.inf])
+    # key 1: the later of the two 7s; key 3: the NaN; key 5: its only value
+    assert kernels.largest_by_key(keys, values).tolist() == [3, 4, 5]

@@ -142,6 +142,30 @@ def _top(a, b):
     return a if a >= b else b
 
 
+@kernel("i1 f1")
+def _largest_by_key(keys, values):
+    """Index of the largest of ``values`` for each distinct key (>= 0), in the keys' ascending order;
+    among equal values the last in order, NaN above every number (as a stable sort puts it)."""
+    best = np.full(keys.max() + 1 if len(keys) else 0, -1, np.int64)
+    for i in range(len(keys)):
+        k = keys[i]
+        j = best[k]
+        v = values[i]
+        if j < 0:
+            best[k] = i
+        elif values[j] != values[j]:  # a NaN gives way to a later NaN only
+            if v != v:
+                best[k] = i
+        elif v != v or v >= values[j]:
+            best[k] = i
+    n = 0
+    for k in range(len(best)):
+        if best[k] >= 0:
+            best[n] = best[k]
+            n += 1
+    return best[:n].copy()
+
+
 @njit(**_JIT)
 def _grown(a, cap):
     """a (K, c) copied into the first rows of a new (cap, c) array (element by element: a slice
@@ -420,6 +444,12 @@ def readouts(E0, E1, E2, D, psi, lam, amp, poly) -> tuple[np.ndarray, np.ndarray
     """(w, p) of the read-outs of a closed form, see :func:`_readouts`."""
     args = [_real(a) for a in (E0, E1, E2, D)]
     return _readouts(*args, *(_complex(a) for a in (psi, lam, amp)), _real(poly))
+
+
+def largest_by_key(keys, values) -> np.ndarray:
+    """Index of the largest of ``values`` (N,) for each distinct key of ``keys`` (N,) >= 0, in the
+    keys' ascending order (among equal values the last; NaN above every number)."""
+    return _largest_by_key(_index(keys), _real(values))
 
 
 def grid(lam, w, p, start, h, count: int) -> np.ndarray:

@@ -139,18 +139,10 @@ def _group_best(best: NDArray, key: NDArray) -> NDArray:
     return _group_max(best, key, np.inf)
 
 
-def _largest_by_key(keys: NDArray, values: NDArray) -> NDArray:
-    """Index of the largest of ``values`` for each distinct key, in the keys' ascending order
-    (among equal values the last in order)."""
-    order = np.lexsort((values, keys))  # by key, then value: each key's largest last
-    k = keys[order]
-    return order[np.append(k[1:] != k[:-1], True)]
-
-
 def _group_top(best: NDArray, key: NDArray) -> NDArray:
     """(B, F) True at one row of each group holding the group's best value (the one to polish)."""
     b, f = np.nonzero(key >= 0)
-    i = _largest_by_key(key[b, f], best[b, f])
+    i = kernels.largest_by_key(key[b, f], best[b, f])
     out = np.zeros(key.shape, bool)
     out[b[i], f[i]] = True
     return out
@@ -386,7 +378,7 @@ def _refine_2d(
                     corners = np.stack([f00[k], f10[k], f01[k], f11[k]])
                     v = corners.max(axis=0)
                     _, which = np.unique(b[k] * best.shape[1] + o[k], return_inverse=True)
-                    top = _largest_by_key(which, v)  # one per row, in the order of ``which``
+                    top = kernels.largest_by_key(which, v)  # one per row, in the order of ``which``
                     # the highest corner: 0 (x0, t0), 1 (x1, t0), 2 (x0, t1), 3 (x1, t1)
                     c = np.argmax(corners[:, top], axis=0)
                     j = k[top]
