@@ -379,3 +379,31 @@ def test_largest_by_key_by_hand():
     values = np.array([2.0, 7.0, 9.0, 7.0, np.nan, -np.inf])
     # key 1: the later of the two 7s; key 3: the NaN; key 5: its only value
     assert kernels.largest_by_key(keys, values).tolist() == [3, 4, 5]
+
+
+def _group_max_reference(values, keys, elsewhere):
+    """The NumPy code the kernel replaced."""
+    ok = keys >= 0
+    top = np.full(int(keys.max()) + 1 if ok.any() else 1, -np.inf)
+    with np.errstate(invalid="ignore"):  # (NaN: np.maximum warns)
+        np.maximum.at(top, keys[ok], values[ok])
+    return np.where(ok, top[np.maximum(keys, 0)], elsewhere)
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    st.lists(
+        st.tuples(st.integers(-1, 5), st.sampled_from([0.0, 1.0, -3.0, np.inf, -np.inf, np.nan])),
+        min_size=1,
+        max_size=40,
+    ),
+    st.sampled_from([np.inf, 7.0]),
+)
+def test_group_max_equals_numpy_maximum_at(pairs, elsewhere):
+    """Each group's largest value (NaN if any is), the rows of no group given ``elsewhere``: as the
+    np.maximum.at it replaced, in 2-D as the searches call it."""
+    keys = np.array([k for k, _ in pairs], np.int64)
+    values = np.array([v for _, v in pairs], float)
+    other = np.arange(len(keys), dtype=float) if elsewhere == 7.0 else elsewhere
+    got = kernels.group_max(values.reshape(1, -1), keys.reshape(1, -1), other)
+    np.testing.assert_array_equal(got[0], _group_max_reference(values, keys, other))

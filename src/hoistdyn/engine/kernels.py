@@ -166,6 +166,23 @@ def _largest_by_key(keys, values):
     return best[:n].copy()
 
 
+@kernel("f1 i1 f1")
+def _group_max(values, keys, elsewhere):
+    """The largest of ``values`` over each entry's key (NaN if any is, as np.maximum), ``elsewhere``
+    where the key is < 0."""
+    top = np.full(keys.max() + 1 if len(keys) else 0, -np.inf)
+    for i in range(len(keys)):
+        k = keys[i]
+        if k >= 0:
+            v = values[i]
+            if v != v or v > top[k]:
+                top[k] = v
+    out = np.empty(len(keys))
+    for i in range(len(keys)):
+        out[i] = top[keys[i]] if keys[i] >= 0 else elsewhere[i]
+    return out
+
+
 @njit(**_JIT)
 def _grown(a, cap):
     """a (K, c) copied into the first rows of a new (cap, c) array (element by element: a slice
@@ -450,6 +467,14 @@ def largest_by_key(keys, values) -> np.ndarray:
     """Index of the largest of ``values`` (N,) for each distinct key of ``keys`` (N,) >= 0, in the
     keys' ascending order (among equal values the last; NaN above every number)."""
     return _largest_by_key(_index(keys), _real(values))
+
+
+def group_max(values, keys, elsewhere) -> np.ndarray:
+    """The largest of ``values`` over each entry's group ``keys`` (same shape; NaN if any is, as
+    np.maximum), ``elsewhere`` (broadcast) where the key is < 0."""
+    shape = np.shape(values)
+    other = np.broadcast_to(np.asarray(elsewhere, float), shape).ravel()
+    return _group_max(_real(np.ravel(values)), _index(np.ravel(keys)), _real(other)).reshape(shape)
 
 
 def grid(lam, w, p, start, h, count: int) -> np.ndarray:

@@ -128,10 +128,7 @@ def _group_keys(groups: NDArray | None, B: int, F: int) -> NDArray:
 
 def _group_max(values: NDArray, key: NDArray, elsewhere) -> NDArray:
     """The largest of ``values`` over each row's group, ``elsewhere`` where the row is not wanted."""
-    ok = key >= 0
-    top = np.full(int(key.max()) + 1 if ok.any() else 1, -np.inf)
-    np.maximum.at(top, key[ok], values[ok])
-    return np.where(ok, top[np.maximum(key, 0)], elsewhere)
+    return kernels.group_max(values, key, elsewhere)
 
 
 def _group_best(best: NDArray, key: NDArray) -> NDArray:
