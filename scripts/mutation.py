@@ -432,6 +432,14 @@ EQUIVALENT: dict[str, str] = {
     "steps of 1e-5 or one",
     f"{_C}_identifiability__mutmut_31": "a pair with one parameter of no effect kept: its |cos| is NaN "
     "(a zero column), which is never above the limit",
+    f"{_C}_correlations_with__mutmut_53": "_covariance's s2 = 2 for 1: the correlation comes from "
+    "(J^T J)^-1 alone, s2 scales only the covariance, not used here",
+    f"{_C}calibrate__mutmut_101": "a record that ends exactly at the start case's lift-off refused: "
+    "a float equality no record hits",
+    f"{_C}calibrate__mutmut_138": "a failed trial point's residuals 1000001 for 1e6: a cost the trust "
+    "region steps back from either way",
+    f"{_C}calibrate__mutmut_161": "reshape(-2, p) for (-1, p): NumPy takes any negative size as the "
+    "one to infer",
     **{
         f"{_F}_matrix__mutmut_{k}": "the single mean's test (or its edges) read at another index: "
         "the 21 edges of linspace(a, a) are all a, and a spread mean's first and last differ anyway"

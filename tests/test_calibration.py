@@ -893,3 +893,214 @@ def test_the_bounds_and_start_of_a_fitted_parameter():
     assert (p.initial, p.scale, p.start) == (0.0, 0.02, 0.0)
     with pytest.raises(CalibrationError, match="lo < hi"):
         _parameter(truth, f"beam.second_moment={i}:{i}", 1e-3)
+
+
+def test_the_correlations_a_channel_recorded_too_would_give_by_hand():
+    """Each unrecorded channel's correlation matrix (the identifiability warning's suggestion) by
+    hand: the record's weighted Jacobian stacked with the channel's sensitivities over its noise
+    level, that level the recorded channels' median share σ / spread (here two channels of unlike
+    size and share: a force in N, a displacement in m) times the channel's own spread over the
+    record (read at the fitted time offset), and the correlation from the inverse of its normal
+    matrix (NumPy's inverse, not the fit's SVD)."""
+    from hoistdyn.results.record import read_record
+    from hoistdyn.studies.calibration import (
+        TIME_OFFSET,
+        _correlations_with,
+        _Model,
+        _parameter,
+        _sensitivities,
+    )
+
+    truth = _truth(duration=1.0)
+    t = np.arange(0.0, 1.0, 0.004)
+    names = ["rope_force_sum", "carriage_displacement_1"]
+    rec = read_record(_record(truth, names, t), truth)
+    params = [_parameter(truth, p, 1e-3) for p in ("carriage[0].mass", "carriage[1].mass", TIME_OFFSET)]
+    model = _Model(truth, rec, params)
+    u = np.array([1.0, 1.0, 10.0])  # (a time offset of 10 scale units: 0.01 s)
+    (traj,), _ = model.trajectories([u])
+    sigma = np.array([40.0, 2e-5])
+    J = (_sensitivities(model, u, traj, rec.channels, strict=True) / sigma[None, :, None]).reshape(-1, 3)
+    candidates = [parse_channel(n, truth) for n in ("rope_force_1", "bending_moment@9.75")]
+    got = _correlations_with(model, u, traj, candidates, J, sigma)
+    sens = _sensitivities(model, u, traj, candidates, strict=True)
+    shifted = t[: model.rows] - model.shift(u)
+    spread = channel_values(traj, candidates, shifted).std(axis=0)
+    share = np.median(sigma / rec.values.std(axis=0))
+    assert len(got) == 2
+    for k in range(2):
+        stacked = np.vstack([J, sens[:, k, :] / (share * spread[k])])
+        inner = np.linalg.inv(stacked.T @ stacked)
+        d = np.sqrt(np.diag(inner))
+        np.testing.assert_allclose(got[k], inner / np.outer(d, d), rtol=0, atol=1e-9)
+    # (the channel read at the offset: its spread differs from the unshifted one's)
+    assert abs(channel_values(traj, candidates, t).std(axis=0)[0] / spread[0] - 1) > 1e-6
+
+
+def test_a_channel_that_does_not_move_gives_no_correlation(monkeypatch):
+    """A candidate channel without spread over the record (its noise level would be 0) gives an
+    all-NaN matrix: no suggestion, not a division by zero."""
+    import types
+
+    import hoistdyn.studies.calibration as cal
+
+    monkeypatch.setattr(cal, "_sensitivities", lambda model, u, traj, channels: np.ones((4, 2, 2)))
+    model = types.SimpleNamespace(
+        record=types.SimpleNamespace(values=np.array([[1.0], [2.0], [3.0], [4.0]])),
+        channels_at=lambda traj, u, channels: np.array([[5.0, 0.0], [5.0, 1.0], [5.0, 2.0], [5.0, 3.0]]),
+    )
+    J = np.array([[1.0, 0.0], [0.0, 1.0], [1.0, 1.0]])
+    flat, moving = cal._correlations_with(model, None, None, ["flat", "moving"], J, np.array([0.5]))
+    assert flat.shape == (2, 2) and np.isnan(flat).all()
+    assert moving.shape == (2, 2) and np.isfinite(moving).all()
+
+
+def test_the_channel_a_correlated_pair_warning_suggests(monkeypatch):
+    """Of the unrecorded channels, the one whose record would correlate the pair least is named
+    with that correlation, in these words, and only when it is below 0.98 (not at it); a channel
+    that gives no finite correlation is passed over."""
+    import types
+
+    import hoistdyn.studies.calibration as cal
+
+    params = [types.SimpleNamespace(path=p) for p in ("a", "b")]
+    channels = [types.SimpleNamespace(name=n) for n in ("flat", "x", "y")]
+    model = types.SimpleNamespace(record=types.SimpleNamespace(names=["r"]))
+    traj = types.SimpleNamespace(case=None)
+
+    def said(r_x, r_y):
+        def matrix(r):
+            return np.array([[1.0, r], [r, 1.0]])
+
+        with_each = [np.full((2, 2), np.nan), matrix(r_x), matrix(r_y)]
+        monkeypatch.setattr(cal, "_candidate_channels", lambda case, recorded: channels)
+        monkeypatch.setattr(cal, "_correlations_with", lambda *args: with_each)
+        corr = matrix(0.99)
+        return cal._identifiability(
+            params, np.ones(2), np.full(2, 0.1), corr, corr, model, None, traj, None, None
+        )
+
+    head = "a and b are correlated +0.990 in this record: it cannot tell them apart"
+    assert said(0.5, -0.3) == [
+        head + "; a record of y too would (correlation -0.30, with its noise the same share of its "
+        "spread as the recorded channels')"
+    ]
+    assert said(0.98, 0.99) == [
+        head + "; no other channel of this lift separates them: record another lift (load or speed)"
+    ]
+    assert said(0.97, 0.99)[0].startswith(head + "; a record of x too would (correlation +0.97,")
+
+
+def test_the_work_estimate_is_rows_channels_runs_and_iterations(monkeypatch):
+    """The fit's work before it starts: rows x channels x (2 p + 1) runs x iterations channel
+    values, refused above MAX_FIT_VALUES (not at it), with each factor in the message."""
+    import hoistdyn.studies.calibration as cal
+
+    truth = _truth(duration=1.0)
+    rec = _record(truth, ["rope_force_sum"], np.arange(0.0, 1.0, 0.004))  # 250 rows
+    paths = ["carriage[0].rope.stiffness", "carriage[1].rope.stiffness"]  # 5 runs per iteration
+    monkeypatch.setattr(cal, "MAX_FIT_VALUES", 2499)
+    with pytest.raises(cal.CalibrationError) as err:
+        _quiet(truth, rec, paths, grow_window=False, max_iterations=2)
+    assert str(err.value) == (
+        "the fit would evaluate about 2.5e+03 channel values (250 rows x 1 channels x 5 runs x 2 "
+        "iterations), more than 2e+03; resample the record or fit fewer parameters"
+    )
+    monkeypatch.setattr(cal, "MAX_FIT_VALUES", 2500)
+    assert _quiet(truth, rec, paths, grow_window=False, max_iterations=2).iterations >= 1
+
+
+def test_a_record_shorter_than_the_slowest_period_carries_the_start_cases_warning():
+    """The checks of the start case (run as long as the record, 1 ms past its last row) come into
+    the calibration's warnings: a record of 0.3 s is shorter than the lifting phase's slowest period."""
+    truth = _truth(duration=1.0)
+    rec = _record(truth, ["rope_force_sum"], np.arange(0.0, 0.3, 0.004))  # the last row at 0.296 s
+    r = _quiet(truth, rec, ["carriage[0].rope.stiffness"], grow_window=False)
+    assert (
+        "analysis.duration = 0.297 s is shorter than the slowest period of the lifting phase "
+        "(~0.3344 s): the peaks of a longer lift may be missed"
+    ) in r.warnings
+
+
+def test_a_record_that_ends_just_after_lift_off_is_taken():
+    """The lift-off check reads the record's last instant: a record whose last row is 0.5 ms after
+    the start case lifts off is taken (its row before is before lift-off)."""
+    from hoistdyn.studies.calibration import RecordError
+
+    truth = _truth(duration=1.0)
+    t1 = hd.simulate(truth).lift_off_time
+    t = np.append(np.arange(0.0, t1 - 1e-3, 0.004), t1 + 5e-4)
+    r = _quiet(
+        truth, _record(truth, ["rope_force_sum"], t), ["carriage[0].rope.stiffness"], grow_window=False
+    )
+    assert np.isfinite(r.values).all()
+    with pytest.raises(RecordError, match="before the start case lifts off"):
+        _quiet(truth, _record(truth, ["rope_force_sum"], t[:-1]), ["carriage[0].rope.stiffness"])
+
+
+def test_a_trial_point_that_cannot_be_run_is_stepped_back_from(monkeypatch):
+    """A trial point of the fit whose run fails costs 1e6 per residual (the trust region steps
+    back) instead of ending the fit: the fit still finds the truth."""
+    from hoistdyn.studies.calibration import _Model
+
+    truth = _truth(duration=1.0)
+    rec = _record(truth, ["rope_force_sum"], np.arange(0.0, 1.0, 0.004))
+    stiff = 1.1 * truth.carriage[0].rope.stiffness
+    start = truth.replace(carriage=[_rope(truth.carriage[0], stiffness=stiff), truth.carriage[1]])
+    original = _Model.trajectories
+    failed = []
+
+    def trajectories(self, points):
+        if len(points) == 1 and len(failed) == 0 and self.evaluations > 1:
+            failed.append(points[0].copy())
+            self.evaluations += 1
+            return [None], ["a run that failed here"]
+        return original(self, points)
+
+    monkeypatch.setattr(_Model, "trajectories", trajectories)
+    r = _quiet(start, rec, ["carriage[0].rope.stiffness"], grow_window=False)
+    assert len(failed) == 1
+    assert r.values[0] == pytest.approx(truth.carriage[0].rope.stiffness, rel=1e-6)
+
+
+def test_the_iterations_are_the_jacobians_least_squares_evaluated(monkeypatch):
+    """``iterations``: the Jacobian evaluations of every least_squares call (the growing windows'
+    stages and the refit), as scipy counts them."""
+    import scipy.optimize
+
+    counted = []
+    original = scipy.optimize.least_squares
+
+    def counting(*args, **kw):
+        sol = original(*args, **kw)
+        counted.append(sol.njev)
+        return sol
+
+    monkeypatch.setattr(scipy.optimize, "least_squares", counting)
+    truth = _truth(duration=1.0)
+    names = ["rope_force_1", "carriage_displacement_1"]
+    r = _quiet(truth, _record(truth, names, np.arange(0.0, 1.0, 0.004)), ["carriage[0].rope.stiffness"])
+    assert len(counted) >= 3 and r.iterations == sum(counted)
+
+
+def test_the_fit_is_the_weighted_optimum_under_the_noise_levels_it_reports():
+    """Two channels without given noise: their weights come from the residuals and the fit is
+    made again. The reported values are then the least-squares optimum under the reported noise
+    levels: the residual vector is orthogonal to the Jacobian, both made here by runs at the
+    fitted stiffness +- 1e-6 (|cos| 7e-8; below 1e-5 asked; the optimum under the channels' spreads
+    as weights, where the first fit stops, gives 2.3e-2)."""
+    truth = _truth(duration=1.0)
+    names = ["rope_force_1", "carriage_displacement_1"]
+    t = np.arange(0.0, 1.0, 0.004)
+    spread = np.ptp(_record(truth, names, t)[names].to_numpy(), axis=0)
+    rec = _record(truth, names, t, noise=spread * np.array([0.01, 0.05]), seed=3)
+    r = _quiet(truth, rec, ["carriage[0].rope.stiffness"], grow_window=False)
+    k = float(r.values[0])
+
+    def residual(stiffness):
+        case = truth.replace(carriage=[_rope(truth.carriage[0], stiffness=stiffness), truth.carriage[1]])
+        return ((_record(case, names, t)[names].to_numpy() - rec[names].to_numpy()) / r.noise).ravel()
+
+    res = residual(k)
+    jac = (residual(k * (1 + 1e-6)) - residual(k * (1 - 1e-6))) / (2e-6 * k)
+    assert abs(jac @ res) / (np.linalg.norm(jac) * np.linalg.norm(res)) < 1e-5
