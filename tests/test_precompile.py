@@ -63,3 +63,12 @@ def test_compile_kernels_in_this_process_loads_what_is_cached():
     """One worker: in this process, one kernel after the other (here all from the cache)."""
     hd.compile_kernels(workers=1)
     assert all(d.signatures for d, _ in _compiled.KERNELS)
+
+
+def test_with_numba_disabled_there_is_nothing_to_compile():
+    """NUMBA_DISABLE_JIT=1 (debugging a kernel in Python): the kernels are plain functions, and
+    compile_kernels returns at once instead of failing."""
+    code = "import hoistdyn as hd; hd.compile_kernels(); print('ok')"
+    env = {**os.environ, "NUMBA_DISABLE_JIT": "1"}
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr

@@ -53,6 +53,8 @@ def compile_kernels(workers: int | None = None) -> None:
     a writeable cache the workers' compiling is lost and the runs compile again, as before.
     """
     registered = _registered()
+    if not all(hasattr(d, "compile") for d, _ in registered):  # NUMBA_DISABLE_JIT: plain Python
+        return
     order = sorted(range(len(registered)), key=lambda i: -_size(registered[i][0], set()))
     workers = min(workers or os.cpu_count() or 1, len(order))
     forks = sys.platform == "linux" and "fork" in multiprocessing.get_all_start_methods()
