@@ -72,3 +72,15 @@ def test_with_numba_disabled_there_is_nothing_to_compile():
     env = {**os.environ, "NUMBA_DISABLE_JIT": "1"}
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=300)
     assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr
+
+
+def test_a_worker_that_dies_leaves_the_compiling_to_the_run(monkeypatch):
+    """A compile worker killed (out of memory) ends compile_kernels without an error or a hang; a run
+    then compiles (or loads) what is missing itself."""
+    monkeypatch.setattr(precompile, "_compile", _die)
+    hd.compile_kernels(workers=2)
+    assert hd.simulate(hd.paper_case()).lift_off_time > 0
+
+
+def _die(i: int) -> None:
+    os._exit(9)

@@ -50,7 +50,7 @@ def compile_kernels(workers: int | None = None) -> None:
 
     The kernels go out the costliest first (their bytecode with their callees': the event search
     and the 1-D peak refinement are half of it), one at a time to whichever worker is free. Without
-    a writeable cache the workers' compiling is lost and the runs compile again, as before.
+    a writeable cache, or should a worker be killed, the runs compile what is missing, as before.
     """
     registered = _registered()
     if not all(hasattr(d, "compile") for d, _ in registered):  # NUMBA_DISABLE_JIT: plain Python
@@ -62,6 +62,12 @@ def compile_kernels(workers: int | None = None) -> None:
         for i in order:
             _compile(i)
         return
-    with multiprocessing.get_context("fork").Pool(workers) as pool:
-        for _ in pool.imap_unordered(_compile, order):
-            pass
+    from concurrent.futures import ProcessPoolExecutor
+    from concurrent.futures.process import BrokenProcessPool
+
+    try:  # (the workers take the kernels in this order as they come free)
+        with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork")) as pool:
+            for _ in pool.map(_compile, order):
+                pass
+    except BrokenProcessPool:  # a worker killed (out of memory): the run compiles what is missing
+        pass
