@@ -65,9 +65,14 @@ def compile_kernels(workers: int | None = None) -> None:
     from concurrent.futures import ProcessPoolExecutor
     from concurrent.futures.process import BrokenProcessPool
 
+    pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork"))
     try:  # (the workers take the kernels in this order as they come free)
-        with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork")) as pool:
-            for _ in pool.map(_compile, order):
-                pass
+        for _ in pool.map(_compile, order):
+            pass
     except BrokenProcessPool:  # a worker killed (out of memory): the run compiles what is missing
         pass
+    finally:  # the workers ended now: their own exit (Numba's teardown) took 0.5 s
+        processes = list((getattr(pool, "_processes", None) or {}).values())
+        pool.shutdown(wait=False, cancel_futures=True)
+        for process in processes:
+            process.terminate()
