@@ -989,6 +989,8 @@ def test_the_channel_a_correlated_pair_warning_suggests(monkeypatch):
         head + "; no other channel of this lift separates them: record another lift (load or speed)"
     ]
     assert said(0.97, 0.99)[0].startswith(head + "; a record of x too would (correlation +0.97,")
+    # of two alike, the first
+    assert said(-0.4, 0.4)[0].startswith(head + "; a record of x too would (correlation -0.40,")
 
 
 def test_the_work_estimate_is_rows_channels_runs_and_iterations(monkeypatch):
@@ -1104,3 +1106,155 @@ def test_the_fit_is_the_weighted_optimum_under_the_noise_levels_it_reports():
     res = residual(k)
     jac = (residual(k * (1 + 1e-6)) - residual(k * (1 - 1e-6))) / (2e-6 * k)
     assert abs(jac @ res) / (np.linalg.norm(jac) * np.linalg.norm(res)) < 1e-5
+
+
+def _spied(monkeypatch):
+    """scipy's least_squares, each call's keywords and solution kept."""
+    import scipy.optimize
+
+    calls = []
+    original = scipy.optimize.least_squares
+
+    def spy(*args, **kw):
+        sol = original(*args, **kw)
+        calls.append((kw, sol))
+        return sol
+
+    monkeypatch.setattr(scipy.optimize, "least_squares", spy)
+    return calls
+
+
+def _stiffer(case, f):
+    return case.replace(
+        carriage=[_rope(case.carriage[0], stiffness=f * case.carriage[0].rope.stiffness), case.carriage[1]]
+    )
+
+
+def test_the_fit_is_least_squares_trf_stage_by_stage(monkeypatch):
+    """What the result's method says: scipy's least_squares, trust-region reflective within the
+    parameters' bounds (in scale units), the loss asked for, max_iterations evaluations per stage;
+    the growing windows to 1e-4, the whole record to 1e-8 (xtol, ftol, gtol), and a refit to 1e-8
+    only where some of several channels had no noise level given."""
+    from hoistdyn.studies.calibration import FIT_TOLERANCE, WINDOW_TOLERANCE
+
+    truth = _truth(duration=1.0)
+    t = np.arange(0.0, 1.0, 0.004)
+    names = ["rope_force_1", "carriage_displacement_1"]
+    rec = _record(truth, names, t)
+    start = _stiffer(truth, 1.05)
+    path = "carriage[0].rope.stiffness=1e5:1e8"
+
+    calls = _spied(monkeypatch)
+    r = _quiet(start, rec[["time", names[0]]], [path], grow_window=False, loss="soft_l1", max_iterations=40)
+    ((kw, _),) = calls
+    scale = r.parameters[0].scale
+    assert kw["method"] == "trf" and kw["loss"] == "soft_l1" and kw["max_nfev"] == 40
+    assert kw["xtol"] == kw["ftol"] == kw["gtol"] == FIT_TOLERANCE == 1e-8
+    np.testing.assert_allclose(np.concatenate(kw["bounds"]), [1e5 / scale, 1e8 / scale], rtol=1e-15)
+
+    calls.clear()  # growing windows, two channels without noise levels: windows, whole, refit
+    r = _quiet(start, rec, [path])
+    tols = [kw["xtol"] for kw, _ in calls]
+    assert len(tols) >= 4 and tols[:-2] == [WINDOW_TOLERANCE] * (len(tols) - 2)
+    assert tols[-2:] == [FIT_TOLERANCE, FIT_TOLERANCE] and all(kw["max_nfev"] == 50 for kw, _ in calls)
+    calls.clear()  # both noise levels given: no refit
+    _quiet(start, rec, [path], grow_window=False, noise={n: 1.0 for n in names})
+    assert len(calls) == 1
+    calls.clear()  # one of them given: the other's from its residuals, and a refit
+    _quiet(start, rec, [path], grow_window=False, noise={names[0]: 1.0})
+    assert len(calls) == 2
+    calls.clear()  # a lone channel: its weight would only scale the cost, no refit
+    _quiet(start, rec[["time", names[0]]], [path], grow_window=False)
+    assert len(calls) == 1
+
+
+def test_a_fit_that_does_not_converge_says_so(monkeypatch):
+    """max_iterations in 1..1000; a fit stopped by it is not converged and says so in these words
+    (its scipy status 0); one that meets its tolerance (status 1, at the truth) is."""
+    truth = _truth(duration=1.0)
+    rec = _record(truth, ["rope_force_sum"], np.arange(0.0, 1.0, 0.004))
+    path = ["carriage[0].rope.stiffness"]
+    for bad in (0, 1001):
+        with pytest.raises(ValueError) as err:
+            calibrate(truth, rec, path, max_iterations=bad)
+        assert str(err.value) == f"max_iterations must be a whole number in 1..1000 (got {bad})"
+    calls = _spied(monkeypatch)
+    r = _quiet(_stiffer(truth, 1.1), rec, path, grow_window=False, max_iterations=1)
+    ((_, sol),) = calls
+    assert sol.status == 0 and r.converged is False
+    assert r.warnings == [
+        f"the fit stopped after 1 evaluations without converging ({sol.message}); raise "
+        "max_iterations or start nearer"
+    ]
+    calls.clear()
+    r = _quiet(truth, rec, path, grow_window=False, max_iterations=1000)
+    ((_, sol),) = calls
+    assert sol.status == 1 and r.converged is True and r.warnings == []
+
+
+def test_the_residual_variance_by_hand():
+    """s² = the weighted residuals' sum of squares over n - p, from the calibrated case run here."""
+    truth = _truth(duration=1.0)
+    t = np.arange(0.0, 1.0, 0.004)
+    names = ["rope_force_1", "rope_force_2"]
+    level = 0.01 * np.ptp(_record(truth, names, t)[names].to_numpy(), axis=0)
+    rec = _record(truth, names, t, level, seed=11)
+    paths = ["carriage[0].rope.stiffness", "carriage[1].rope.stiffness"]
+    r = _quiet(truth, rec, paths, grow_window=False, noise=dict(zip(names, level)))
+    res = (_record(r.calibrated, names, t)[names].to_numpy() - rec[names].to_numpy()) / level
+    assert r.residual_variance == pytest.approx(np.sum(res**2) / (res.size - 2), rel=1e-9)
+
+
+def test_the_residuals_against_the_given_noise_at_one_third_and_three():
+    """With every noise level given, residuals outside 1/3 < s² < 3 of them warn, in these words;
+    s² scales as 1 / (the levels' factor)² with the same optimum, so the limits are tried at 1e-4
+    either side."""
+    truth = _truth(duration=1.0)
+    t = np.arange(0.0, 1.0, 0.004)
+    level = 0.01 * np.ptp(_record(truth, ["rope_force_sum"], t)["rope_force_sum"].to_numpy())
+    rec = _record(truth, ["rope_force_sum"], t, level, seed=2)
+    path = ["carriage[0].rope.stiffness"]
+    s2 = _quiet(truth, rec, path, grow_window=False, noise={"rope_force_sum": level}).residual_variance
+
+    def warned(target):
+        c = math.sqrt(s2 / target)  # the levels times c: s² becomes target
+        r = _quiet(truth, rec, path, grow_window=False, noise={"rope_force_sum": level * c})
+        assert r.residual_variance == pytest.approx(target, rel=1e-8)
+        return [w for w in r.warnings if "times the given noise levels" in w]
+
+    assert warned(3 * (1 - 1e-4)) == [] and warned(1 / 3 * (1 + 1e-4)) == []
+    (text,) = warned(3 * (1 + 1e-4))
+    assert text == (
+        f"the residuals are {math.sqrt(3 * (1 + 1e-4)):.3g} times the given noise levels: the model "
+        "does not fit the record to the noise (a parameter not fitted, or the noise levels understated)"
+    )
+    assert len(warned(1 / 3 * (1 - 1e-4))) == 1
+
+
+def test_the_warnings_are_assumption_warnings_at_the_callers_line():
+    """Each message of ``warnings`` is also issued as an AssumptionWarning that points at the line
+    that called calibrate (here), not inside hoistdyn."""
+    truth = _truth(duration=1.0)
+    rec = _record(truth, ["rope_force_sum"], np.arange(0.0, 0.3, 0.004))
+    with pytest.warns(hd.AssumptionWarning) as caught:
+        r = calibrate(truth, rec, ["carriage[0].rope.stiffness"], grow_window=False)
+    mine = [w for w in caught if issubclass(w.category, hd.AssumptionWarning)]
+    assert [str(w.message) for w in mine] == r.warnings and r.warnings
+    assert {w.filename for w in mine} == {__file__}
+
+
+def test_a_record_a_comma_list_and_too_few_values():
+    """A Record read before is taken as it is; fit as one comma-separated string (as on the command
+    line, with or without spaces); a record with no more values than parameters is refused."""
+    from hoistdyn.results.record import read_record
+
+    truth = _truth(duration=1.0)
+    rec = read_record(_record(truth, ["rope_force_sum"], np.arange(0.0, 1.0, 0.004)), truth)
+    r = _quiet(truth, rec, "carriage[0].rope.stiffness,carriage[1].rope.stiffness", grow_window=False)
+    assert r.record is rec
+    assert [p.path for p in r.parameters] == ["carriage[0].rope.stiffness", "carriage[1].rope.stiffness"]
+    two = _record(truth, ["rope_force_sum"], np.array([0.0, 1.0]))
+    with pytest.raises(CalibrationError) as err:
+        calibrate(truth, two, ["carriage[0].rope.stiffness", "carriage[1].rope.stiffness"])
+    assert str(err.value) == "the record has 2 values for 2 parameters; a fit needs more values"
+    assert _quiet(truth, two, ["carriage[0].rope.stiffness"], grow_window=False).values.shape == (1,)

@@ -470,7 +470,7 @@ def calibrate(
     ub = np.array([p.upper / p.scale for p in params])
     njev = 0
 
-    def fit_once(u_start, tol=1e-10):
+    def fit_once(u_start, tol):
         nonlocal njev
         sol = least_squares(
             residual,
@@ -503,7 +503,7 @@ def calibrate(
             rms = np.sqrt(np.mean((sim - rec.values) ** 2, axis=0))
             sigma = np.where(given, sigma, np.maximum(rms, 1e-12 * sigma))
             cache.clear()
-            sol = fit_once(u)
+            sol = fit_once(u, FIT_TOLERANCE)
             u = sol.x
     traj, sim, why = simulated(u)
     if sim is None:
