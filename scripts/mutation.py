@@ -434,6 +434,8 @@ EQUIVALENT: dict[str, str] = {
     "(a zero column), which is never above the limit",
     f"{_C}_correlations_with__mutmut_53": "_covariance's s2 = 2 for 1: the correlation comes from "
     "(J^T J)^-1 alone, s2 scales only the covariance, not used here",
+    f"{_C}parse_fit__mutmut_9": "rpartition for partition: they split a bound with one colon alike, "
+    "and one with two colons fails to be read as numbers either way",
     f"{_C}calibrate__mutmut_101": "a record that ends exactly at the start case's lift-off refused: "
     "a float equality no record hits",
     f"{_C}calibrate__mutmut_138": "a failed trial point's residuals 1000001 for 1e6: a cost the trust "

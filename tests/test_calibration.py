@@ -1258,3 +1258,48 @@ def test_a_record_a_comma_list_and_too_few_values():
         calibrate(truth, two, ["carriage[0].rope.stiffness", "carriage[1].rope.stiffness"])
     assert str(err.value) == "the record has 2 values for 2 parameters; a fit needs more values"
     assert _quiet(truth, two, ["carriage[0].rope.stiffness"], grow_window=False).values.shape == (1,)
+
+
+def test_a_bound_left_open_on_either_side():
+    from hoistdyn.studies.calibration import parse_fit
+
+    assert parse_fit("beam.damping_ratio=:0.5") == ("beam.damping_ratio", None, 0.5)
+    assert parse_fit("beam.damping_ratio=0.01:") == ("beam.damping_ratio", 0.01, None)
+    assert parse_fit(" beam.damping_ratio ") == ("beam.damping_ratio", None, None)
+
+
+def test_a_start_case_the_engine_cannot_carry_says_why(monkeypatch):
+    """A run that fails in the engine (not an invalid case) gives the engine's own reason."""
+    import hoistdyn.results.batch as batch
+
+    original = batch.solve_group
+
+    def failing(group, solver):
+        run, modes = original(group, solver)
+        run.errors[0] = "the engine could not carry it"
+        return run, modes
+
+    truth = _truth(duration=1.0)
+    rec = _record(truth, ["rope_force_sum"], np.arange(0.0, 1.0, 0.004))
+    monkeypatch.setattr(batch, "solve_group", failing)
+    with pytest.raises(hd.SimulationError) as err:
+        calibrate(truth, rec, ["carriage[0].rope.stiffness"])
+    assert str(err.value) == "the start case cannot be run: the engine could not carry it"
+
+
+def test_the_lift_off_check_reads_the_record_at_the_starting_time_offset():
+    """A time offset bounded to [0, 0.5] s starts 1 % into its range, 5 ms: a record that ends 3 ms
+    after the start case's lift-off on its own clock ends 2 ms before it on the record's, and is
+    refused; 8 ms after, it is taken."""
+    from hoistdyn.studies.calibration import TIME_OFFSET, RecordError
+
+    truth = _truth(duration=1.0)
+    t1 = hd.simulate(truth).lift_off_time
+    fit = ["carriage[0].rope.stiffness", (TIME_OFFSET, 0.0, 0.5)]
+    t = np.append(np.arange(0.0, t1 - 0.05, 0.004), t1 + 3e-3)
+    with pytest.raises(RecordError, match="before the start case lifts off"):
+        _quiet(truth, _record(truth, ["rope_force_sum"], t), fit, grow_window=False)
+    t[-1] = t1 + 8e-3
+    assert np.isfinite(
+        _quiet(truth, _record(truth, ["rope_force_sum"], t), fit, grow_window=False).values
+    ).all()
