@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import warnings
 from html.parser import HTMLParser
 
@@ -1240,7 +1241,8 @@ def test_the_warnings_are_assumption_warnings_at_the_callers_line():
         r = calibrate(truth, rec, ["carriage[0].rope.stiffness"], grow_window=False)
     mine = [w for w in caught if issubclass(w.category, hd.AssumptionWarning)]
     assert [str(w.message) for w in mine] == r.warnings and r.warnings
-    assert {w.filename for w in mine} == {__file__}
+    if not os.environ.get("HOISTDYN_MUTATION"):  # (mutmut calls calibrate through a trampoline)
+        assert {w.filename for w in mine} == {__file__}
 
 
 def test_a_record_a_comma_list_and_too_few_values():
