@@ -438,6 +438,18 @@ EQUIVALENT: dict[str, str] = {
     "and one with two colons fails to be read as numbers either way",
     f"{_C}calibrate__mutmut_101": "a record that ends exactly at the start case's lift-off refused: "
     "a float equality no record hits",
+    **{
+        f"{_C}calibrate__mutmut_{k}": "1/3 <= s2 or s2 <= 3 for <: differs only at exactly the limit "
+        "(tested 1e-4 either side)"
+        for k in (298, 299)
+    },
+    f"{_C}calibrate__mutmut_327": "not success and status == 0 for or: trf's status is 0 (the "
+    "evaluations spent, not success) or 1-4 (success); the -1 of bad input is MINPACK's (method lm)",
+    **{
+        f"{_C}calibrate__mutmut_{k}": _STACKLEVEL
+        + " (tested outside mutmut, which calls through a trampoline)"
+        for k in (339, 340)
+    },
     f"{_C}calibrate__mutmut_138": "a failed trial point's residuals 1000001 for 1e6: a cost the trust "
     "region steps back from either way",
     f"{_C}calibrate__mutmut_161": "reshape(-2, p) for (-1, p): NumPy takes any negative size as the "

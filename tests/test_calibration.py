@@ -1182,7 +1182,7 @@ def test_a_fit_that_does_not_converge_says_so(monkeypatch):
     calls = _spied(monkeypatch)
     r = _quiet(_stiffer(truth, 1.1), rec, path, grow_window=False, max_iterations=1)
     ((_, sol),) = calls
-    assert sol.status == 0 and r.converged is False
+    assert sol.status == 0 and r.converged is False and r.message == str(sol.message)
     assert r.warnings == [
         f"the fit stopped after 1 evaluations without converging ({sol.message}); raise "
         "max_iterations or start nearer"
@@ -1190,7 +1190,7 @@ def test_a_fit_that_does_not_converge_says_so(monkeypatch):
     calls.clear()
     r = _quiet(truth, rec, path, grow_window=False, max_iterations=1000)
     ((_, sol),) = calls
-    assert sol.status == 1 and r.converged is True and r.warnings == []
+    assert sol.status == 1 and r.converged is True and r.warnings == [] and r.message == str(sol.message)
 
 
 def test_the_residual_variance_by_hand():
