@@ -296,3 +296,29 @@ def test_a_creep_until_lift_off_ends_at_once_when_the_dashpots_lift_the_load_at_
             np.testing.assert_allclose(creep.summary[key], value, rtol=1e-12, atol=1e-12, err_msg=key)
             compared += 1
     assert compared >= 30
+
+
+def test_a_batch_whose_cases_land_bounce_and_go_slack_at_different_instants_is_each_alone():
+    """One engine batch of lifts that land and bounce (restitution 0 to 0.9), on a compliant ground,
+    with their ropes going slack, with creep and without, at different speeds: every summary
+    quantity of each case as the case run alone, to 1e-12. The batch's rounds hold cases whose
+    events differ (an impact in one, a rope or a drive breakpoint in another): a slip that reads
+    one case's events for the whole group passed every single-case test."""
+    import warnings
+
+    from hoistdyn.results.batch import summary_columns
+
+    cases = [_with(FAST, f"restitution = {e}") for e in (0.0, 0.3, 0.6, 0.9)]
+    cases += [_with(FAST, "stiffness = 1.0e8\ndamping = 1.0e3")]
+    cases += [c.replace(hoist={"speed": v}) for c in cases[1:3] for v in (0.3, 0.6)]
+    cases += [cases[2].replace(hoist={"creep_speed": 0.05, "creep": "until-lift-off"})]
+    cases += [cases[1].replace(hoist={"creep_speed": 0.05, "creep": 0.2})]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        batch, errors = summary_columns(cases)
+        alone = [summary_columns([c])[0] for c in cases]
+    assert errors == [None] * len(cases)
+    assert (batch["landings"] >= 1).sum() >= 8 and (batch["slack_events"] >= 1).sum() >= 8
+    for i, one in enumerate(alone):
+        for key, v in one.items():
+            np.testing.assert_allclose(batch[key][i], v[0], rtol=1e-12, atol=0, equal_nan=True, err_msg=key)
