@@ -347,12 +347,13 @@ EQUIVALENT: dict[str, str] = {
     **{
         f"{_L}run__mutmut_{k}": "break for continue in the round over the regime groups: the groups left "
         "are taken through the same regime in the next round (their state has not moved)"
-        for k in (340, 465)
+        for k in (340, 465, 566)
     },
     **{
         f"{_L}run__mutmut_{k}": "a slice 3:6 for 3:5: the regime has five columns"
-        for k in (148, 237, 480, 492, 549, 551)
+        for k in (148, 237, 480, 492, 549, 551, 597, 600, 653, 680, 683)
     },
+    f"{_L}run__mutmut_702": "None for NaN into a float array (a support's opening time): NumPy stores NaN",
     f"{_L}run__mutmut_450": "~done | fired for ~done & fired: a case not done that no event ended is a "
     "drive breakpoint or a release (brk) anyway, and a done case's new regime is never used",
     f"{_L}run__mutmut_474": "= for |= over the events: each element has one event function in a regime",
