@@ -354,6 +354,22 @@ EQUIVALENT: dict[str, str] = {
         for k in (148, 237, 480, 492, 549, 551, 597, 600, 653, 680, 683)
     },
     f"{_L}run__mutmut_702": "None for NaN into a float array (a support's opening time): NumPy stores NaN",
+    f"{_L}run__mutmut_721": "Run.drive_offset None: a field nothing reads (dead; removing it renumbers "
+    "this function's mutants, left for a run that reruns them all)",
+    f"{_L}run__mutmut_740": "the end time of every case its time at the loop's end: a lifted case's "
+    "loop ends at its t_end",
+    f"{_L}settle__mutmut_45": "a violation weighted 17 for 16: any weight above 5 (the most elements a "
+    "candidate can differ in) ranks a violation above every distance",
+    f"{_L}settle__mutmut_65": "rows whose natural candidate is consistent (score 0) scored again: no "
+    "candidate scores below 0, and a tie keeps the first",
+    f"{_L}settle__mutmut_66": "score > 1 for > 0: the natural candidate's score is 16 times its "
+    "violations (its distance is 0), so never 1",
+    **{
+        f"{_L}violations__mutmut_{k}": "the violation counts as floats (no dtype): they compare and "
+        "weigh the same"
+        for k in (5, 7, 33, 35)
+    },
+    f"{_L}violations__mutmut_18": "one Taylor order more in the series than the signs read: unused",
     f"{_L}run__mutmut_450": "~done | fired for ~done & fired: a case not done that no event ended is a "
     "drive breakpoint or a release (brk) anyway, and a done case's new regime is never used",
     f"{_L}run__mutmut_474": "= for |= over the events: each element has one event function in a regime",
