@@ -95,6 +95,14 @@ def _record(case, names, t, noise=None, seed=0) -> pd.DataFrame:
     return pd.DataFrame({"time": t, **{n: clean[:, k] for k, n in enumerate(names)}})
 
 
+def _noisy_ropes(case, t, seed):
+    """Both rope forces of ``case`` at ``t`` with Gaussian noise of 1 % of each one's range: the
+    channel names, the noise levels and the record."""
+    names = ["rope_force_1", "rope_force_2"]
+    level = 0.01 * np.ptp(_record(case, names, t)[names].to_numpy(), axis=0)
+    return names, level, _record(case, names, t, level, seed=seed)
+
+
 @pytest.fixture(scope=shared.module)
 def run_record(tmp_path_factory):
     """histories.csv and results.nc of ``hoistdyn run --out`` on the damped truth."""
@@ -279,9 +287,7 @@ def test_given_noise_levels_are_used_and_an_understated_one_is_named():
     other's comes from its residuals (within 10 % of the noise put in)."""
     truth = _truth(duration=1.0)
     t = np.arange(0.0, 1.0, 0.002)
-    names = ["rope_force_1", "rope_force_2"]
-    level = 0.01 * np.ptp(_record(truth, names, t)[names].to_numpy(), axis=0)
-    rec = _record(truth, names, t, level, seed=5)
+    names, level, rec = _noisy_ropes(truth, t, seed=5)
     paths = ["beam.second_moment", "carriage[0].rope.stiffness"]
     r = _quiet(truth, rec, paths, grow_window=False, noise=dict(zip(names, level)))
     np.testing.assert_array_equal(r.noise, level)
@@ -1197,9 +1203,7 @@ def test_the_residual_variance_by_hand():
     """s² = the weighted residuals' sum of squares over n - p, from the calibrated case run here."""
     truth = _truth(duration=1.0)
     t = np.arange(0.0, 1.0, 0.004)
-    names = ["rope_force_1", "rope_force_2"]
-    level = 0.01 * np.ptp(_record(truth, names, t)[names].to_numpy(), axis=0)
-    rec = _record(truth, names, t, level, seed=11)
+    names, level, rec = _noisy_ropes(truth, t, seed=11)
     paths = ["carriage[0].rope.stiffness", "carriage[1].rope.stiffness"]
     r = _quiet(truth, rec, paths, grow_window=False, noise=dict(zip(names, level)))
     res = (_record(r.calibrated, names, t)[names].to_numpy() - rec[names].to_numpy()) / level
