@@ -1047,6 +1047,27 @@ def test_a_record_that_ends_just_after_lift_off_is_taken():
         _quiet(truth, _record(truth, ["rope_force_sum"], t[:-1]), ["carriage[0].rope.stiffness"])
 
 
+def _spied(monkeypatch):
+    """scipy's least_squares, each call's keywords and solution kept."""
+    import scipy.optimize
+
+    calls = []
+    original = scipy.optimize.least_squares
+
+    def spy(*args, **kw):
+        sol = original(*args, **kw)
+        calls.append((kw, sol))
+        return sol
+
+    monkeypatch.setattr(scipy.optimize, "least_squares", spy)
+    return calls
+
+
+def _left_rope(case, stiffness):
+    """``case`` with the left rope's stiffness set [N/m]."""
+    return case.replace(carriage=[_rope(case.carriage[0], stiffness=stiffness), case.carriage[1]])
+
+
 def test_a_trial_point_that_cannot_be_run_is_stepped_back_from(monkeypatch):
     """A trial point of the fit whose run fails costs 1e6 per residual (the trust region steps
     back) instead of ending the fit: the fit still finds the truth."""
@@ -1054,8 +1075,7 @@ def test_a_trial_point_that_cannot_be_run_is_stepped_back_from(monkeypatch):
 
     truth = _truth(duration=1.0)
     rec = _record(truth, ["rope_force_sum"], np.arange(0.0, 1.0, 0.004))
-    stiff = 1.1 * truth.carriage[0].rope.stiffness
-    start = truth.replace(carriage=[_rope(truth.carriage[0], stiffness=stiff), truth.carriage[1]])
+    start = _left_rope(truth, 1.1 * truth.carriage[0].rope.stiffness)
     original = _Model.trajectories
     failed = []
 
@@ -1075,21 +1095,11 @@ def test_a_trial_point_that_cannot_be_run_is_stepped_back_from(monkeypatch):
 def test_the_iterations_are_the_jacobians_least_squares_evaluated(monkeypatch):
     """``iterations``: the Jacobian evaluations of every least_squares call (the growing windows'
     stages and the refit), as scipy counts them."""
-    import scipy.optimize
-
-    counted = []
-    original = scipy.optimize.least_squares
-
-    def counting(*args, **kw):
-        sol = original(*args, **kw)
-        counted.append(sol.njev)
-        return sol
-
-    monkeypatch.setattr(scipy.optimize, "least_squares", counting)
+    calls = _spied(monkeypatch)
     truth = _truth(duration=1.0)
     names = ["rope_force_1", "carriage_displacement_1"]
     r = _quiet(truth, _record(truth, names, np.arange(0.0, 1.0, 0.004)), ["carriage[0].rope.stiffness"])
-    assert len(counted) >= 3 and r.iterations == sum(counted)
+    assert len(calls) >= 3 and r.iterations == sum(sol.njev for _, sol in calls)
 
 
 def test_the_fit_is_the_weighted_optimum_under_the_noise_levels_it_reports():
@@ -1107,34 +1117,12 @@ def test_the_fit_is_the_weighted_optimum_under_the_noise_levels_it_reports():
     k = float(r.values[0])
 
     def residual(stiffness):
-        case = truth.replace(carriage=[_rope(truth.carriage[0], stiffness=stiffness), truth.carriage[1]])
+        case = _left_rope(truth, stiffness)
         return ((_record(case, names, t)[names].to_numpy() - rec[names].to_numpy()) / r.noise).ravel()
 
     res = residual(k)
     jac = (residual(k * (1 + 1e-6)) - residual(k * (1 - 1e-6))) / (2e-6 * k)
     assert abs(jac @ res) / (np.linalg.norm(jac) * np.linalg.norm(res)) < 1e-5
-
-
-def _spied(monkeypatch):
-    """scipy's least_squares, each call's keywords and solution kept."""
-    import scipy.optimize
-
-    calls = []
-    original = scipy.optimize.least_squares
-
-    def spy(*args, **kw):
-        sol = original(*args, **kw)
-        calls.append((kw, sol))
-        return sol
-
-    monkeypatch.setattr(scipy.optimize, "least_squares", spy)
-    return calls
-
-
-def _stiffer(case, f):
-    return case.replace(
-        carriage=[_rope(case.carriage[0], stiffness=f * case.carriage[0].rope.stiffness), case.carriage[1]]
-    )
 
 
 def test_the_fit_is_least_squares_trf_stage_by_stage(monkeypatch):
@@ -1148,7 +1136,7 @@ def test_the_fit_is_least_squares_trf_stage_by_stage(monkeypatch):
     t = np.arange(0.0, 1.0, 0.004)
     names = ["rope_force_1", "carriage_displacement_1"]
     rec = _record(truth, names, t)
-    start = _stiffer(truth, 1.05)
+    start = _left_rope(truth, 1.05 * truth.carriage[0].rope.stiffness)
     path = "carriage[0].rope.stiffness=1e5:1e8"
 
     calls = _spied(monkeypatch)
@@ -1186,7 +1174,13 @@ def test_a_fit_that_does_not_converge_says_so(monkeypatch):
             calibrate(truth, rec, path, max_iterations=bad)
         assert str(err.value) == f"max_iterations must be a whole number in 1..1000 (got {bad})"
     calls = _spied(monkeypatch)
-    r = _quiet(_stiffer(truth, 1.1), rec, path, grow_window=False, max_iterations=1)
+    r = _quiet(
+        _left_rope(truth, 1.1 * truth.carriage[0].rope.stiffness),
+        rec,
+        path,
+        grow_window=False,
+        max_iterations=1,
+    )
     ((_, sol),) = calls
     assert sol.status == 0 and r.converged is False and r.message == str(sol.message)
     assert r.warnings == [
