@@ -15,6 +15,7 @@ import os
 import sys
 
 from .. import _compiled
+from .pools import end_pool
 
 
 def _registered() -> list:
@@ -72,7 +73,4 @@ def compile_kernels(workers: int | None = None) -> None:
     except BrokenProcessPool:  # a worker killed (out of memory): the run compiles what is missing
         pass
     finally:  # the workers ended now: their own exit (Numba's teardown) took 0.5 s
-        processes = list((getattr(pool, "_processes", None) or {}).values())
-        pool.shutdown(wait=False, cancel_futures=True)
-        for process in processes:
-            process.terminate()
+        end_pool(pool)

@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from pydantic import BaseModel
 
+from ..engine.pools import end_pool
 from ..model.case import Case, CaseError, case_from_dict
 
 if TYPE_CHECKING:  # pandas loads on first use: `import hoistdyn` and a single run do without it
@@ -300,15 +301,6 @@ def _local_pool(workers: int):
     return ThreadPoolExecutor(max_workers=workers)
 
 
-def _end_pool(pool) -> None:
-    """Drop the chunks not started and end the running ones now (Ctrl-C, or a chunk that failed)."""
-    # (a forked worker would finish its chunk first, seconds; Python 3.14 has terminate_workers)
-    workers = list((getattr(pool, "_processes", None) or {}).values())
-    pool.shutdown(wait=False, cancel_futures=True)
-    for proc in workers:
-        proc.terminate()
-
-
 def _run_chunks(client, base, paths, keys, chunks, progress, quantities="all") -> list[pd.DataFrame]:
     """The chunks' tables in chunk order: in this process (one chunk, or :data:`WORKERS` = 1), on a
     local pool of :data:`WORKERS`, or as tasks on ``client``; the same rows every way."""
@@ -335,13 +327,13 @@ def _run_chunks(client, base, paths, keys, chunks, progress, quantities="all") -
                 if progress:
                     progress(len(ch))
         except BrokenProcessPool:
-            _end_pool(pool)
+            end_pool(pool)  # (Ctrl-C, or a chunk that failed)
             raise RuntimeError(
                 "sweep: a worker process ended without its results (killed, or out of memory); "
                 "set hoistdyn.studies.sweeps.WORKERS = 1 to run the sweep in this process"
             ) from None
         except BaseException:
-            _end_pool(pool)
+            end_pool(pool)
             raise
         pool.shutdown()
         return frames
