@@ -51,10 +51,9 @@ def argument_types(spec: str) -> tuple:
 
 def kernel(spec: str, **options):
     """A kernel that Python calls: compiled with :data:`_JIT` (and ``options``) when first called,
-    and registered in
-    :data:`KERNELS` with its argument types (``spec``, see :func:`argument_types`), so that every
-    kernel can be compiled ahead, side by side on the machine's cores
-    (:func:`hoistdyn.engine.precompile.compile_kernels`)."""
+    and registered in :data:`KERNELS` with its argument types (``spec``, see
+    :func:`argument_types`), so that every kernel can be compiled ahead, side by side on the
+    machine's cores (:func:`hoistdyn.engine.precompile.compile_kernels`)."""
 
     def register(function):
         dispatcher = njit(**options, **_JIT)(function)
