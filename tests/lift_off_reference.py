@@ -373,8 +373,24 @@ def reference(d: dict, dt: float = 2e-5) -> dict:
                 t_rel = t1 + d["release"]["at"]
             if ground == "release":
                 opened = [t, t]
-            if drive.creep == "until-lift-off":
+            if drive.creep == "until-lift-off" and drive.switch is None:  # (it ends once)
                 drive.switch = t
+                press_back()
+
+    def press_back():
+        """The creep's end jumps the speed, and with it the dashpots' pull: a rigid support that
+        opened at this instant and would now bear on the ground (a reaction > 0 with it closed) has
+        not opened after all, and the load has not left the ground (it leaves when it opens again)."""
+        nonlocal t1, t_end, t_rel
+        for i in range(2):
+            if not (rigid and opened[i] == t):
+                continue
+            mode["contact"][i] = True
+            if accel(t, s, mode)[3][i] > 1e-9 * m * g:
+                opened[i], mode["armed"][i] = None, True
+                t1, t_end, t_rel = None, math.inf, None
+            else:
+                mode["contact"][i] = False
 
     pull_off()
     check_lift_off()  # (a light load the dashpots take off both supports at once)

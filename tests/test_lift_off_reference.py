@@ -260,6 +260,34 @@ CASES["dashpots_lift_the_load_at_once"] = _LIGHT.replace(
     "mass = 1.0e3\nrotary_inertia = 3.0e3\ncentre = 2.5",
     "mass = 500.0\nrotary_inertia = 1500.0\ncentre = 3.0",
 ).replace("speed = 0.133", "speed = 0.25")
+# a creep until lift-off (HD3) of a light load with a small rotary inertia, off centre: when the
+# last support opens, the creep ends and the speed steps from 0.16 to 0.41 m/s; the dashpots' jump
+# in pull turns the load about the rope nearer its centre and presses the support that has just
+# opened back onto the ground (the load has not left it yet), and lift-off comes when it opens again
+CASES["creep_end_presses_a_support_back"] = _LIGHT.replace(
+    "mass = 1.0e3\nrotary_inertia = 3.0e3\ncentre = 2.5",
+    "mass = 1645.0\nrotary_inertia = 586.0\ncentre = 4.26",
+).replace("speed = 0.133", 'speed = 0.41\ncreep_speed = 0.16\ncreep = "until-lift-off"')
+# its mirror: the load nearer the left rope, so that the support pressed back is a
+CASES["creep_end_presses_a_support_back_left"] = CASES["creep_end_presses_a_support_back"].replace(
+    "centre = 4.26", "centre = 3.44"
+)
+# a heavy load near support a with a small rotary inertia, hoisted fast after a creep until
+# lift-off, lands with restitution 0.7: it rocks, one support landing while the other stands
+CASES["rocking_bounces_one_support_standing"] = (
+    CASES["fast_hoist_plastic_landing"]
+    .replace(
+        "mass = 1.0e4\nrotary_inertia = 3858.147737660799\ncentre = 4.3",
+        "mass = 1.53e4\nrotary_inertia = 1324.0\ncentre = 2.59",
+    )
+    .replace("supports = [2.0, 5.7]", "supports = [2.0, 5.7]\nrestitution = 0.7")
+    .replace(
+        "speed = 0.8030316469675963",
+        'speed = 0.42\nacceleration = 4.58\ncreep_speed = 0.211\ncreep = "until-lift-off"',
+    )
+    .replace("duration = 1.0", "duration = 0.5")
+    .replace("plastic landing", "rocking bounces")
+)
 CASES["grab_release_slack"] = """name = "grab lets 65 % go after lift-off"
 [beam]
 span = 20.0
@@ -454,6 +482,20 @@ def test_the_cases_exercise_what_they_are_named_for(pair):
         # support b leaves the ground at the creep's end, a itself later
         assert ours["support_lift_off_times"][1] == pytest.approx(0.01, abs=1e-12)
         assert ours["support_lift_off_times"][0] > 0.0101
+    if name.startswith("creep_end_presses_a_support_back"):
+        # the creep ended when the last support first opened, which the speed step undid: the hoist
+        # runs at rated speed before lift-off, and that support's lift-off time is its second opening
+        result = hd.simulate(hd.loads_case(CASES[name]))
+        ended = result.trajectory.run.drive_switch[result.trajectory.index]
+        assert 0.027 < ended < ours["lift_off_time"] - 1e-3
+        pressed = 0 if name.endswith("_left") else 1  # (support a, or b)
+        assert ours["support_lift_off_times"][pressed] == ours["lift_off_time"]
+        assert ours["support_lift_off_times"][1 - pressed] < ended
+        assert result.trajectory.hoist_speed(ended + 1e-6)[0] == pytest.approx(0.41, rel=1e-12)
+        before = [
+            r.contact[pressed] for start, _, r in result.trajectory.regimes if start < ours["lift_off_time"]
+        ]
+        assert all(before) and len(before) >= 3  # (closed across the creep's end)
     if name == "dashpots_lift_the_load_at_once":
         assert ours["lift_off_time"] == 0.0 and ours["support_lift_off_times"] == [0.0, 0.0]
     if name == "light_load_dashpot_pulls_support_off":
