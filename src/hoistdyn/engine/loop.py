@@ -420,7 +420,9 @@ def settle(
     Candidates change tied elements only (the release hold never re-engages); a candidate is
     consistent when each element's event function in it is <= 0 just after the instant (the sign of
     the first non-zero Taylor coefficient). The consistent candidate nearest to "every tied element
-    switched" is chosen; where none is consistent, the one with the fewest violations.
+    switched" is chosen; where none is consistent, the one with the fewest violations. Of equally
+    good candidates the first is kept: the natural one, then the tied elements' values counted up
+    (False before True, the first element the slowest).
     """
     R = len(rows)
     cur = reg[rows]

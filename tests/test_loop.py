@@ -1,0 +1,137 @@
+"""The event loop's helpers on their own: the regime settled after an event, and the time scale
+of its tie checks (``hoistdyn.engine.loop``).
+
+``settle`` is checked against a brute force over every candidate regime of each case alone; its
+rule is the docstring's: candidates change only the tied elements (the release hold never
+re-engages), the consistent candidate nearest the natural one wins, and of equally good ones the
+first in the order natural, then the tied elements' values counted up (False before True, the
+lower element first)."""
+
+from __future__ import annotations
+
+import itertools
+import types
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import hoistdyn as hd
+from hoistdyn.engine import loop
+from hoistdyn.model.crane import crane_model
+from hoistdyn.model.modes import beam_modes
+from hoistdyn.model.regimes import Regime
+from test_lift_off_reference import CASES
+
+
+def _system(mass, K, C):
+    return types.SimpleNamespace(mass=np.asarray(mass, float), K=np.asarray(K, float), C=np.asarray(C, float))
+
+
+def test_the_time_scale_of_one_oscillator_is_one_over_its_rates():
+    # m x'' + c x' + k x = 0: the rates are sqrt(k/m) and c/m (Gershgorin is exact for one degree)
+    m, k, c = 3.0, 2.7e3, 12.0
+    tau = loop.time_scale(_system([[m]], [[[k]]], [[[c]]]))
+    assert tau.shape == (1,)
+    assert tau[0] == pytest.approx(1.0 / (np.sqrt(k / m) + c / m), rel=1e-15)
+
+
+def test_the_time_scale_is_per_case_and_bounds_the_fastest_eigenvalue():
+    # two cases of two masses on springs: each case's own scale, at most 1 / max |lambda| of its
+    # first-order system (Gershgorin's circles contain every eigenvalue of M^-1 K and M^-1 C)
+    mass = np.array([[2.0, 0.5], [40.0, 7.0]])
+    K = np.array([[[300.0, -100.0], [-100.0, 100.0]], [[0.08, -0.03], [-0.03, 0.05]]])
+    C = np.array([[[0.4, -0.1], [-0.1, 0.1]], [[2e-3, 0.0], [0.0, 1e-3]]])
+    tau = loop.time_scale(_system(mass, K, C))
+    assert tau.shape == (2,)
+    for b in range(2):
+        w2 = max(abs(K[b, i]).sum() / mass[b, i] for i in range(2))
+        c = max(abs(C[b, i]).sum() / mass[b, i] for i in range(2))
+        assert tau[b] == pytest.approx(1.0 / (np.sqrt(w2) + c), rel=1e-15)
+        Minv = np.diag(1.0 / mass[b])
+        A = np.block([[np.zeros((2, 2)), np.eye(2)], [-Minv @ K[b], -Minv @ C[b]]])
+        fastest = np.abs(np.linalg.eigvals(A)).max()
+        assert tau[b] <= 1.0 / fastest
+        assert tau[b] > 0.3 / fastest  # (the bound is not loose by more than the coupling)
+    # the second case is slow (its rates are below 1 rad/s): its scale is above 1 s
+    assert tau[1] > 1.0
+
+
+def _model(name: str, rows: int):
+    if name == "paper formulation":
+        case = hd.paper_case().replace(analysis={"formulation": "paper", "ropes": "linear"})
+    else:
+        case = hd.loads_case(CASES[name])
+    return crane_model([case] * rows, beam_modes(case))
+
+
+#: a ground model of each kind, and the paper formulation (whose lifting equations read ``lifted``)
+_MODELS = [
+    "fast_hoist_plastic_landing",  # rigid supports
+    "compliant_recontact_before_lift_off",
+    "release_timed_creep_damped",
+    "paper formulation",
+]
+
+
+def _by_hand(model, b, reg, z, zd, D, lifted, tied):
+    """The regime settle() must choose for case b alone, by trying every candidate."""
+    one = model[np.array([b])]
+    cur = reg[b]
+    natural = cur ^ tied[b]
+    natural[0] &= cur[0]  # (the hold never re-engages)
+    elements = np.flatnonzero(tied[b])
+    order = [natural]
+    for bits in itertools.product((False, True), repeat=len(elements)):
+        cand = cur.copy()
+        cand[elements] = bits
+        cand[0] &= cur[0]
+        order.append(cand)
+    best, best_score = None, np.inf
+    for cand in order:
+        sys = one.system(Regime(*cand), D[[b]], lifted[[b]])
+        score = 16.0 * loop.violations(sys, z[[b]], zd[[b]])[0] + np.sum(cand != natural)
+        if score < best_score:
+            best, best_score = cand, score
+    return best
+
+
+@settings(max_examples=25, deadline=None, derandomize=True)
+@given(
+    name=st.sampled_from(_MODELS),
+    seed=st.integers(0, 2**32 - 1),
+    rows=st.integers(2, 6),
+    scale=st.sampled_from([1e-6, 1e-4, 1e-2]),
+)
+def test_settle_chooses_for_each_case_of_a_batch_what_a_brute_force_does_alone(name, seed, rows, scale):
+    """Random states, regimes and tied sets: every case of the batch as settle() of that case alone
+    by brute force would, whatever the other cases are (their own sub-models, scores and natural
+    candidates)."""
+    rng = np.random.default_rng(seed)
+    model = _model(name, rows)
+    nz = model.nz
+    z = rng.normal(0.0, scale, (rows, nz))
+    zd = rng.normal(0.0, 10 * scale, (rows, nz))
+    D = rng.normal(0.0, scale, (rows, 3))
+    reg = rng.random((rows, 5)) < 0.5
+    if model.ground == "release":
+        reg[:, 1:3] = False  # (the release model has no supports)
+    else:
+        reg[:, 0] = False  # (and the supports' model no hold)
+    tied = rng.random((rows, 5)) < 0.6
+    lifted = rng.random(rows) < 0.5
+    # settle on a subset of the rows, in a scrambled order (as the engine calls it for the cases
+    # that meet an event at once)
+    sub = rng.permutation(rows)[: max(2, rows - 1)]
+    chosen = loop.settle(model, sub, reg, z, zd, D[sub], lifted, tied[sub])  # (D, tied: per row)
+    assert chosen.shape == (len(sub), 5)
+    for i, b in enumerate(sub):
+        tb = np.zeros((rows, 5), bool)
+        tb[b] = tied[sub][i]
+        expected = _by_hand(model, b, reg, z, zd, D, lifted, tb)
+        np.testing.assert_array_equal(chosen[i], expected, err_msg=f"case {b} of {sub}")
+        # untied elements are kept, and the hold never comes back
+        keep = ~tb[b]
+        np.testing.assert_array_equal(chosen[i][keep], reg[b][keep])
+        assert not (chosen[i][0] and not reg[b][0])
