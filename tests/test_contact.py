@@ -322,3 +322,92 @@ def test_a_batch_whose_cases_land_bounce_and_go_slack_at_different_instants_is_e
     for i, one in enumerate(alone):
         for key, v in one.items():
             np.testing.assert_allclose(batch[key][i], v[0], rtol=1e-12, atol=0, equal_nan=True, err_msg=key)
+
+
+def test_a_batch_of_light_loads_that_the_dashpots_and_speed_steps_take_off_is_each_alone():
+    """One engine batch of light loads on rigid supports hung from ropes with dashpots: a support
+    pulled off at t = 0, at the instant a rope takes up its slack, at a timed creep's speed step (a
+    drive breakpoint that changes the regime), a load lifted at once, and a creep until lift-off
+    whose end presses a support back: every summary quantity of each case as the case run alone,
+    to 1e-12. A round of the batch holds a case at a drive breakpoint beside cases at an event."""
+    import warnings
+
+    from hoistdyn.results.batch import summary_columns
+
+    names = [
+        "light_load_dashpot_pulls_support_off",
+        "light_load_dashpot_pulls_support_off_at_taut",
+        "light_load_dashpot_pulls_support_off_at_taut_left",
+        "timed_creep_step_pulls_support_off",
+        "dashpots_lift_the_load_at_once",
+        "creep_end_presses_a_support_back",
+    ]
+    cases = [hd.loads_case(CASES[n]) for n in names]
+    step, back = cases[3], cases[5]
+    cases += [step.replace(hoist={"creep": t}) for t in (0.004, 0.0101, 0.02)]
+    cases += [back.replace(payload={"centre": x}) for x in (3.44, 4.1, 4.4)]  # (3.44: a pressed back)
+    cases += [back.replace(hoist={"creep_speed": v}) for v in (0.1, 0.2)]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        batch, errors = summary_columns(cases)
+        alone = [summary_columns([c])[0] for c in cases]
+    assert errors == [None] * len(cases)
+    for i, one in enumerate(alone):
+        for key, v in one.items():
+            np.testing.assert_allclose(
+                batch[key][i], v[0], rtol=1e-12, atol=0, equal_nan=True, err_msg=f"{key} of case {i}"
+            )
+
+
+def _random_lifts(base: hd.Case, rng, n: int, restitution: bool) -> list[hd.Case]:
+    """n lifts of ``base``'s crane: the payload's mass, rotary inertia and centre, the speed, a creep
+    (none, until lift-off or timed), a ramp, and the restitution drawn."""
+    p, cases = base.payload, []
+    for _ in range(n):
+        m = p.mass * rng.uniform(0.2, 3.0)
+        hoist = {"speed": base.hoist.speed * rng.uniform(0.3, 2.0)}
+        creep = rng.integers(0, 3)
+        if creep:
+            hoist["creep_speed"] = hoist["speed"] * rng.uniform(0.05, 0.7)
+            hoist["creep"] = "until-lift-off" if creep == 1 else float(rng.uniform(0.003, 0.08))
+        if rng.random() < 0.3:
+            hoist["acceleration"] = float(rng.uniform(0.5, 5.0))
+        extra = {"ground": {"restitution": float(rng.choice([0.0, 0.3, 0.7]))}} if restitution else {}
+        payload = {
+            "mass": m,
+            "rotary_inertia": m * p.rotary_inertia / p.mass * rng.uniform(0.02, 2.0),
+            "centre": float(rng.uniform(2.3, 5.4)),
+        }
+        cases.append(base.replace(payload=payload, hoist=hoist, analysis={"duration": 0.5}, **extra))
+    return cases
+
+
+@pytest.mark.parametrize(
+    "family",
+    ["light_load_dashpot_pulls_support_off", "fast_hoist_plastic_landing", "fast_hoist_compliant_landings"],
+)
+def test_random_batches_of_lifts_are_each_alone(family):
+    """40 random lifts of one crane (a light load on ropes with dashpots, a fast hoist landing on
+    rigid supports with restitution, one on a compliant ground) as one engine batch: every summary
+    quantity of each as the lift run alone, to 1e-12. Slips that read one case's events, landings
+    or pressed-back supports for its whole group, or skip a breakpoint's re-settling when another
+    case of the group meets an event, passed every test of single lifts."""
+    import warnings
+
+    from hoistdyn.results.batch import summary_columns
+
+    rng = np.random.default_rng(7)
+    cases = _random_lifts(
+        hd.loads_case(CASES[family]), rng, 40, restitution=family == "fast_hoist_plastic_landing"
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        batch, errors = summary_columns(cases)
+        alone = [summary_columns([c]) for c in cases]
+    assert errors == [e for _, (e,) in alone]
+    assert (batch["landings"] > 0).sum() + (batch["slack_events"] > 0).sum() >= 5  # (not all alike)
+    for i, (one, _) in enumerate(alone):
+        for key, v in one.items():
+            np.testing.assert_allclose(
+                batch[key][i], v[0], rtol=1e-12, atol=0, equal_nan=True, err_msg=f"{key} of lift {i}"
+            )
