@@ -62,6 +62,7 @@ MODULES: dict[str, tuple[str, list[str]]] = {
         "engine/loop.py",
         [
             "tests/test_engine_errors.py",
+            "tests/test_loop.py",  # (settle() against a brute force, the tie checks' time scale)
             "tests/test_contact.py",
             "tests/test_lift_off_reference.py",
             "tests/test_paper_reference.py",  # (the paper formulation's restart at lift-off)
@@ -370,6 +371,18 @@ EQUIVALENT: dict[str, str] = {
         for k in (5, 7, 33, 35)
     },
     f"{_L}violations__mutmut_18": "one Taylor order more in the series than the signs read: unused",
+    **{
+        f"{_L}settle__mutmut_{k}": "the candidates' systems without ``lifted``: it selects the paper "
+        "formulation's lifting equations, whose release model after lift-off has no event left to check "
+        "(linear ropes, the hold gone; the formulation has no supports)"
+        for k in (31, 34)
+    },
+    f"{_L}settle__mutmut_101": "candidates that share an element with the natural one (== for !=): "
+    "it leaves out only one that differs from it in all five elements, i.e. every element tied and "
+    "none switched, which no ground model ties (the supports' models have no hold, the release "
+    "model no supports)",
+    f"{_L}run__mutmut_452": "a group's any() for the case's own in live: live is read only as live | "
+    "brk, and a case not done that no event ended is a breakpoint (brk) anyway",
     f"{_L}run__mutmut_450": "~done | fired for ~done & fired: a case not done that no event ended is a "
     "drive breakpoint or a release (brk) anyway, and a done case's new regime is never used",
     f"{_L}run__mutmut_474": "= for |= over the events: each element has one event function in a regime",
@@ -555,6 +568,52 @@ SAFEGUARDS: dict[str, str] = {
     "far from the 1 % the criterion tests (0.3 % and 2.5 % in the tested lift)",
 }
 
+#: not killed, and not equivalent: the engine loop's mutants that no test lift tells apart, nor any of
+#: the 120 random lifts of scripts/mutation_diff.py (as a batch and alone), with what each changes and
+#: the lift that would show it; the score counts them as not detected
+_RETIED = (
+    "an element tied although its own event did not fire ({}): settle() re-decides it from the state "
+    "and keeps its regime wherever the switched one violates, which fails only for an element whose "
+    "switched regime is consistent too (a slack rope with a dashpot within c s'/k of its slack length, "
+    "ks < 0 < ks + cs', at another element's event)"
+)
+_NOT_RETIED = (
+    "an element not tied where its rate jumps ({}): it keeps its regime, which differs only where it "
+    "must switch at that very instant (a slack damped rope that the jump makes taut at once, a taut "
+    "one it makes slack)"
+)
+UNSEEN: dict[str, str] = {
+    f"{_L}run__mutmut_456": _RETIED.format("the ropes of every case of the round, and done cases moved"),
+    f"{_L}run__mutmut_457": _RETIED.format("the ropes of every case of the round"),
+    f"{_L}run__mutmut_522": _RETIED.format("every moving case treated as hit by an impact"),
+    f"{_L}run__mutmut_523": _RETIED.format("every case of a group with an impact treated as hit"),
+    f"{_L}run__mutmut_546": _RETIED.format("after an impact, the ropes as their regime says"),
+    f"{_L}run__mutmut_645": _RETIED.format("at a creep's end, the supports that did not open now"),
+    f"{_L}run__mutmut_479": _NOT_RETIED.format("rope 1 at a drive breakpoint"),
+    f"{_L}run__mutmut_544": _NOT_RETIED.format("a closed support a after an impact, tied by b's state"),
+    f"{_L}run__mutmut_547": _NOT_RETIED.format("the taut ropes after an impact"),
+    f"{_L}run__mutmut_550": _NOT_RETIED.format("rope 1 after an impact, tied by rope 2's state"),
+    f"{_L}run__mutmut_651": _NOT_RETIED.format("the ropes at a creep's end (None)"),
+    f"{_L}run__mutmut_652": _NOT_RETIED.format("rope 1 at a creep's end"),
+    f"{_L}run__mutmut_654": _NOT_RETIED.format("the ropes at a creep's end"),
+    f"{_L}run__mutmut_649": _NOT_RETIED.format("at a creep's end, support a tied by b's new state"),
+    **{
+        f"{_L}run__mutmut_{k}": "the count of ropes that go slack when a creep until lift-off ends: a "
+        "step up to the rated speed (the case requires creep_speed < speed) only adds pull, so none goes "
+        "slack there in any lift seen; it counts wrong only for a rope slackened by the step"
+        for k in (673, 675, 677, 679, 682)
+    },
+    f"{_L}run__mutmut_672": "the slack events counted when a creep until lift-off ends replacing the "
+    "count so far: differs only for such a lift whose ropes went slack before lift-off, none seen",
+    f"{_L}violations__mutmut_46": "an element whose event function is 0 to every order the tie check "
+    "reads counted as a violation: no lift's state has one (the drive moves from t = 0, so every tie "
+    "has a derivative of some order that is not 0)",
+    f"{_L}run__mutmut_556": "a standing support that the impulse does not pull off opened and one it "
+    "pulls off kept closed: settle() closes the first again (it is tied), and the second differs only "
+    "where an impulse pulls a standing support off, none seen",
+    f"{_L}run__mutmut_557": _RETIED.format("after an impact, every support that does not part, open ones"),
+}
+
 
 def _environment() -> dict[str, str]:
     """The tests' environment: the hypothesis tests draw the same examples for every mutant (CI=1),
@@ -717,13 +776,18 @@ def report(status: dict[str, str]) -> int:
     left = [
         k
         for k, s in status.items()
-        if s not in _DETECTED + ("not checked",) and k not in EQUIVALENT | SAFEGUARDS
+        if s not in _DETECTED + ("not checked",) and k not in EQUIVALENT | SAFEGUARDS | UNSEEN
     ]
     known = [k for k in SAFEGUARDS if status.get(k) not in (None, *_DETECTED)]
     if known:
         print("\nnot killed, explained (safeguards no tested lift needs):")
         for k in known:
             print(f"  {k}: {SAFEGUARDS[k]}")
+    unseen = [k for k in UNSEEN if status.get(k) not in (None, *_DETECTED)]
+    if unseen:
+        print("\nnot killed, explained (no test lift nor random lift tells them apart):")
+        for k in unseen:
+            print(f"  {k}: {UNSEEN[k]}")
     if left:
         print("\nnot killed and not explained (mutmut show NAME):")
         for k in left:
