@@ -194,6 +194,11 @@ EQUIVALENT: dict[str, str] = {
     },
     **{f"hoistdyn.model.plausibility.x_warn__mutmut_{k}": _STACKLEVEL for k in (6, 7)},
     **{
+        f"hoistdyn.model.plausibility.x_budget_checks__mutmut_{k}": f"{what} -> inclusive: differs only "
+        "at exactly the limit, a float product no case hits"
+        for k, what in ((11, "cycles > MAX_CYCLES"), (14, "lift-off estimate > 10 durations"))
+    },
+    **{
         f"hoistdyn.results.reversals.x_moment_turning_points__mutmut_{k}": "'if sel.any() else []' "
         "-> always the selection: an empty mask selects an empty array, the same as []"
         for k in (186, 192)
@@ -277,6 +282,24 @@ EQUIVALENT: dict[str, str] = {
         "displacement: the summary reports no such time"
         for k in (330, 331, 332, 333, 337)
     },
+    **{
+        f"hoistdyn.results.metrics.x_summary_columns__mutmut_{k}": f"the instant of {what}: the summary "
+        "reports no such time"
+        for k, what in (
+            (344, "a carriage's largest displacement"),
+            (395, "a support's largest reaction"),
+            (406, "a support's largest reaction"),
+            (420, "the payload's extreme rate or angle"),
+            (427, "the payload's extreme rate or angle"),
+            (428, "the payload's extreme rate or angle"),
+            (429, "the payload's extreme rate or angle"),
+            (446, "the least hoist load after a release"),
+            (454, "the least hoist load after a release"),
+        )
+    },
+    "hoistdyn.results.metrics.x_summary_columns__mutmut_436": "a rope's first slack instant reset to "
+    "NaN in the segments before lift-off: it is NaN there anyway (only lifting segments set it, and "
+    "they all come after a case's segments on the ground)",
     "hoistdyn.results.metrics.x__phi2_columns__mutmut_68": "a failed case's None instead of NaN: the "
     "batch makes every column float as it assembles them (results/batch.py), None becoming NaN",
     "hoistdyn.results.metrics.x__phi2_columns__mutmut_25": "the mark of a regime left out, -1 -> -2: "
@@ -522,7 +545,7 @@ SAFEGUARDS: dict[str, str] = {
         f"hoistdyn.results.metrics.x_summary_columns__mutmut_{k}": "the girder field searches without "
         "the carriages as kinks: their interval bounds take the field as smooth there, where its "
         "x-derivative jumps; no tested girder's peak is missed for it"
-        for k in (278, 286, 298, 306)
+        for k in (146, 278, 286, 298, 306)
     },
     **{
         f"{_F}lift_cases__mutmut_{k}": "the spectrum entry named in the error of a lift type that is "
@@ -672,7 +695,7 @@ def statuses(module: str) -> dict[str, str]:
     found = {name: ledger[name][0] for name in found}
     verified = _verified(module)
     return {
-        name: verified.get(name, s) if s in ("timeout", "survived") else s
+        name: verified.get(name, s) if s in ("timeout", "survived", "not checked") else s
         for name, s in found.items()
         if module_of(name) == mine
     }
@@ -683,10 +706,13 @@ def _verified(module: str) -> dict[str, str]:
     return json.loads(path.read_text()) if path.is_file() else {}
 
 
-def verify(module: str, children: int, names: list[str] | None = None) -> None:
+def verify(
+    module: str, children: int, names: list[str] | None = None, tests: list[str] | None = None
+) -> None:
     """Rerun each of mutmut's timeouts (or ``names``, with today's tests) alone with the tests that
     reach its function (VERIFY_FACTOR); a survivor killed so keeps that while its function's source
-    is unchanged (the tests only ever get stricter)."""
+    is unchanged (the tests only ever get stricter). ``tests``: the names' tests, a part of the
+    module's selection (one that passes them is not recorded: only the whole selection can pass it)."""
     work = WORK / module
     if names is None:
         todo = [k for k, s in statuses(module).items() if s == "timeout" and k not in EQUIVALENT]
@@ -707,7 +733,9 @@ def verify(module: str, children: int, names: list[str] | None = None) -> None:
         # (named: the module's whole selection, for mutmut's map of the tests that reach a
         # function knows only the tests of its own run)
         tests = (
-            MODULES[module][1] if names is not None else sorted(reach.get(name.rsplit("__mutmut_", 1)[0], ()))
+            (part or MODULES[module][1])
+            if names is not None
+            else sorted(reach.get(name.rsplit("__mutmut_", 1)[0], ()))
         )
         run = [sys.executable, "-m", "pytest", "-x", "-q", *args, *tests]
         # (a test's id, or every test of a file)
@@ -729,10 +757,13 @@ def verify(module: str, children: int, names: list[str] | None = None) -> None:
             done.returncode, f"pytest exit {done.returncode}"
         )
 
+    part = tests
     verified = _verified(module)
     with concurrent.futures.ThreadPoolExecutor(children) as pool:
         for name, s in zip(todo, pool.map(rerun, todo)):
-            print(f"  {name}: rerun alone: {s}", flush=True)
+            print(f"  {name}: rerun alone: {s}" + (" (by a part of the tests)" if part else ""), flush=True)
+            if part and s == "survived":
+                continue
             verified[name] = s
             # (after each: a run stopped early keeps what it verified)
             (work / "verified.json").write_text(json.dumps(verified, indent=1, sort_keys=True))
@@ -811,14 +842,16 @@ def main() -> int:
     )
     p.add_argument("--verify", action="store_true", help="only rerun the timeouts of the last runs alone")
     p.add_argument("--check", nargs="+", metavar="NAME", help="rerun these mutants alone with today's tests")
+    p.add_argument(
+        "--tests", nargs="+", metavar="PATH", help="with --check: only these of the module's tests"
+    )
     p.add_argument("--max-children", type=int, default=os.cpu_count() or 1)
     args = p.parse_args()
     modules = args.module or list(MODULES)
     if args.check:
         for module in modules:
-            verify(
-                module, args.max_children, [k for k in args.check if module_of(k) == module_of_file(module)]
-            )
+            mine = [k for k in args.check if module_of(k) == module_of_file(module)]
+            verify(module, args.max_children, mine, args.tests)
     for module in [] if args.report or args.check else modules:
         if not args.verify:
             # (mutmut re-tests every mutant whose function or tests changed, killed or not: --again

@@ -52,8 +52,8 @@ def test_the_time_scale_is_per_case_and_bounds_the_fastest_eigenvalue():
         Minv = np.diag(1.0 / mass[b])
         A = np.block([[np.zeros((2, 2)), np.eye(2)], [-Minv @ K[b], -Minv @ C[b]]])
         fastest = np.abs(np.linalg.eigvals(A)).max()
-        assert tau[b] <= 1.0 / fastest
-        assert tau[b] > 0.3 / fastest  # (the bound is not loose by more than the coupling)
+        # (0.82 of it here: the row sums over-estimate the coupled rate, the largest |lambda|)
+        assert 0.8 / fastest < tau[b] <= 1.0 / fastest
     # the second case is slow (its rates are below 1 rad/s): its scale is above 1 s
     assert tau[1] > 1.0
 

@@ -589,7 +589,7 @@ def _warned(case, text: str) -> bool:
     return any(text in m for m in preflight(case))
 
 
-@pytest.mark.parametrize("side, factor", [("above", 1.01), ("below", 0.99)])
+@pytest.mark.parametrize("side, factor", [("above", 1.0002), ("below", 0.9998)])
 def test_a_girder_above_1_khz_warns_just_outside_and_not_just_inside(paper, side, factor):
     """The f1 > 1 kHz warning never fired in a test. f1 by Rayleigh (closed form): the mid-span
     flexibility L^3 / 48 EI carrying half the girder and the carriages."""
@@ -851,3 +851,115 @@ def test_the_duration_warning_at_the_slowest_period(paper, slowest):
     assert warned(1.001) == []
     (msg,) = warned(0.999)
     assert f"shorter than the slowest period of the lifting phase (~{period:.4g} s)" in msg
+
+
+@pytest.mark.parametrize("name", ["paper", "compliant"])
+def test_the_highest_frequency_bound_is_its_terms_and_bounds_every_regime(name):
+    """highest_frequency_hz (which sizes the work estimate): the bare beam's n-th mode plus the
+    payload's bounce and rocking on its ropes and, on a compliant ground, on its supports, each by
+    its closed form; and it lies above the highest natural frequency of every regime the lift can
+    be in (the eigenvalues of M^-1 K on each regime's free coordinates), by less than 3 times."""
+    import math
+
+    from hoistdyn.model.crane import crane_model
+    from hoistdyn.model.modes import beam_modes
+    from hoistdyn.model.plausibility import highest_frequency_hz
+    from hoistdyn.model.regimes import Regime
+    from test_lift_off_reference import CASES
+
+    case = hd.paper_case() if name == "paper" else hd.loads_case(CASES["fast_hoist_compliant_landings"])
+    b, p = case.beam, case.payload
+    n = case.analysis.modes
+    f_beam = (n * math.pi) ** 2 * math.sqrt(
+        b.elastic_modulus * b.second_moment / (b.mass / b.span * b.span**4)
+    )
+    k = [case.carriage[i].rope.spring_rate for i in case.roped_carriages]
+    x = [case.carriage[i].position for i in case.roped_carriages]
+    bounce = math.sqrt(sum(k) / p.mass)
+    rocking = math.sqrt(sum(ki * (p.centre - xi) ** 2 for ki, xi in zip(k, x)) / p.rotary_inertia)
+    ground = 0.0
+    if name == "compliant":
+        kg, arm = case.ground.stiffness, max(abs(p.centre - s) for s in x)
+        ground = math.sqrt(2 * kg / p.mass) * (1 + math.sqrt(p.mass * arm**2 / p.rotary_inertia))
+    bound = highest_frequency_hz(case)
+    assert bound == pytest.approx((f_beam + bounce + rocking + ground) / (2 * math.pi), rel=1e-12)
+    model = crane_model([case], beam_modes(case))
+    drive = np.zeros((1, 3))
+    regimes = [Regime(False, False, False, True, True)]
+    regimes += [Regime(True, False, False, True, True)] if case.ground.model == "release" else []
+    regimes += (
+        [Regime(False, a, b_, True, True) for a in (False, True) for b_ in (False, True)]
+        if name != "paper"
+        else []
+    )
+    highest = 0.0
+    for rg in regimes:
+        Mr, _, Kr, _ = model.system(rg, drive).reduced
+        w2 = np.linalg.eigvals(np.linalg.solve(Mr[0], Kr[0])).real
+        highest = max(highest, math.sqrt(max(w2.max(), 0.0)) / (2 * math.pi))
+    # (1.24 times for the paper's crane, 2.7 on the compliant ground, whose term takes the farther
+    # rope's arm for the rocking on a support)
+    assert highest < bound < 3.0 * highest
+
+
+def test_a_girder_given_by_its_section_above_1_khz_names_the_section_s_second_moment(paper):
+    """A [beam.section] has no beam.second_moment: the warning names the section's own (eq. 29)."""
+    from hoistdyn.model.plausibility import crane_checks
+
+    moving = 0.5 * paper.beam.mass + sum(c.mass for c in paper.carriage)  # (Rayleigh, as above)
+    need = (2 * np.pi * 1100.0) ** 2 * paper.beam.span**3 * moving / 48 / paper.beam.elastic_modulus
+    h, t = 2.0, 0.05  # a box 2 m deep with 5 cm plates, as wide as that I needs: b t h^2 / 2 ~ I
+    section = {"h": h, "h1": t, "h2": t, "h3": t, "h4": t, "b": 2 * need / (t * h * h)}
+    stiff = paper.replace(beam={"second_moment": None, "section": section})
+    second = stiff.beam.section.second_moment
+    (msg,) = [m for m in crane_checks(stiff) if "above 1 kHz" in m]
+    assert msg.endswith(f"beam.second_moment = {second:.4g} m⁴ (mm⁴ entered?)")
+
+
+def test_the_section_modulus_warning_names_the_unit_slip(paper):
+    from hoistdyn.model.plausibility import crane_checks
+
+    case = paper.replace(beam={"section_modulus": 1.4e4})
+    (msg,) = [m for m in crane_checks(case) if "beam.section_modulus" in m]
+    fibre = paper.beam.second_moment / 1.4e4
+    assert msg == (
+        f"beam.section_modulus = 1.4e+04 m³ puts the stressed fibre at I / W = {fibre:.4g} m from the "
+        f"neutral axis (beam.second_moment = {paper.beam.second_moment:.4g} m⁴); a girder's lies within "
+        "0.01-5 m (cm³ or mm³ entered? 1 cm³ = 1e-6 m³)"
+    )
+
+
+@pytest.mark.parametrize("rope", [0, 1])
+@pytest.mark.parametrize("factor, warns", [(1.0002, True), (0.9998, False)])
+def test_a_rope_stretched_over_5_percent_by_its_share_of_the_load_warns(paper, rope, factor, warns):
+    """The hanging load's share of each rope by the lever rule (m g l2 / (l1 + l2) on the left rope,
+    m g l1 / (l1 + l2) on the right), over its stiffness: above 5 % of the rope's length it warns,
+    naming the stiffness (N/mm entered?) or, for a rope given by construction data, the diameter."""
+    from hoistdyn.model.plausibility import crane_checks
+
+    left, right = (paper.carriage[i] for i in paper.roped_carriages)
+    xc, g, m = paper.payload.centre, paper.analysis.gravity, paper.payload.mass
+    l1, l2 = xc - left.position, right.position - xc
+    share = m * g * (l2 if rope == 0 else l1) / (l1 + l2)
+    i = paper.roped_carriages[rope]
+    length = paper.carriage[i].rope.length
+    k = share / (0.05 * length * factor)
+    text = paper_case_text_with_stiffness(rope, k)
+    msgs = [msg for msg in crane_checks(hd.loads_case(text)) if "the hanging load stretches it" in msg]
+    assert len(msgs) == int(warns), msgs
+    if warns:
+        assert msgs[0] == (
+            f"carriage[{i}].rope: the hanging load stretches it by {share / k:.4g} m, over 5 % of its "
+            f"{length:.4g} m length; check rope.stiffness (N/mm entered?)"
+        )
+
+
+def paper_case_text_with_stiffness(rope: int, k: float) -> str:
+    """The paper case's text with the rope-th rope's stiffness k [N/m] (the left one first)."""
+    import re
+
+    text = hd.paper_case_text()
+    spots = [m.start() for m in re.finditer(r"stiffness = [0-9.e+]+", text)]
+    at = spots[rope]
+    end = at + re.match(r"stiffness = [0-9.e+]+", text[at:]).end()
+    return text[:at] + f"stiffness = {k!r}" + text[end:]
