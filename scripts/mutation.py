@@ -196,7 +196,23 @@ EQUIVALENT: dict[str, str] = {
     **{
         f"hoistdyn.model.plausibility.x_budget_checks__mutmut_{k}": f"{what} -> inclusive: differs only "
         "at exactly the limit, a float product no case hits"
-        for k, what in ((11, "cycles > MAX_CYCLES"), (14, "lift-off estimate > 10 durations"))
+        for k, what in (
+            (11, "cycles > MAX_CYCLES"),
+            (14, "lift-off estimate > 10 durations"),
+            (33, "RK4 steps > budget"),
+        )
+    },
+    **{
+        f"hoistdyn.model.plausibility.x_crane_checks__mutmut_{k}": f"{what} -> inclusive: differs only "
+        "at exactly the limit, a float no case hits (the tests sit 0.02 % to 1 % either side)"
+        for k, what in (
+            (36, "f1 > 1 kHz"),
+            (51, "MIN_FIBRE <= fibre"),
+            (52, "fibre <= MAX_FIBRE"),
+            (64, "payload over 100 girder masses"),
+            (89, "rope diameter > 0.2 m"),
+            (95, "rope stretch > 5 % of its length"),
+        )
     },
     **{
         f"hoistdyn.results.reversals.x_moment_turning_points__mutmut_{k}": "'if sel.any() else []' "
@@ -295,6 +311,9 @@ EQUIVALENT: dict[str, str] = {
             (429, "the payload's extreme rate or angle"),
             (446, "the least hoist load after a release"),
             (454, "the least hoist load after a release"),
+            (455, "the least hoist load after a release"),
+            (458, "the payload's lowest place after lift-off"),
+            (466, "the payload's lowest place after lift-off"),
         )
     },
     "hoistdyn.results.metrics.x_summary_columns__mutmut_436": "a rope's first slack instant reset to "

@@ -963,3 +963,36 @@ def paper_case_text_with_stiffness(rope: int, k: float) -> str:
     at = spots[rope]
     end = at + re.match(r"stiffness = [0-9.e+]+", text[at:]).end()
     return text[:at] + f"stiffness = {k!r}" + text[end:]
+
+
+def test_the_longest_part_of_the_stretch_is_named_not_the_last_by_name():
+    """A stiff compliant ground (1e9 N/m) under a rope of 1 N/m: the rope makes the stretch long,
+    though "ground.stiffness" comes after "carriage[i].rope.stiffness" by name."""
+    text = hd.builtin_case_text("paper-on-ground").replace("stiffness = 2.5e6", "stiffness = 1.0", 1)
+    case = hd.loads_case(text).replace(ground={"stiffness": 1.0e9})
+    with pytest.raises(hd.CaseError, match=r"% of that stretch comes from carriage\[i\].rope.stiffness"):
+        preflight(case)
+
+
+@pytest.mark.parametrize("ratio, names_the_hoist", [(10.5, True), (9.5, False)])
+def test_a_lift_off_over_10_durations_away_is_named_as_such(ratio, names_the_hoist):
+    """Over the cycle budget, the message blames the hoist's stretch when the lift-off alone would take
+    more than 10 times analysis.duration, and the run's length otherwise."""
+    soft = hd.loads_case(hd.paper_case_text().replace("stiffness = 2.5e6", "stiffness = 30.0"))
+    t1 = work_estimate(soft)["lift_off_time_estimate"]
+    case = soft.replace(analysis={"duration": t1 / ratio})
+    from hoistdyn.model.plausibility import MAX_CYCLES
+
+    assert work_estimate(case)["cycles"] > MAX_CYCLES  # (over the budget either way)
+    with pytest.raises(hd.CaseError) as err:
+        preflight(case)
+    assert ("to wind in the stretch that lifts the load" in str(err.value)) == names_the_hoist
+
+
+def test_a_rope_given_by_construction_data_that_stretches_over_5_percent_names_its_diameter():
+    from hoistdyn.model.plausibility import crane_checks
+
+    rope = "diameter = 0.002, elastic_modulus = 1.0e11, wire_lay_angle = 15.0, strand_lay_angle = 15.0"
+    case = hd.loads_case(hd.paper_case_text().replace("stiffness = 2.5e6", rope, 1))
+    (msg,) = [m for m in crane_checks(case) if "the hanging load stretches it" in m]
+    assert msg.startswith("carriage[0].rope:") and msg.endswith("check rope.diameter (mm entered as m?)")
