@@ -316,6 +316,26 @@ EQUIVALENT: dict[str, str] = {
             (466, "the payload's lowest place after lift-off"),
         )
     },
+    **{
+        f"hoistdyn.results.metrics.x_summary_columns__mutmut_{k}": "the instant or place of the largest "
+        "deflection with the self-weight: the summary reports only its value"
+        for k in (485, 486, 489, 490, 494)
+    },
+    **{
+        f"hoistdyn.results.metrics.x_summary_columns__mutmut_{k}": f"{what}: a rope that went slack "
+        "after lift-off (first_slack finite) has its least force floored to exactly 0"
+        for k, what in (
+            (717, "tension_only & rope_min <= 0 | slack for &"),
+            (720, "rope_min <= 1 N for <= 0"),
+        )
+    },
+    **{
+        f"hoistdyn.results.metrics.x_summary_columns__mutmut_{k}": "astype(None) for astype(float): "
+        "NumPy's default dtype is float64"
+        for k in (726, 770, 775)
+    },
+    "hoistdyn.results.metrics.x_summary_columns__mutmut_806": "None for NaN into a float array: NumPy "
+    "stores NaN",
     "hoistdyn.results.metrics.x_summary_columns__mutmut_436": "a rope's first slack instant reset to "
     "NaN in the segments before lift-off: it is NaN there anyway (only lifting segments set it, and "
     "they all come after a case's segments on the ground)",
@@ -537,6 +557,8 @@ EQUIVALENT: dict[str, str] = {
 #: not killed, and not equivalent: each weakens a safeguard that no test needs (the bisection's
 #: side and bracket are tested by test_a_turn_sharper_than_a_sample_is_found_by_the_safeguard)
 SAFEGUARDS: dict[str, str] = {
+    "hoistdyn.results.metrics.x_summary_columns__mutmut_565": "the floor of a rope's largest force "
+    "against roundoff below 0 raised to 1 N: differs only for a rope that never carries 1 N in a lift",
     **{
         f"{_L}run__mutmut_{k}": "the count of regimes of zero length in a row: no tested lift has one "
         "(settle() decides a tie by the next derivative); the guard itself is tested at its limit -1 "

@@ -286,3 +286,45 @@ def test_a_summary_row_has_the_types_of_the_json():
     assert failed["rope_went_slack"] == [None, None] and failed["frequencies_hz"] == []
     assert np.isnan(failed["phi2"]) and len(failed["max_rope_force"]) == 2
     assert all(np.isnan(failed["max_rope_force"]))  # (a carriage's entry stays, as NaN)
+
+
+def test_the_summary_s_stress_rope_length_change_and_modes_by_hand():
+    """max_bending_stress = the total moment's peak over W (beam.section_modulus); rope_length_change
+    = the rope wound in by the end over the shortest rope, the drive's creep until lift-off at
+    creep_speed and then the rated speed (jumps: no ramp); modes = analysis.modes."""
+    import warnings
+
+    case = hd.builtin_case("paper-on-ground").replace(
+        beam={"section_modulus": 0.02}, hoist={"creep_speed": 0.05, "creep": "until-lift-off"}
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        s = hd.simulate(case).summary
+    assert s["max_bending_stress"] == pytest.approx(s["total_max_bending_moment"] / 0.02, rel=1e-12)
+    t1, end = s["lift_off_time"], s["lift_off_time"] + case.analysis.duration
+    wound = 0.05 * t1 + case.hoist.speed * (end - t1)
+    shortest = min(case.carriage[i].rope.length for i in case.roped_carriages)
+    assert s["rope_length_change"] == pytest.approx(wound / shortest, rel=1e-12)
+    assert s["modes"] == case.analysis.modes and isinstance(s["modes"], int)
+
+
+def test_a_slack_rope_s_least_force_is_timed_at_its_first_slack_instant_after_lift_off():
+    """A slack rope's least force, 0, lasts an interval: min_rope_force_time is its start, the first
+    regime after lift-off in which the rope is slack (the fast hoist's ropes go slack and land)."""
+    import warnings
+
+    from test_lift_off_reference import CASES
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        result = hd.simulate(hd.loads_case(CASES["fast_hoist_plastic_landing"]))
+    s, t1 = result.summary, result.lift_off_time
+    regimes = result.trajectory.regimes
+    slack = 0
+    for i in range(2):
+        starts = [start for start, _, r in regimes if start >= t1 and not r.taut[i]]
+        if starts:
+            slack += 1
+            assert s["min_rope_force"][i] == 0.0
+            assert s["min_rope_force_time"][i] == starts[0]
+    assert slack >= 1
