@@ -516,3 +516,42 @@ def test_a_peak_box_stops_short_of_the_next_higher_ripple_along_the_span():
         assert g(box[0][i] + u * (box[1][i] - box[0][i])).max() <= limit[i]
         higher = xs[val > limit[i]]
         assert not np.any((higher >= box[0][i]) & (higher <= box[1][i]))
+
+
+@pytest.mark.parametrize("k", [0, 1, 2, 3, 5, 6])
+def test_poly_derivative_is_numpy_s_polyder_zero_padded(k):
+    """The k-th derivative's coefficients (ascending), the same length: NumPy's polyder, padded."""
+    from numpy.polynomial import polynomial
+
+    from hoistdyn.engine.expoly import poly_derivative
+
+    p = np.random.default_rng(k).normal(size=(3, 2, 5))
+    out = poly_derivative(p, k)
+    assert out.shape == p.shape
+    for i in np.ndindex(p.shape[:2]):
+        want = polynomial.polyder(p[i], k) if k < 5 else np.zeros(0)
+        np.testing.assert_allclose(out[i][: len(want)], want, rtol=1e-15)
+        assert not out[i][len(want) :].any()
+
+
+def test_families_of_unlike_sizes_concatenate_zero_padded():
+    """concat: the exponents, weights and powers of each family, padded with zeros to the largest
+    (a zero weight and a zero power add nothing), so that each function keeps its values."""
+    rng = np.random.default_rng(3)
+
+    def family(B, m, P):
+        lam = rng.normal(size=(B, m)) + 1j * rng.normal(size=(B, m))
+        w = rng.normal(size=(B, 2, m)) + 1j * rng.normal(size=(B, 2, m))
+        return ExpPolyFamily(lam, w, rng.normal(size=(B, 2, P)), np.full(B, 1.0))
+
+    parts = [family(2, 3, 2), family(1, 1, 4), family(3, 2, 1)]
+    both = ExpPolyFamily.concat(parts)
+    assert both.lam.shape == (6, 3) and both.w.shape == (6, 2, 3) and both.p.shape == (6, 2, 4)
+    at = 0
+    for f in parts:
+        b, m, P = f.lam.shape[0], f.lam.shape[1], f.p.shape[2]
+        np.testing.assert_array_equal(both.lam[at : at + b, :m], f.lam)
+        np.testing.assert_array_equal(both.w[at : at + b, :, :m], f.w)
+        np.testing.assert_array_equal(both.p[at : at + b, :, :P], f.p)
+        assert not both.w[at : at + b, :, m:].any() and not both.p[at : at + b, :, P:].any()
+        at += b

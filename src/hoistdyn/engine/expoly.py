@@ -10,6 +10,7 @@ interval that make the searches of :mod:`hoistdyn.engine.search` guaranteed.
 
 from __future__ import annotations
 
+import functools
 from math import factorial
 
 import numpy as np
@@ -28,9 +29,15 @@ def poly_derivative(p: NDArray, k: int) -> NDArray:
         return p
     P = p.shape[-1]
     out = np.zeros_like(p)
-    for i in range(k, P):
-        out[..., i - k] = p[..., i] * (factorial(i) / factorial(i - k))
+    if k < P:
+        out[..., : P - k] = p[..., k:] * _falling(P, k)
     return out
+
+
+@functools.cache
+def _falling(P: int, k: int) -> NDArray:
+    """i! / (i - k)!, i = k .. P - 1: the factors of the k-th derivative's coefficients."""
+    return np.array([factorial(i) / factorial(i - k) for i in range(k, P)])
 
 
 def poly_values(p: NDArray, tau: NDArray) -> NDArray:
@@ -122,9 +129,9 @@ class ExpPolyFamily:
         """Families of the same functions stacked over cases (the exponent and power counts padded)."""
         m = max(f.lam.shape[1] for f in families)
         P = max(f.p.shape[2] for f in families)
-        lam = np.concatenate([np.pad(f.lam, ((0, 0), (0, m - f.lam.shape[1]))) for f in families])
-        w = np.concatenate([np.pad(f.w, ((0, 0), (0, 0), (0, m - f.w.shape[2]))) for f in families])
-        p = np.concatenate([np.pad(f.p, ((0, 0), (0, 0), (0, P - f.p.shape[2]))) for f in families])
+        lam = _stack_padded([f.lam for f in families], m)
+        w = _stack_padded([f.w for f in families], m)
+        p = _stack_padded([f.p for f in families], P)
         out = ExpPolyFamily.__new__(ExpPolyFamily)
         out.lam, out.w, out.p = lam, w, p
         out.duration = np.concatenate([f.duration for f in families])
@@ -227,3 +234,15 @@ class ExpPolyFamily:
         safe = np.where(lam == 0, 1.0, lam)
         g = np.where(lam == 0, T[:, None], (np.exp(lam * T[:, None]) - 1.0) / safe)  # (B, m)
         return poly + np.einsum("bfm,bm->bf", self.w, g).real
+
+
+def _stack_padded(parts: list[NDArray], width: int) -> NDArray:
+    """The arrays stacked on their first axis, each zero-padded on its last axis to ``width``
+    (np.concatenate of np.pad, without np.pad's cost per call)."""
+    rows = sum(a.shape[0] for a in parts)
+    out = np.zeros((rows, *parts[0].shape[1:-1], width), np.result_type(*parts))
+    at = 0
+    for a in parts:
+        out[at : at + a.shape[0], ..., : a.shape[-1]] = a
+        at += a.shape[0]
+    return out
