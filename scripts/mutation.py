@@ -417,9 +417,7 @@ EQUIVALENT: dict[str, str] = {
         for k in (148, 237, 480, 492, 549, 551, 597, 600, 653, 680, 683)
     },
     f"{_L}run__mutmut_702": "None for NaN into a float array (a support's opening time): NumPy stores NaN",
-    f"{_L}run__mutmut_721": "Run.drive_offset None: a field nothing reads (dead; removing it renumbers "
-    "this function's mutants, left for a run that reruns them all)",
-    f"{_L}run__mutmut_740": "the end time of every case its time at the loop's end: a lifted case's "
+    f"{_L}run__mutmut_738": "the end time of every case its time at the loop's end: a lifted case's "
     "loop ends at its t_end",
     f"{_L}settle__mutmut_45": "a violation weighted 17 for 16: any weight above 5 (the most elements a "
     "candidate can differ in) ranks a violation above every distance",

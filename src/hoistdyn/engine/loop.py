@@ -73,7 +73,6 @@ class Run:
     impact_energy: NDArray  # kinetic energy lost in impacts [J], (B,)
     lift_off_state: NDArray  # (B, 2, nz): z and z' at lift-off
     drive_switch: list  # creep end per case (time or None)
-    drive_offset: NDArray  # paper formulation: u / l_b restarted at lift-off
     errors: list = field(default_factory=list)
     release_time: NDArray | None = None  # (B,) when part of the payload was let go [s], NaN: never
 
@@ -339,7 +338,6 @@ def run(
         impact,
         state_t1,
         switch,
-        offset,
         errors,
         released,
     )
