@@ -294,15 +294,10 @@ EQUIVALENT: dict[str, str] = {
         for k in (277, 285, 297, 305)
     },
     **{
-        f"hoistdyn.results.metrics.x_summary_columns__mutmut_{k}": "the instant of a carriage's largest "
-        "displacement: the summary reports no such time"
-        for k in (330, 331, 332, 333, 337)
-    },
-    **{
         f"hoistdyn.results.metrics.x_summary_columns__mutmut_{k}": f"the instant of {what}: the summary "
         "reports no such time"
         for k, what in (
-            (344, "a carriage's largest displacement"),
+            *((k, "a carriage's largest displacement") for k in (330, 331, 332, 333, 337, 344)),
             (395, "a support's largest reaction"),
             (406, "a support's largest reaction"),
             (420, "the payload's extreme rate or angle"),
