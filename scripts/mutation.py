@@ -740,12 +740,10 @@ def _verified(module: str) -> dict[str, str]:
     return json.loads(path.read_text()) if path.is_file() else {}
 
 
-def verify(
-    module: str, children: int, names: list[str] | None = None, tests: list[str] | None = None
-) -> None:
+def verify(module: str, children: int, names: list[str] | None = None, part: list[str] | None = None) -> None:
     """Rerun each of mutmut's timeouts (or ``names``, with today's tests) alone with the tests that
     reach its function (VERIFY_FACTOR); a survivor killed so keeps that while its function's source
-    is unchanged (the tests only ever get stricter). ``tests``: the names' tests, a part of the
+    is unchanged (the tests only ever get stricter). ``part``: the names' tests, a part of the
     module's selection (one that passes them is not recorded: only the whole selection can pass it)."""
     work = WORK / module
     if names is None:
@@ -791,7 +789,6 @@ def verify(
             done.returncode, f"pytest exit {done.returncode}"
         )
 
-    part = tests
     verified = _verified(module)
     with concurrent.futures.ThreadPoolExecutor(children) as pool:
         for name, s in zip(todo, pool.map(rerun, todo)):
@@ -843,16 +840,15 @@ def report(status: dict[str, str]) -> int:
         for k, s in status.items()
         if s not in _DETECTED + ("not checked",) and k not in EQUIVALENT | SAFEGUARDS | UNSEEN
     ]
-    known = [k for k in SAFEGUARDS if status.get(k) not in (None, *_DETECTED)]
-    if known:
-        print("\nnot killed, explained (safeguards no tested lift needs):")
-        for k in known:
-            print(f"  {k}: {SAFEGUARDS[k]}")
-    unseen = [k for k in UNSEEN if status.get(k) not in (None, *_DETECTED)]
-    if unseen:
-        print("\nnot killed, explained (no test lift nor random lift tells them apart):")
-        for k in unseen:
-            print(f"  {k}: {UNSEEN[k]}")
+    for why, listed in (
+        ("safeguards no tested lift needs", SAFEGUARDS),
+        ("no test lift nor random lift tells them apart", UNSEEN),
+    ):
+        alive = [k for k in listed if status.get(k) not in (None, *_DETECTED)]
+        if alive:
+            print(f"\nnot killed, explained ({why}):")
+            for k in alive:
+                print(f"  {k}: {listed[k]}")
     if left:
         print("\nnot killed and not explained (mutmut show NAME):")
         for k in left:

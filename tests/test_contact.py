@@ -298,30 +298,40 @@ def test_a_creep_until_lift_off_ends_at_once_when_the_dashpots_lift_the_load_at_
     assert compared >= 30
 
 
+def _batch_is_each_alone(cases: list[hd.Case]) -> tuple[dict, list]:
+    """The cases' summary columns and errors as one engine batch, after checking that each case's
+    row and error are those of the case run alone (every quantity to 1e-12)."""
+    import warnings
+
+    from hoistdyn.results.batch import summary_columns
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        batch, errors = summary_columns(cases)
+        alone = [summary_columns([c]) for c in cases]
+    assert errors == [e for _, (e,) in alone]
+    for i, (one, _) in enumerate(alone):
+        for key, v in one.items():
+            np.testing.assert_allclose(
+                batch[key][i], v[0], rtol=1e-12, atol=0, equal_nan=True, err_msg=f"{key} of case {i}"
+            )
+    return batch, errors
+
+
 def test_a_batch_whose_cases_land_bounce_and_go_slack_at_different_instants_is_each_alone():
     """One engine batch of lifts that land and bounce (restitution 0 to 0.9), on a compliant ground,
     with their ropes going slack, with creep and without, at different speeds: every summary
     quantity of each case as the case run alone, to 1e-12. The batch's rounds hold cases whose
     events differ (an impact in one, a rope or a drive breakpoint in another): a slip that reads
     one case's events for the whole group passed every single-case test."""
-    import warnings
-
-    from hoistdyn.results.batch import summary_columns
-
     cases = [_with(FAST, f"restitution = {e}") for e in (0.0, 0.3, 0.6, 0.9)]
     cases += [_with(FAST, "stiffness = 1.0e8\ndamping = 1.0e3")]
     cases += [c.replace(hoist={"speed": v}) for c in cases[1:3] for v in (0.3, 0.6)]
     cases += [cases[2].replace(hoist={"creep_speed": 0.05, "creep": "until-lift-off"})]
     cases += [cases[1].replace(hoist={"creep_speed": 0.05, "creep": 0.2})]
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        batch, errors = summary_columns(cases)
-        alone = [summary_columns([c])[0] for c in cases]
+    batch, errors = _batch_is_each_alone(cases)
     assert errors == [None] * len(cases)
     assert (batch["landings"] >= 1).sum() >= 8 and (batch["slack_events"] >= 1).sum() >= 8
-    for i, one in enumerate(alone):
-        for key, v in one.items():
-            np.testing.assert_allclose(batch[key][i], v[0], rtol=1e-12, atol=0, equal_nan=True, err_msg=key)
 
 
 def test_a_batch_of_light_loads_that_the_dashpots_and_speed_steps_take_off_is_each_alone():
@@ -330,10 +340,6 @@ def test_a_batch_of_light_loads_that_the_dashpots_and_speed_steps_take_off_is_ea
     drive breakpoint that changes the regime), a load lifted at once, and a creep until lift-off
     whose end presses a support back: every summary quantity of each case as the case run alone,
     to 1e-12. A round of the batch holds a case at a drive breakpoint beside cases at an event."""
-    import warnings
-
-    from hoistdyn.results.batch import summary_columns
-
     names = [
         "light_load_dashpot_pulls_support_off",
         "light_load_dashpot_pulls_support_off_at_taut",
@@ -347,16 +353,8 @@ def test_a_batch_of_light_loads_that_the_dashpots_and_speed_steps_take_off_is_ea
     cases += [step.replace(hoist={"creep": t}) for t in (0.004, 0.0101, 0.02)]
     cases += [back.replace(payload={"centre": x}) for x in (3.44, 4.1, 4.4)]  # (3.44: a pressed back)
     cases += [back.replace(hoist={"creep_speed": v}) for v in (0.1, 0.2)]
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        batch, errors = summary_columns(cases)
-        alone = [summary_columns([c])[0] for c in cases]
+    _, errors = _batch_is_each_alone(cases)
     assert errors == [None] * len(cases)
-    for i, one in enumerate(alone):
-        for key, v in one.items():
-            np.testing.assert_allclose(
-                batch[key][i], v[0], rtol=1e-12, atol=0, equal_nan=True, err_msg=f"{key} of case {i}"
-            )
 
 
 def _random_lifts(base: hd.Case, rng, n: int, restitution: bool) -> list[hd.Case]:
@@ -392,22 +390,9 @@ def test_random_batches_of_lifts_are_each_alone(family):
     quantity of each as the lift run alone, to 1e-12. Slips that read one case's events, landings
     or pressed-back supports for its whole group, or skip a breakpoint's re-settling when another
     case of the group meets an event, passed every test of single lifts."""
-    import warnings
-
-    from hoistdyn.results.batch import summary_columns
-
     rng = np.random.default_rng(7)
     cases = _random_lifts(
         hd.loads_case(CASES[family]), rng, 40, restitution=family == "fast_hoist_plastic_landing"
     )
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        batch, errors = summary_columns(cases)
-        alone = [summary_columns([c]) for c in cases]
-    assert errors == [e for _, (e,) in alone]
+    batch, _ = _batch_is_each_alone(cases)
     assert (batch["landings"] > 0).sum() + (batch["slack_events"] > 0).sum() >= 5  # (not all alike)
-    for i, (one, _) in enumerate(alone):
-        for key, v in one.items():
-            np.testing.assert_allclose(
-                batch[key][i], v[0], rtol=1e-12, atol=0, equal_nan=True, err_msg=f"{key} of lift {i}"
-            )
