@@ -407,3 +407,47 @@ def test_group_max_equals_numpy_maximum_at(pairs, elsewhere):
     other = np.arange(len(keys), dtype=float) if elsewhere == 7.0 else elsewhere
     got = kernels.group_max(values.reshape(1, -1), keys.reshape(1, -1), other)
     np.testing.assert_array_equal(got[0], _group_max_reference(values, keys, other))
+
+
+def _poly_abs_bound_reference(p, lo, hi):
+    """The NumPy sum the kernel replaced (expoly.poly_abs_bound): sup |p| on [lo, hi] <=
+    sum_i |p^(i)(lo)| / i! (hi - lo)^i, p zero-padded (ascending powers, last axis)."""
+    from math import factorial
+
+    from hoistdyn.engine.expoly import poly_derivative, poly_values
+
+    h = hi - lo
+    out = np.zeros(np.broadcast_shapes(p.shape[:-1], np.shape(lo)))
+    for i in range(p.shape[-1]):
+        c = poly_values(poly_derivative(p, i), lo) / factorial(i)
+        out = out + np.abs(c) * h**i
+    return out
+
+
+@settings(max_examples=80, deadline=None)
+@given(
+    B=st.integers(1, 8),
+    F=st.integers(1, 6),
+    P=st.integers(1, 8),
+    order=st.integers(0, 4),
+    seed=st.integers(0, 2**32 - 1),
+)
+def test_poly_bound_is_the_taylor_sum_bit_for_bit_and_bounds_the_polynomial(B, F, P, order, seed):
+    """The scan windows' bound of a closed form's polynomial part (its order-th derivative on each
+    case's [lo, hi]) equals the NumPy sum it replaced to the last bit, so the searches keep the
+    same intervals; and it bounds |p^(order)| at points of the interval (numpy.polynomial)."""
+    rng = np.random.default_rng(seed)
+    p = rng.normal(size=(B, F, P)) * 10.0 ** rng.uniform(-6, 6, (B, F, P))
+    lo = rng.uniform(0.0, 3.0, B)
+    hi = lo + rng.uniform(0.0, 2.0, B) * 10.0 ** rng.uniform(-6, 0, B)
+    from hoistdyn.engine.expoly import poly_derivative
+
+    got = kernels.poly_bound(p, lo, hi, order)
+    ref = _poly_abs_bound_reference(poly_derivative(p, order), lo[:, None], hi[:, None])
+    np.testing.assert_array_equal(got, ref)
+    t = lo[:, None] + (hi - lo)[:, None] * np.linspace(0.0, 1.0, 11)[None, :]
+    for b in range(B):
+        for f in range(F):
+            d = np.polynomial.polynomial.polyder(p[b, f], order) if order < P else np.zeros(1)
+            v = np.abs(np.polynomial.polynomial.polyval(t[b], d))
+            assert np.all(v <= got[b, f] * (1 + 1e-12) + 1e-300)

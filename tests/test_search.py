@@ -555,3 +555,63 @@ def test_families_of_unlike_sizes_concatenate_zero_padded():
         np.testing.assert_array_equal(both.p[at : at + b, :, :P], f.p)
         assert not both.w[at : at + b, :, m:].any() and not both.p[at : at + b, :, P:].any()
         at += b
+
+
+@settings(max_examples=100, deadline=None)
+@given(
+    sizes=st.lists(st.integers(1, 6), min_size=1, max_size=12),
+    F=st.integers(1, 4),
+    cells=st.integers(1, 40),
+    budget=st.integers(1, 60),
+    seed=st.integers(0, 2**32 - 1),
+)
+def test_scan_blocks_hold_each_wanted_row_once_and_whole_groups(sizes, F, cells, budget, seed):
+    """The blocks a scan runs in: every row with a function wanted exactly once, none without; each
+    group in one block; rows ascending in a block; a block over the budget only if it is one group;
+    and rows whose functions belong to two groups keep every row in one block."""
+    import hoistdyn.engine.search as search
+
+    rng = np.random.default_rng(seed)
+    groups = rng.permutation(np.repeat(np.arange(len(sizes)), sizes))  # segments of cases, interleaved
+    G = np.broadcast_to(groups[:, None], (len(groups), F)).copy()
+    G[rng.uniform(size=G.shape) < 0.3] = -1
+    key = search._group_keys(G, len(groups), F)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(search, "BLOCK_CELLS", budget)
+        blocks = search._blocks(key, cells)
+        G2 = G.copy()
+        if len(groups) > 1 and F > 1:
+            G2[0, 0], G2[0, 1] = 0, 1  # one row of two groups: no cut is safe
+            assert len(search._blocks(search._group_keys(G2, len(groups), F), cells)) == 1
+    rows = np.concatenate(blocks) if blocks else np.zeros(0, int)
+    np.testing.assert_array_equal(np.sort(rows), np.flatnonzero((G >= 0).any(axis=1)))
+    for block in blocks:
+        assert np.all(np.diff(block) > 0)
+        assert len(block) * cells <= max(budget, cells) or len(np.unique(groups[block])) == 1
+        for g in np.unique(groups[block]):  # the whole group is here
+            assert set(np.flatnonzero((groups == g) & (G >= 0).any(axis=1))) <= set(block)
+
+
+@pytest.mark.parametrize("damped", [False, True])
+def test_searches_in_blocks_find_the_values_of_one_search_bit_for_bit(damped, monkeypatch):
+    """The scans run in blocks of whole groups to keep their arrays in cache: a block per group and
+    one block of every row must give the same maxima, places and times to the last bit, for the
+    1-D search and the field search, with groups of interleaved rows and rows not wanted."""
+    import hoistdyn.engine.search as search
+
+    rng = np.random.default_rng(5)
+    B, n, L = 30, 3, 10.0
+    fam = random_family(rng, B, n, damped=damped)
+    groups = rng.permutation(np.repeat(np.arange(10), 3))
+    wanted = np.broadcast_to(groups[:, None], (B, n)).copy()
+    wanted[::4, 1] = -1
+    shapes, norms = sine_modes(np.arange(1, n + 1) * np.pi / L)
+    x = np.linspace(0, L, 9)
+    runs = []
+    for budget in (1, 10**12):  # each group alone; all rows at once
+        monkeypatch.setattr(search, "BLOCK_CELLS", budget)
+        one = maximize(fam, groups=wanted)
+        field = maximize_field(fam, shapes, norms, x, [False], groups=groups)
+        runs.append((*one, *field))
+    for a, b in zip(*runs):
+        np.testing.assert_array_equal(a, b)

@@ -51,16 +51,6 @@ def poly_values(p: NDArray, tau: NDArray) -> NDArray:
     return out
 
 
-def poly_abs_bound(p: NDArray, lo: NDArray, hi: NDArray) -> NDArray:
-    """sup |p| on [lo, hi] bounded by its Taylor coefficients at lo: sum |p^(i)(lo)| / i! (hi - lo)^i."""
-    h = hi - lo
-    out = np.zeros(np.broadcast_shapes(p.shape[:-1], np.shape(lo)))
-    for i in range(p.shape[-1]):
-        c = poly_values(poly_derivative(p, i), lo) / factorial(i)
-        out = out + np.abs(c) * h**i
-    return out
-
-
 class ExpPolyFamily:
     """``g_bf(tau) = p_bf(tau) + Re sum_j w_bfj exp(lam_bj tau)`` for B cases, F functions.
 
@@ -222,7 +212,7 @@ class ExpPolyFamily:
         shape = (*self.w.shape[:2], lo.shape[1])
         if self.p.shape[-1] <= order:
             return np.broadcast_to(osc, shape)
-        poly = poly_abs_bound(poly_derivative(self.p, order), lo[:, None, 0], hi[:, None, -1])
+        poly = kernels.poly_bound(self.p, lo[:, 0], hi[:, -1], order)
         return np.broadcast_to(osc + poly[:, :, None], shape)
 
     def integral(self) -> NDArray:

@@ -108,6 +108,52 @@ def _grid(lam, w, p, start, h, count):
     return out
 
 
+@njit(**_JIT)
+def _falling(n, k):
+    """n! / (n - k)! as a float (exact: a product of small integers)."""
+    out = 1.0
+    for i in range(n - k + 1, n + 1):
+        out *= i
+    return out
+
+
+@njit(inline="always", **_JIT)
+def _derivative_coefficient(d, j, i):
+    """Coefficient j of the i-th derivative of the zero-padded polynomial d (d itself for i = 0)."""
+    if i == 0:
+        return d[j]
+    return d[j + i] * _falling(j + i, i) if j + i < len(d) else 0.0
+
+
+@kernel("f3 f1 f2 i")
+def _poly_bound(p, lo, hpow, order):
+    """sup |p_bf^(order)| on [lo_b, hi_b] <= sum_i |p^(order + i)(lo)| / i! (hi - lo)^i, (B, F);
+    hpow (B, P): (hi - lo)^i.
+
+    Operation by operation the NumPy sum it replaced (kept in tests/test_kernels.py): the order-th
+    derivative's coefficients of :func:`hoistdyn.engine.expoly.poly_derivative` first, then each
+    i-th derivative of those, Horner from the highest padded power; the same bound to the last bit,
+    without NumPy's P^2 temporaries of (B, F) per scan window.
+    """
+    B, F, P = p.shape
+    out = np.zeros((B, F))
+    d = np.empty(P)
+    for b in range(B):
+        t = lo[b]
+        for f in range(F):
+            for j in range(P):  # the order-th derivative, zero-padded to P
+                d[j] = p[b, f, j + order] * _falling(j + order, order) if j + order < P else 0.0
+            acc = 0.0
+            for i in range(P):
+                # Horner on the i-th derivative of d (its coefficient j: d[j + i] (j + i)! / j!)
+                v = _derivative_coefficient(d, P - 1, i)
+                for q in range(P - 2, -1, -1):
+                    v = v * t + _derivative_coefficient(d, q, i)
+                acc = acc + abs(v / _falling(i, i)) * hpow[b, i]
+            out[b, f] = acc
+    return out
+
+
 @kernel("f3 i1")
 def _extremes(V, last):
     """Per row r and function f, over the points 0 .. last[r] of V (R, F, W): the index of the
@@ -475,6 +521,14 @@ def group_max(values, keys, elsewhere) -> np.ndarray:
     shape = np.shape(values)
     other = np.broadcast_to(np.asarray(elsewhere, float), shape).ravel()
     return _group_max(_real(np.ravel(values)), _index(np.ravel(keys)), _real(other)).reshape(shape)
+
+
+def poly_bound(p, lo, hi, order: int) -> np.ndarray:
+    """sup |p^(order)| of each (case, function) on [lo_b, hi_b] (B, F), by Taylor's terms at lo."""
+    h = np.asarray(hi, float) - lo
+    # the powers by NumPy, as the NumPy sum took them (its pow differs from libm's in the last bit)
+    hpow = np.stack([h**i for i in range(p.shape[-1])], axis=1)
+    return _poly_bound(_real(p), _real(lo), _real(hpow), int(order))
 
 
 def grid(lam, w, p, start, h, count: int) -> np.ndarray:

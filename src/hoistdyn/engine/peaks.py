@@ -129,11 +129,15 @@ def _refine(
     da, dc = np.empty(N), np.empty(N)
     if hermite:
         for i in range(N):
-            _orders(kind, lam, w, p, kn, koff, cf, poff, b[i], f[i], a[i], value_slope, jet)
-            da[i] = jet[1, 0]
-        for i in range(N):
             _orders(kind, lam, w, p, kn, koff, cf, poff, b[i], f[i], c[i], value_slope, jet)
             dc[i] = jet[1, 0]
+        for i in range(N):
+            # neighbouring grid intervals share a point: its slope is evaluated once
+            if i > 0 and b[i] == b[i - 1] and f[i] == f[i - 1] and a[i] == c[i - 1]:
+                da[i] = dc[i - 1]
+                continue
+            _orders(kind, lam, w, p, kn, koff, cf, poff, b[i], f[i], a[i], value_slope, jet)
+            da[i] = jet[1, 0]
     for _ in range(levels):
         top = gtop.copy()  # the threshold of this level: each group's best at its start
         N = len(b)

@@ -60,6 +60,37 @@ def _needed(k0: NDArray, h: NDArray, hi: NDArray, W: int) -> int:
     return int(min(W, max(1, np.ceil(np.max((hi - k0 * h) / h) - 1e-9))))
 
 
+#: grid values per block of a scan's rows: a scan window's arrays then stay in the processor's
+#: cache (some 4 MB each), which two cores scanning side by side feel (docs/speed.md)
+BLOCK_CELLS = 500_000
+
+
+def _blocks(key: NDArray, cells_per_row: int) -> list[NDArray]:
+    """The rows a scan needs (any function wanted), in blocks of whole groups of at most
+    :data:`BLOCK_CELLS` grid values (or one group), each block's rows ascending.
+
+    A group's scan reads only its own rows, so the blocks find the candidates of one scan over all
+    rows, in the same order within each group. Rows whose functions belong to different groups
+    (the groups could not be cut apart) make one block of them all.
+    """
+    B, F = key.shape
+    wanted = key >= 0
+    rows = np.flatnonzero(wanted.any(axis=1))
+    group = np.where(wanted, key // F, -1).max(axis=1)
+    low = np.where(wanted, key // F, np.iinfo(np.int64).max).min(axis=1)
+    per_block = max(1, BLOCK_CELLS // max(cells_per_row, 1))
+    if len(rows) <= per_block or np.any(low[rows] != group[rows]):
+        return [rows] if len(rows) else []
+    rows = rows[np.argsort(group[rows], kind="stable")]
+    g = group[rows]
+    starts = np.flatnonzero(g[1:] != g[:-1]) + 1  # where each group but the first begins
+    cuts = [0]
+    for s, end in zip(starts, [*starts[1:], len(rows)]):
+        if end - cuts[-1] > per_block:  # the group that begins at s would overfill the block
+            cuts.append(s)
+    return [np.sort(rows[a:b]) for a, b in zip(cuts, [*cuts[1:], len(rows)])]
+
+
 def maximize(
     fam, hi: NDArray | None = None, eps: float = PEAK_EPS, groups: NDArray | None = None
 ) -> tuple[NDArray, NDArray]:
@@ -83,31 +114,34 @@ def maximize(
     scale = np.zeros((B, F))
     key = _group_keys(groups, B, F)
     cands = []
-    k0 = np.where((key >= 0).any(axis=1), 0.0, np.inf)
-    while True:
-        rows = np.flatnonzero(k0 * h < hi)
-        if not len(rows):
-            break
-        sub = fam.subset(rows)
-        Wn = _needed(k0[rows], h[rows], hi[rows], W)
-        tau, V, first = _window(sub, k0[rows], Wn, hi[rows])
-        last = np.minimum(first, Wn)
-        # the largest and least value over the points up to the end (one pass, compiled)
-        j, v, vmin = kernels.extremes(V, last)
-        better = v > best[rows]
-        best[rows] = np.where(better, v, best[rows])
-        best_t[rows] = np.where(better, tau[np.arange(len(rows))[:, None], j], best_t[rows])
-        scale[rows] = np.maximum(scale[rows], np.maximum(np.abs(v), np.abs(vmin)))
-        bnd = sub.grid_bound(tau, 2)
-        hw = tau[:, 1:] - tau[:, :-1]
-        thr = _group_best(best, key)[rows] + PEAK_RTOL * scale[rows]
-        # an interval is kept when max(g_a, g_b) + bound h^2 / 8 > thr (one compiled pass)
-        r, f, jj = kernels.intervals_above(V, last, bnd, hw, thr).T
-        if len(r):
-            cands.append(
-                (rows[r], f, tau[r, jj], tau[r, jj + 1], V[r, f, jj], V[r, f, jj + 1], bnd[r, f, jj])
-            )
-        k0[rows] += Wn
+    for block in _blocks(key, F * (W + 1)):  # (a group's scan does not depend on the other groups)
+        kb = key[block]
+        k0 = np.zeros(len(block))
+        while True:
+            act = np.flatnonzero(k0 * h[block] < hi[block])
+            if not len(act):
+                break
+            rows = block[act]
+            sub = fam.subset(rows)
+            Wn = _needed(k0[act], h[rows], hi[rows], W)
+            tau, V, first = _window(sub, k0[act], Wn, hi[rows])
+            last = np.minimum(first, Wn)
+            # the largest and least value over the points up to the end (one pass, compiled)
+            j, v, vmin = kernels.extremes(V, last)
+            better = v > best[rows]
+            best[rows] = np.where(better, v, best[rows])
+            best_t[rows] = np.where(better, tau[np.arange(len(rows))[:, None], j], best_t[rows])
+            scale[rows] = np.maximum(scale[rows], np.maximum(np.abs(v), np.abs(vmin)))
+            bnd = sub.grid_bound(tau, 2)
+            hw = tau[:, 1:] - tau[:, :-1]
+            thr = _group_best(best[block], kb)[act] + PEAK_RTOL * scale[rows]
+            # an interval is kept when max(g_a, g_b) + bound h^2 / 8 > thr (one compiled pass)
+            r, f, jj = kernels.intervals_above(V, last, bnd, hw, thr).T
+            if len(r):
+                cands.append(
+                    (rows[r], f, tau[r, jj], tau[r, jj + 1], V[r, f, jj], V[r, f, jj + 1], bnd[r, f, jj])
+                )
+            k0[act] += Wn
     scale = _group_scale(scale, key)
     if cands:
         b, f, a, c, va, vc, bd = (np.concatenate(x) for x in zip(*cands))
@@ -162,6 +196,10 @@ def _refine_1d(fam, best, best_t, scale, key, b, f, a, c, va, vc, bd) -> None:
     Compiled, one level at a time over all intervals (:func:`hoistdyn.engine.peaks.refine`).
     """
     hermite = getattr(fam, "smooth", False)
+    # the intervals whose h^2 bound already falls below the best the scan found (the refinement's
+    # first threshold) would be dropped before any split: drop them before their bounds are formed
+    keep = np.maximum(va, vc) + bd * (c - a) ** 2 / 8 > _group_best(best, key)[b, f] + PEAK_RTOL * scale[b, f]
+    b, f, a, c, va, vc, bd = (x[keep] for x in (b, f, a, c, va, vc, bd))
     b4 = fam.bound(b, f, a, c, 4) if hermite else np.zeros(len(b))
     peaks.refine(
         fam, best, best_t, scale, key, b, f, a, c, va, vc, bd, b4, hermite, PEAK_RTOL, TTOL, MAX_LEVELS
@@ -246,57 +284,64 @@ def maximize_field(
     key = _group_keys(groups, B, no)
     cands = []
     hx = np.diff(x)
-    k0 = np.where((key >= 0).any(axis=1), 0.0, np.inf)
-    while True:
-        rows = np.flatnonzero(k0 * h < hi)
-        if not len(rows):
-            break
-        R = len(rows)
-        sub = fam.subset(rows)
-        Wn = _needed(k0[rows], h[rows], hi[rows], W)
-        tau, Q, first = _window(sub, k0[rows], Wn, hi[rows])
-        Qa, Q2 = sub.grid_bound(tau, 0), sub.grid_bound(tau, 2)
-        Mtt = np.einsum("n,bnw->bw", Y0, Q2)
-        ht2 = (tau[:, 1:] - tau[:, :-1]) ** 2
-        glob = np.einsum("n,bnw->bw", Y2, Qa)
-        last = np.minimum(first, Wn)
-        # the largest |f| over the x lines at each instant (compiled, one pass over the window)
-        col, it, ix = kernels.field_columns(Yx, S, Q, last)
-        val = np.take_along_axis(col, it[:, :, None], axis=2)[:, :, 0].T  # (R, no)
-        better = val > best[rows]
-        best[rows] = np.where(better, val, best[rows])
-        best_x[rows] = np.where(better, x[ix.T], best_x[rows])
-        best_t[rows] = np.where(better, tau[np.arange(R)[:, None], it.T], best_t[rows])
-        scale[rows] = np.maximum(scale[rows], val)
-        tol = (_group_best(best, key)[rows] + PEAK_RTOL * scale[rows]).T  # (no, R)
-        # then the rectangles that may hold a peak: the time intervals first, with the global bound
-        # of f_xx (gxx), then the x intervals of those alone, with ever finer bounds of f_xx
-        gxx = glob[None] + (ws * s2)[:, None, None]
-        x4 = np.einsum("n,bnw->bw", Y4, Qa)[None] + (ws * s4)[:, None, None]
-        xtt = np.einsum("n,bnw->bw", Y2, Q2)
-        ints, reals = kernels.field_candidates(Yx, Yxx, S, Sxx, Q, col, last, tol, gxx, Mtt, x4, xtt, hx, ht2)
-        if len(ints):
-            o, r, j, i = ints.T
-            cands.append(
-                (
-                    o,
-                    rows[r],
-                    x[i],
-                    x[i + 1],
-                    tau[r, j],
-                    tau[r, j + 1],
-                    *reals.T,
-                    Mtt[r, j],
-                    Yx[i],
-                    Yx[i + 1],
-                    S[o, i],
-                    S[o, i + 1],
-                    Q[r, :, j],
-                    Q[r, :, j + 1],
-                    ws[o],
-                )
+    # (a group's scan does not depend on the other groups; the window's Q and its two bounds,
+    # (rows, n, W) each, are its largest arrays)
+    for block in _blocks(key, 3 * n * (W + 1)):
+        kb = key[block]
+        k0 = np.zeros(len(block))
+        while True:
+            act = np.flatnonzero(k0 * h[block] < hi[block])
+            if not len(act):
+                break
+            rows = block[act]
+            R = len(rows)
+            sub = fam.subset(rows)
+            Wn = _needed(k0[act], h[rows], hi[rows], W)
+            tau, Q, first = _window(sub, k0[act], Wn, hi[rows])
+            Qa, Q2 = sub.grid_bound(tau, 0), sub.grid_bound(tau, 2)
+            Mtt = np.einsum("n,bnw->bw", Y0, Q2)
+            ht2 = (tau[:, 1:] - tau[:, :-1]) ** 2
+            glob = np.einsum("n,bnw->bw", Y2, Qa)
+            last = np.minimum(first, Wn)
+            # the largest |f| over the x lines at each instant (compiled, one pass over the window)
+            col, it, ix = kernels.field_columns(Yx, S, Q, last)
+            val = np.take_along_axis(col, it[:, :, None], axis=2)[:, :, 0].T  # (R, no)
+            better = val > best[rows]
+            best[rows] = np.where(better, val, best[rows])
+            best_x[rows] = np.where(better, x[ix.T], best_x[rows])
+            best_t[rows] = np.where(better, tau[np.arange(R)[:, None], it.T], best_t[rows])
+            scale[rows] = np.maximum(scale[rows], val)
+            tol = (_group_best(best[block], kb)[act] + PEAK_RTOL * scale[rows]).T  # (no, R)
+            # then the rectangles that may hold a peak: the time intervals first, with the global bound
+            # of f_xx (gxx), then the x intervals of those alone, with ever finer bounds of f_xx
+            gxx = glob[None] + (ws * s2)[:, None, None]
+            x4 = np.einsum("n,bnw->bw", Y4, Qa)[None] + (ws * s4)[:, None, None]
+            xtt = np.einsum("n,bnw->bw", Y2, Q2)
+            ints, reals = kernels.field_candidates(
+                Yx, Yxx, S, Sxx, Q, col, last, tol, gxx, Mtt, x4, xtt, hx, ht2
             )
-        k0[rows] += Wn
+            if len(ints):
+                o, r, j, i = ints.T
+                cands.append(
+                    (
+                        o,
+                        rows[r],
+                        x[i],
+                        x[i + 1],
+                        tau[r, j],
+                        tau[r, j + 1],
+                        *reals.T,
+                        Mtt[r, j],
+                        Yx[i],
+                        Yx[i + 1],
+                        S[o, i],
+                        S[o, i + 1],
+                        Q[r, :, j],
+                        Q[r, :, j + 1],
+                        ws[o],
+                    )
+                )
+            k0[act] += Wn
 
     def shape_at(xs):
         """Y(x) and s(x) at the points xs (each distinct x once: splits share their x lines)."""
