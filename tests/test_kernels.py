@@ -451,3 +451,35 @@ def test_poly_bound_is_the_taylor_sum_bit_for_bit_and_bounds_the_polynomial(B, F
             d = np.polynomial.polynomial.polyder(p[b, f], order) if order < P else np.zeros(1)
             v = np.abs(np.polynomial.polynomial.polyval(t[b], d))
             assert np.all(v <= got[b, f] * (1 + 1e-12) + 1e-300)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    B=st.integers(1, 6),
+    n=st.integers(1, 5),
+    m=st.integers(1, 6),
+    P=st.integers(1, 4),
+    W=st.integers(1, 12),
+    damped=st.sampled_from(["none", "all", "some"]),
+    seed=st.integers(0, 2**32 - 1),
+)
+def test_field_bounds_are_the_grid_bounds_weighted_by_the_shapes_norms(B, n, m, P, W, damped, seed):
+    """The field scan's four time bounds in one compiled pass equal the family's interval bounds
+    (grid_bound, orders 0 and 2) weighted by the shapes' norms (the einsums they replace), for
+    undamped rows (one value per row), damped rows and batches mixing both; and each bounds the
+    weighted |Q''| it stands for at points of every interval."""
+    rng = np.random.default_rng(seed)
+    lam, w, p = _family(rng, B, n, m, P, damped != "none")
+    if damped == "some":
+        lam[::2] = 1j * lam[::2].imag
+    fam = ExpPolyFamily(lam, w, p, np.full(B, 2.0))
+    tau = np.sort(rng.uniform(0.0, 2.0, (B, W + 1)), axis=1)
+    Y0, Y2, Y4 = (rng.uniform(0.0, 3.0, n) for _ in range(3))
+    got = fam.field_bounds(tau, Y0, Y2, Y4)
+    Qa, Q2 = fam.grid_bound(tau, 0), fam.grid_bound(tau, 2)
+    ref = [np.einsum("n,bnw->bw", Y, Q) for Y, Q in ((Y0, Q2), (Y2, Qa), (Y4, Qa), (Y2, Q2))]
+    for g, r in zip(got, ref):
+        np.testing.assert_allclose(g, r, rtol=1e-13, atol=0)
+    s = tau[:, :-1, None] + (tau[:, 1:] - tau[:, :-1])[:, :, None] * np.linspace(0.0, 1.0, 7)
+    q2 = np.abs(fam.values(s.reshape(B, -1), 2)).reshape(B, n, W, 7)
+    assert np.all(np.einsum("n,bnwk->bwk", Y0, q2) <= got[0][:, :, None] * (1 + 1e-12))

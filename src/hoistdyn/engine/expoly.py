@@ -215,6 +215,14 @@ class ExpPolyFamily:
         poly = kernels.poly_bound(self.p, lo[:, 0], hi[:, -1], order)
         return np.broadcast_to(osc + poly[:, :, None], shape)
 
+    def field_bounds(self, tau: NDArray, Y0: NDArray, Y2: NDArray, Y4: NDArray) -> tuple[NDArray, ...]:
+        """For a field sum_j Y_j(x) g_j(tau) over the intervals of per-case grids tau (B, k+1), each
+        (B, k): sum_j Y0_j sup|g_j''|, sum_j Y2_j sup|g_j|, sum_j Y4_j sup|g_j|, sum_j Y2_j sup|g_j''|
+        (the bounds of :meth:`grid_bound` weighted by the shapes' norms, in one compiled pass)."""
+        lo, hi = tau[:, 0], tau[:, -1]
+        poly0, poly2 = kernels.poly_bound(self.p, lo, hi, 0), kernels.poly_bound(self.p, lo, hi, 2)
+        return kernels.field_bounds(self.lam, self.w, poly0, poly2, Y0, Y2, Y4, tau)
+
     def integral(self) -> NDArray:
         """int_0^duration g dtau (B, F)."""
         T = self.duration

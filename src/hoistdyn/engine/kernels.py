@@ -154,6 +154,47 @@ def _poly_bound(p, lo, hpow, order):
     return out
 
 
+@kernel("c2 c3 f2 f2 f1 f1 f1 f2")
+def _field_bounds(lam, w, poly0, poly2, Y0, Y2, Y4, tau):
+    """The time bounds of a field's scan window, each (R, W) over the intervals of tau (R, W + 1):
+    sum_j Y0_j sup|Q_j''|, sum_j Y2_j sup|Q_j|, sum_j Y4_j sup|Q_j|, sum_j Y2_j sup|Q_j''|, with
+    sup|Q_j^(k)| on an interval <= sum_m |w_jm| |lam_m|^k exp(max(Re lam_m t) at its ends) + the
+    polynomial part's bound over the window (poly0, poly2 (R, n)). Undamped rows: one value per row."""
+    R, n, m = w.shape
+    W = tau.shape[1] - 1
+    Mtt, glob, x4, xtt = np.empty((R, W)), np.empty((R, W)), np.empty((R, W)), np.empty((R, W))
+    grow = np.ones(m)
+    for r in range(R):
+        damped = False
+        for k in range(m):
+            grow[k] = 1.0  # (an undamped row's factors; a damped row sets its own per interval)
+            if lam[r, k].real != 0:
+                damped = True
+        for i in range(W if damped else min(W, 1)):
+            if damped:
+                for k in range(m):
+                    lr = lam[r, k].real
+                    grow[k] = math.exp(max(lr * tau[r, i], lr * tau[r, i + 1]))
+            a, b, c, d = 0.0, 0.0, 0.0, 0.0
+            for j in range(n):
+                q0, q2 = 0.0, 0.0
+                for k in range(m):
+                    aw = abs(w[r, j, k])
+                    q0 += aw * grow[k]
+                    q2 += aw * abs(lam[r, k]) ** 2 * grow[k]
+                q0 += poly0[r, j]
+                q2 += poly2[r, j]
+                a += Y0[j] * q2
+                b += Y2[j] * q0
+                c += Y4[j] * q0
+                d += Y2[j] * q2
+            Mtt[r, i], glob[r, i], x4[r, i], xtt[r, i] = a, b, c, d
+        if not damped:
+            for i in range(1, W):
+                Mtt[r, i], glob[r, i], x4[r, i], xtt[r, i] = Mtt[r, 0], glob[r, 0], x4[r, 0], xtt[r, 0]
+    return Mtt, glob, x4, xtt
+
+
 @kernel("f3 i1")
 def _extremes(V, last):
     """Per row r and function f, over the points 0 .. last[r] of V (R, F, W): the index of the
@@ -529,6 +570,11 @@ def poly_bound(p, lo, hi, order: int) -> np.ndarray:
     # the powers by NumPy, as the NumPy sum took them (its pow differs from libm's in the last bit)
     hpow = np.stack([h**i for i in range(p.shape[-1])], axis=1)
     return _poly_bound(_real(p), _real(lo), _real(hpow), int(order))
+
+
+def field_bounds(lam, w, poly0, poly2, Y0, Y2, Y4, tau) -> tuple[np.ndarray, ...]:
+    """A field scan window's time bounds (Mtt, glob, x4, xtt), each (R, W): see :func:`_field_bounds`."""
+    return _field_bounds(lam, w, *(_real(a) for a in (poly0, poly2, Y0, Y2, Y4, tau)))
 
 
 def grid(lam, w, p, start, h, count: int) -> np.ndarray:

@@ -372,6 +372,11 @@ class HermiteFamily:
             out[i] = self._piece_bound(i, f, lo, np.maximum(hi, lo), order).reshape(F, K - 1)
         return out
 
+    def field_bounds(self, tau, Y0, Y2, Y4):
+        """:meth:`hoistdyn.engine.expoly.ExpPolyFamily.field_bounds` from :meth:`grid_bound`."""
+        Qa, Q2 = self.grid_bound(tau, 0), self.grid_bound(tau, 2)
+        return tuple(np.einsum("n,bnw->bw", Y, Q) for Y, Q in ((Y0, Q2), (Y2, Qa), (Y4, Qa), (Y2, Q2)))
+
     def integral(self) -> NDArray:
         out = []
         for k, c in zip(self.knots, self.coefs):

@@ -298,10 +298,9 @@ def maximize_field(
             sub = fam.subset(rows)
             Wn = _needed(k0[act], h[rows], hi[rows], W)
             tau, Q, first = _window(sub, k0[act], Wn, hi[rows])
-            Qa, Q2 = sub.grid_bound(tau, 0), sub.grid_bound(tau, 2)
-            Mtt = np.einsum("n,bnw->bw", Y0, Q2)
+            # sum_j Y0_j sup|Q_j''|, and the same for Y2 |Q|, Y4 |Q|, Y2 |Q''| (each (R, W))
+            Mtt, glob, x4, xtt = sub.field_bounds(tau, Y0, Y2, Y4)
             ht2 = (tau[:, 1:] - tau[:, :-1]) ** 2
-            glob = np.einsum("n,bnw->bw", Y2, Qa)
             last = np.minimum(first, Wn)
             # the largest |f| over the x lines at each instant (compiled, one pass over the window)
             col, it, ix = kernels.field_columns(Yx, S, Q, last)
@@ -315,8 +314,7 @@ def maximize_field(
             # then the rectangles that may hold a peak: the time intervals first, with the global bound
             # of f_xx (gxx), then the x intervals of those alone, with ever finer bounds of f_xx
             gxx = glob[None] + (ws * s2)[:, None, None]
-            x4 = np.einsum("n,bnw->bw", Y4, Qa)[None] + (ws * s4)[:, None, None]
-            xtt = np.einsum("n,bnw->bw", Y2, Q2)
+            x4 = x4[None] + (ws * s4)[:, None, None]
             ints, reals = kernels.field_candidates(
                 Yx, Yxx, S, Sxx, Q, col, last, tol, gxx, Mtt, x4, xtt, hx, ht2
             )
