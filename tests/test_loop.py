@@ -135,3 +135,56 @@ def test_settle_chooses_for_each_case_of_a_batch_what_a_brute_force_does_alone(n
         keep = ~tb[b]
         np.testing.assert_array_equal(chosen[i][keep], reg[b][keep])
         assert not (chosen[i][0] and not reg[b][0])
+
+
+def test_a_case_memo_computes_each_missing_row_once_and_again_after_forget():
+    from hoistdyn.model.regimes import CaseMemo
+
+    memo, asked = CaseMemo(6), []
+
+    def compute(rows):
+        def at(sel):
+            asked.append(rows[sel].tolist())
+            return (rows[sel] * 10.0, np.stack([rows[sel], -rows[sel]], axis=1))
+
+        return at
+
+    for rows in ([1, 3], [3, 4, 1], [4, 3]):
+        rows = np.array(rows)
+        a, b = memo.get("k", rows, compute(rows))
+        np.testing.assert_array_equal(a, rows * 10.0)
+        np.testing.assert_array_equal(b, np.stack([rows, -rows], axis=1))
+    assert asked == [[1, 3], [4]]
+    memo.forget([3])
+    rows = np.array([1, 3])
+    memo.get("k", rows, compute(rows))
+    memo.get("other", rows, compute(rows))  # another key keeps its own rows
+    assert asked == [[1, 3], [4], [3], [1, 3]]
+
+
+def test_a_runs_modes_are_solved_once_per_case_and_regime_and_again_after_a_release(monkeypatch):
+    """A chattering rope re-enters the same regimes: each case's modes in a regime are solved once
+    per run (kept in the run's memo), and solved again where the payload lets part go (the mass
+    changes its modes). The summaries equal those of a run that solves the modes at every segment
+    to the last bit, with and without a release in the batch."""
+    from hoistdyn.engine import exact
+    from hoistdyn.model.regimes import CaseMemo
+    from hoistdyn.results.batch import summary_columns
+
+    base = hd.paper_case()
+    cases = [
+        base.replace(hoist={"speed": v}, payload={"centre": c})
+        for v, c in [(0.5, 5.4), (0.05, 2.6), (0.3, 4.0), (0.4, 5.0)]
+    ]
+    cases.append(cases[0].replace(payload={"release": {"mass": 4000.0, "at": 0.4}}))
+    solved = []
+    modes = exact._modes
+    monkeypatch.setattr(exact, "_modes", lambda Mr, Kr: solved.append(len(Mr)) or modes(Mr, Kr))
+    kept, _ = summary_columns(cases)
+    memo_rows = sum(solved)
+    solved.clear()
+    monkeypatch.setattr(CaseMemo, "get", lambda self, key, rows, compute: compute(np.arange(len(rows))))
+    every, _ = summary_columns(cases)
+    assert memo_rows < sum(solved) / 3  # (17 and 22 segments for the first two cases)
+    for name in every:
+        np.testing.assert_array_equal(kept[name], every[name], err_msg=name)

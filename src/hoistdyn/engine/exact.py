@@ -68,15 +68,24 @@ class ClosedForm:
         )
 
 
+def _modes(Mr: NDArray, Kr: NDArray) -> tuple[NDArray, NDArray]:
+    """(w2 (B, nr) ascending, Phi (B, nr, nr)): K_r Phi = M_r Phi diag(w2), Phi^T M_r Phi = I."""
+    L = np.linalg.cholesky(Mr)
+    Linv = np.linalg.inv(L)
+    w2, U = np.linalg.eigh(Linv @ Kr @ np.swapaxes(Linv, 1, 2))
+    return w2, np.swapaxes(Linv, 1, 2) @ U
+
+
 def solve(system: RegimeSystem, z0: NDArray, zd0: NDArray, n_rigid: int, duration=np.inf) -> ClosedForm:
     """The closed form of ``system`` from the full-coordinate state (z0, z0') at tau = 0."""
     Mr, Cr, Kr, fr = system.reduced
     B, nr, _ = Mr.shape
     T = system.T
-    L = np.linalg.cholesky(Mr)
-    Linv = np.linalg.inv(L)
-    w2, U = np.linalg.eigh(Linv @ Kr @ np.swapaxes(Linv, 1, 2))
-    Phi = np.swapaxes(Linv, 1, 2) @ U  # M-orthonormal modes, ascending w2
+    model = system.model
+    if model.memo is None:
+        w2, Phi = _modes(Mr, Kr)
+    else:  # a case's modes in a regime, once per run (a chattering rope re-enters the same regimes)
+        w2, Phi = model.memo.get(("modes", system.regime), model.root_rows, lambda s: _modes(Mr[s], Kr[s]))
     PhiT = np.swapaxes(Phi, 1, 2)
     r0, rd0 = system.project(z0), system.project(zd0)
     eta0 = np.einsum("bji,bj->bi", Phi, np.einsum("bij,bj->bi", Mr, r0))

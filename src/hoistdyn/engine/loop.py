@@ -11,14 +11,14 @@ once, are decided by the next time derivative). The segments are kept for the re
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from itertools import product
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..model.drive import Drive, PieceTable
-from ..model.regimes import ELEMENTS, CraneModel, Functional, Regime, RegimeSystem
+from ..model.regimes import ELEMENTS, CaseMemo, CraneModel, Functional, Regime, RegimeSystem
 from . import taylor
 
 #: Taylor orders used to settle ties
@@ -113,6 +113,8 @@ def run(
     payload's velocity), the mass and rotary inertia drop, and the regime is settled anew.
     """
     B, nz = model.B, model.nz
+    # each case's modes in each regime are solved once per run (exact.solve): the memo of this run
+    model = replace(model, root_rows=np.arange(B), memo=CaseMemo(B))
     run_model = model
     release_at = np.full(B, np.inf)
     released = np.full(B, np.nan)  # when the payload let part go
@@ -237,6 +239,7 @@ def run(
             if drop.any():
                 b = rows[drop]
                 model.M[b], model.J[b] = releases[b, 1], releases[b, 2]
+                model.memo.forget(b)  # (their modes change with the payload)
                 released[b] = t_new[drop]
                 release_at[b] = np.inf
                 at_end = at_end & ~drop

@@ -73,6 +73,39 @@ def _frozen(a: NDArray) -> NDArray:
     return a
 
 
+class CaseMemo:
+    """What a solver computes per case and key during one run, kept for that case's next segment
+    under the same key: e.g. the modes of a regime's equations, which stay the same for the whole
+    run but where the payload lets part go (:meth:`forget`). Rows are the run's batch rows
+    (:attr:`CraneModel.root_rows`)."""
+
+    def __init__(self, B: int):
+        self.B = B
+        self._tables: dict = {}
+
+    def get(self, key, rows: NDArray, compute) -> tuple[NDArray, ...]:
+        """The arrays of ``key`` for the cases ``rows`` (each (len(rows), ...)); ``compute(sel)``
+        gives them for the positions ``sel`` of ``rows`` not kept yet."""
+        table = self._tables.get(key)
+        miss = np.arange(len(rows)) if table is None else np.flatnonzero(~table[0][rows])
+        if len(miss):
+            new = compute(miss)
+            if table is None:
+                table = [np.zeros(self.B, bool), *(np.zeros((self.B, *a.shape[1:]), a.dtype) for a in new)]
+                self._tables[key] = table
+            for stored, a in zip(table[1:], new):
+                stored[rows[miss]] = a
+            table[0][rows[miss]] = True
+            if len(miss) == len(rows):
+                return tuple(new)
+        return tuple(a[rows] for a in table[1:])
+
+    def forget(self, rows) -> None:
+        """Drop what is kept for the cases ``rows`` (their equations changed)."""
+        for table in self._tables.values():
+            table[0][rows] = False
+
+
 @dataclass(frozen=True)
 class CraneModel:
     """Non-dimensional crane data for B cases (eq. 2, 5, 20, 26; LIFT-OFF-PHYSICS).
@@ -108,6 +141,9 @@ class CraneModel:
     delta0: NDArray = field(default=None)
     tension_only: bool = True
     formulation: str = "consistent"
+    #: each case's row in its run's batch, and that run's memo (set by the engine's run)
+    root_rows: NDArray = field(default=None)
+    memo: CaseMemo | None = field(default=None, compare=False, repr=False)
 
     @property
     def B(self) -> int:
