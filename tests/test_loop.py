@@ -163,10 +163,11 @@ def test_a_case_memo_computes_each_missing_row_once_and_again_after_forget():
 
 
 def test_a_runs_modes_are_solved_once_per_case_and_regime_and_again_after_a_release(monkeypatch):
-    """A chattering rope re-enters the same regimes: each case's modes in a regime are solved once
-    per run (kept in the run's memo), and solved again where the payload lets part go (the mass
-    changes its modes). The summaries equal those of a run that solves the modes at every segment
-    to the last bit, with and without a release in the batch."""
+    """A chattering rope re-enters the same regimes: each case's reduced matrices, their inverse
+    mass and modes in a regime are formed once per run (kept in the run's memo), and again where the
+    payload lets part go (the mass changes them). The summaries equal those of a run that forms them
+    at every segment to the last bit, with and without a release in the batch; the run handed back
+    keeps no memo."""
     from hoistdyn.engine import exact
     from hoistdyn.model.regimes import CaseMemo
     from hoistdyn.results.batch import summary_columns
@@ -182,6 +183,9 @@ def test_a_runs_modes_are_solved_once_per_case_and_regime_and_again_after_a_rele
     monkeypatch.setattr(exact, "_modes", lambda Mr, Kr: solved.append(len(Mr)) or modes(Mr, Kr))
     kept, _ = summary_columns(cases)
     memo_rows = sum(solved)
+    from hoistdyn.results.batch import solve_group
+
+    assert solve_group(cases[:1], exact.ExactSolver())[0].model.memo is None
     solved.clear()
     monkeypatch.setattr(CaseMemo, "get", lambda self, key, rows, compute: compute(np.arange(len(rows))))
     every, _ = summary_columns(cases)

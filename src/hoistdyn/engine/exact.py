@@ -81,11 +81,8 @@ def solve(system: RegimeSystem, z0: NDArray, zd0: NDArray, n_rigid: int, duratio
     Mr, Cr, Kr, fr = system.reduced
     B, nr, _ = Mr.shape
     T = system.T
-    model = system.model
-    if model.memo is None:
-        w2, Phi = _modes(Mr, Kr)
-    else:  # a case's modes in a regime, once per run (a chattering rope re-enters the same regimes)
-        w2, Phi = model.memo.get(("modes", system.regime), model.root_rows, lambda s: _modes(Mr[s], Kr[s]))
+    # a case's modes in a regime, once per run (a chattering rope re-enters the same regimes)
+    w2, Phi = system.per_case("modes", lambda s: _modes(Mr[s], Kr[s]))
     PhiT = np.swapaxes(Phi, 1, 2)
     r0, rd0 = system.project(z0), system.project(zd0)
     eta0 = np.einsum("bji,bj->bi", Phi, np.einsum("bij,bj->bi", Mr, r0))

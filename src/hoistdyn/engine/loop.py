@@ -113,9 +113,10 @@ def run(
     payload's velocity), the mass and rotary inertia drop, and the regime is settled anew.
     """
     B, nz = model.B, model.nz
-    # each case's modes in each regime are solved once per run (exact.solve): the memo of this run
-    model = replace(model, root_rows=np.arange(B), memo=CaseMemo(B))
     run_model = model
+    # what a regime's equations give for a case (its reduced matrices, modes) once per run: this
+    # run's memo (the returned run's model has none, so nothing outlives the run's payload masses)
+    model = replace(model, root_rows=np.arange(B), memo=CaseMemo(B))
     release_at = np.full(B, np.inf)
     released = np.full(B, np.nan)  # when the payload let part go
     if releases is not None and np.isfinite(releases[:, 0]).any():

@@ -108,7 +108,7 @@ def regime_series(sys, z, zd, order: int, tau=0.0) -> np.ndarray:
     (its equations of motion, :class:`hoistdyn.model.regimes.RegimeSystem`, reduced to the regime)."""
     Mr, Cr, Kr, fr = sys.reduced
     t = np.broadcast_to(np.asarray(tau, float), (len(z),))
-    return series(np.linalg.inv(Mr), Kr, Cr, fr, sys.project(z), sys.project(zd), t, order, sys.T)
+    return series(sys.reduced_mass_inverse, Kr, Cr, fr, sys.project(z), sys.project(zd), t, order, sys.T)
 
 
 def first_signs(E0, E1, E2, D, series, K: int, tau, rtol: float) -> np.ndarray:

@@ -396,11 +396,31 @@ class RegimeSystem:
 
     @cached_property
     def reduced(self) -> tuple[NDArray, NDArray, NDArray, NDArray]:
-        """(M_r, C_r, K_r, f_r) = T^T (M, C, K, f) T on the free coordinates r (once per system)."""
+        """(M_r, C_r, K_r, f_r) = T^T (M, C, K, f) T on the free coordinates r (once per system; the
+        matrices once per case and regime in a run: only f_r depends on the drive)."""
         T = self.T
         Tt = np.swapaxes(T, 1, 2)
-        Mr = Tt @ (self.mass[:, :, None] * T)
-        return Mr, Tt @ self.C @ T, Tt @ self.K @ T, Tt @ self.f
+
+        def matrices(sel):
+            Ts, Tts = T[sel], Tt[sel]
+            return Tts @ (self.mass[sel][:, :, None] * Ts), Tts @ self.C[sel] @ Ts, Tts @ self.K[sel] @ Ts
+
+        Mr, Cr, Kr = self.per_case("reduced", matrices)
+        return Mr, Cr, Kr, Tt @ self.f
+
+    @cached_property
+    def reduced_mass_inverse(self) -> NDArray:
+        """M_r^-1 (B, nr, nr) (once per case and regime in a run)."""
+        Mr = self.reduced[0]
+        return self.per_case("mass inverse", lambda sel: (np.linalg.inv(Mr[sel]),))[0]
+
+    def per_case(self, name: str, compute) -> tuple[NDArray, ...]:
+        """``compute(sel)`` for the rows sel of this system, kept per case and regime in the run's
+        memo (:class:`CaseMemo`) where there is one."""
+        memo = self.model.memo
+        if memo is None:
+            return compute(np.arange(self.model.B))
+        return memo.get((name, self.regime), self.model.root_rows, compute)
 
     @property
     def damped(self) -> bool:
