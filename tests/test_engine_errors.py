@@ -83,11 +83,11 @@ def test_a_critically_damped_mode_is_named():
     """c = 2 sqrt(k m) on one degree of freedom: eigenvalues -1, -1 without two eigenvectors."""
     one = np.ones((1, 1, 1))
     with pytest.raises(exact.DampingError, match="critically damped"):
-        exact._damped(
-            one, 2.0 * one, np.ones((1, 1)), np.zeros((1, 1, 3)), np.zeros((1, 1)), np.zeros((1, 1))
-        )
-    # just off critical the closed form holds
-    exact._damped(one, 1.9 * one, np.ones((1, 1)), np.zeros((1, 1, 3)), np.zeros((1, 1)), np.ones((1, 1)))
+        exact._state_modes(one, 2.0 * one, np.ones((1, 1)))
+    # just off critical the closed form holds: eigenvalues -0.95 +- 0.312 i
+    A, lam, V = exact._state_modes(one, 1.9 * one, np.ones((1, 1)))
+    np.testing.assert_allclose(np.sort_complex(lam[0]), -0.95 + np.array([-1, 1]) * 1j * np.sqrt(1 - 0.95**2))
+    np.testing.assert_allclose(A[0] @ V[0], V[0] * lam[0], atol=1e-14)
 
 
 def test_a_solver_failure_reaches_the_user_in_words(monkeypatch):

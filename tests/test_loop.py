@@ -164,10 +164,10 @@ def test_a_case_memo_computes_each_missing_row_once_and_again_after_forget():
 
 def test_a_runs_modes_are_solved_once_per_case_and_regime_and_again_after_a_release(monkeypatch):
     """A chattering rope re-enters the same regimes: each case's reduced matrices, their inverse
-    mass and modes in a regime are formed once per run (kept in the run's memo), and again where the
-    payload lets part go (the mass changes them). The summaries equal those of a run that forms them
-    at every segment to the last bit, with and without a release in the batch; the run handed back
-    keeps no memo."""
+    mass and modes (a damped case's state-space modes too) in a regime are formed once per run
+    (kept in the run's memo), and again where the payload lets part go (the mass changes them).
+    The summaries equal those of a run that forms them at every segment to the last bit, with and
+    without a release or damping in the batch; the run handed back keeps no memo."""
     from hoistdyn.engine import exact
     from hoistdyn.model.regimes import CaseMemo
     from hoistdyn.results.batch import summary_columns
@@ -178,6 +178,7 @@ def test_a_runs_modes_are_solved_once_per_case_and_regime_and_again_after_a_rele
         for v, c in [(0.5, 5.4), (0.05, 2.6), (0.3, 4.0), (0.4, 5.0)]
     ]
     cases.append(cases[0].replace(payload={"release": {"mass": 4000.0, "at": 0.4}}))
+    cases += [c.replace(beam={"damping_ratio": 0.02}) for c in cases[:2]]  # (their state-space modes)
     solved = []
     modes = exact._modes
     monkeypatch.setattr(exact, "_modes", lambda Mr, Kr: solved.append(len(Mr)) or modes(Mr, Kr))

@@ -107,32 +107,22 @@ def solve(system: RegimeSystem, z0: NDArray, zd0: NDArray, n_rigid: int, duratio
         amp = (eta0[:, nR:] - c0) - 1j * (etad0[:, nR:] - c1) / w
         modes = Phi[:, :, nR:].astype(complex)
     else:
-        lam, modes, amp, part = _damped(Phi[:, :, nR:], Cr, we2, ge, eta0[:, nR:], etad0[:, nR:])
+        lam, modes, amp, part = _damped(system, Phi[:, :, nR:], Cr, we2, ge, eta0[:, nR:], etad0[:, nR:])
         poly[:, nR:, :3] = part
     Tphi = T @ Phi
     Psi = T @ modes
     return ClosedForm(lam, Psi, amp, np.einsum("bim,bmk->bik", Tphi, poly), np.broadcast_to(duration, (B,)))
 
 
-def _damped(Phi_e, Cr, w2, g, eta0, etad0):
-    """Elastic modes, non-proportionally damped: state-space eigenvalues and a polynomial particular part.
-
-    Returns lam (B, 2 me), mode shapes in r (B, nr, 2 me), amplitudes (B, 2 me), particular
-    solution in elastic modal coordinates (B, me, 3). The real solution is the real part of the
-    full sum over all 2 me eigenvalues (conjugate pairs give twice the real part of one).
-    """
+def _state_modes(Phi_e, Cr, w2) -> tuple[NDArray, NDArray, NDArray]:
+    """The elastic modes' first-order system x' = A x, x = (eta, eta'), and its eigenvalues and
+    eigenvectors (A, lam, V); a DampingError where V is (nearly) singular."""
     B, me = w2.shape
     D = np.swapaxes(Phi_e, 1, 2) @ Cr @ Phi_e
     A = np.zeros((B, 2 * me, 2 * me))
     A[:, :me, me:] = np.eye(me)
     A[:, me:, :me] = -w2[:, :, None] * np.eye(me)
     A[:, me:, me:] = -D
-    H = np.zeros((B, 2 * me, 3))
-    H[:, me:] = g
-    # x_p = X0 + X1 tau + X2 tau^2 with A X2 = -H2, A X1 = 2 X2 - H1, A X0 = X1 - H0
-    X2 = np.linalg.solve(A, -H[:, :, 2:3])[:, :, 0]
-    X1 = np.linalg.solve(A, (2 * X2 - H[:, :, 1])[:, :, None])[:, :, 0]
-    X0 = np.linalg.solve(A, (X1 - H[:, :, 0])[:, :, None])[:, :, 0]
     lam, V = np.linalg.eig(A)
     cond = np.linalg.cond(V)
     if np.any(~np.isfinite(cond) | (cond > 1e9)):
@@ -140,6 +130,25 @@ def _damped(Phi_e, Cr, w2, g, eta0, etad0):
             "a mode is (nearly) critically damped, where the closed form degenerates; change "
             "beam.damping_ratio or the rope/ground damping slightly"
         )
+    return A, lam, V
+
+
+def _damped(system, Phi_e, Cr, w2, g, eta0, etad0):
+    """Elastic modes, non-proportionally damped: state-space eigenvalues and a polynomial particular part.
+
+    Returns lam (B, 2 me), mode shapes in r (B, nr, 2 me), amplitudes (B, 2 me), particular
+    solution in elastic modal coordinates (B, me, 3). The real solution is the real part of the
+    full sum over all 2 me eigenvalues (conjugate pairs give twice the real part of one). The state
+    matrix and its eigenvectors are formed once per case and regime in a run (``system.per_case``).
+    """
+    B, me = w2.shape
+    A, lam, V = system.per_case("state modes", lambda s: _state_modes(Phi_e[s], Cr[s], w2[s]))
+    H = np.zeros((B, 2 * me, 3))
+    H[:, me:] = g
+    # x_p = X0 + X1 tau + X2 tau^2 with A X2 = -H2, A X1 = 2 X2 - H1, A X0 = X1 - H0
+    X2 = np.linalg.solve(A, -H[:, :, 2:3])[:, :, 0]
+    X1 = np.linalg.solve(A, (2 * X2 - H[:, :, 1])[:, :, None])[:, :, 0]
+    X0 = np.linalg.solve(A, (X1 - H[:, :, 0])[:, :, None])[:, :, 0]
     x0 = np.concatenate([eta0, etad0], axis=1) - X0
     c = np.linalg.solve(V, x0[:, :, None].astype(complex))[:, :, 0]
     modes = Phi_e.astype(complex) @ V[:, :me, :]
