@@ -322,6 +322,7 @@ def test_each_kernel_is_compiled_for_one_argument_type_only():
     all the tests before it on this worker)."""
     import numba
 
+    import hoistdyn.engine.peaks as peaks
     import hoistdyn.engine.rise as rise
     from hoistdyn._compiled import _complex, _index, _real
 
@@ -335,12 +336,12 @@ def test_each_kernel_is_compiled_for_one_argument_type_only():
     fam = ExpPolyFamily(decay, w, np.broadcast_to(np.array([-0.5, 0.0]), (B, 2, 2)), np.ones(B))
     rise.first_rise(fam, np.zeros((B, 1)), np.ones(B))
     fam.point_values(np.zeros(1, int), np.zeros(1, int), np.zeros(1), 0)
-    # (a nested kernel may also be typed on an int literal of its caller: those are no argument type)
-    nested = {"_abs_field", "_poly", "_point"}
+    # (the nested functions too: an int literal or an array view where others pass an array would
+    # compile one of them once more; kernels._0, _1, _2 and views stand in for those)
     seen = 0
-    for module in (rise, kernels):
+    for module in (rise, kernels, peaks):
         for name, f in vars(module).items():
-            if not isinstance(f, numba.core.registry.CPUDispatcher) or name in nested:
+            if not isinstance(f, numba.core.registry.CPUDispatcher):
                 continue
             seen += len(f.signatures)
             args = [a for sig in f.signatures for a in sig if isinstance(a, numba.types.Array)]
@@ -432,10 +433,10 @@ def _poly_abs_bound_reference(p, lo, hi):
     order=st.integers(0, 4),
     seed=st.integers(0, 2**32 - 1),
 )
-def test_poly_bound_is_the_taylor_sum_bit_for_bit_and_bounds_the_polynomial(B, F, P, order, seed):
+def test_poly_bound_is_the_taylor_sum_and_bounds_the_polynomial(B, F, P, order, seed):
     """The scan windows' bound of a closed form's polynomial part (its order-th derivative on each
-    case's [lo, hi]) equals the NumPy sum it replaced to the last bit, so the searches keep the
-    same intervals; and it bounds |p^(order)| at points of the interval (numpy.polynomial)."""
+    case's [lo, hi]; the event search's bound, compiled once) equals the NumPy sum it replaced to
+    roundoff, and it bounds |p^(order)| at points of the interval (numpy.polynomial)."""
     rng = np.random.default_rng(seed)
     p = rng.normal(size=(B, F, P)) * 10.0 ** rng.uniform(-6, 6, (B, F, P))
     lo = rng.uniform(0.0, 3.0, B)
@@ -444,7 +445,7 @@ def test_poly_bound_is_the_taylor_sum_bit_for_bit_and_bounds_the_polynomial(B, F
 
     got = kernels.poly_bound(p, lo, hi, order)
     ref = _poly_abs_bound_reference(poly_derivative(p, order), lo[:, None], hi[:, None])
-    np.testing.assert_array_equal(got, ref)
+    np.testing.assert_allclose(got, ref, rtol=1e-14, atol=0)
     t = lo[:, None] + (hi - lo)[:, None] * np.linspace(0.0, 1.0, 11)[None, :]
     for b in range(B):
         for f in range(F):

@@ -21,6 +21,10 @@ from numba import njit
 
 from .._compiled import _JIT, _complex, _index, _real, kernel
 
+# Orders and counts passed to a nested function as these, not as int literals: Numba would compile
+# that function once more for each literal value it meets (seconds of a first run's compiling).
+_0, _1, _2 = np.int64(0), np.int64(1), np.int64(2)
+
 
 @njit(**_JIT)
 def _poly(p, b, f, t, k):
@@ -108,49 +112,25 @@ def _grid(lam, w, p, start, h, count):
     return out
 
 
-@njit(**_JIT)
-def _falling(n, k):
-    """n! / (n - k)! as a float (exact: a product of small integers)."""
-    out = 1.0
-    for i in range(n - k + 1, n + 1):
-        out *= i
+@njit(inline="always", **_JIT)
+def _taylor_bound(p, r, f, lo, hi, k):
+    """sup |p_rf^(k)| on [lo, hi] <= sum_i |p^(k + i)(lo)| (hi - lo)^i / i! (Taylor's terms at lo)."""
+    out, c = 0.0, 1.0
+    for i in range(p.shape[2] - k):
+        out += abs(_poly(p, r, f, lo, k + i)) * c
+        c *= (hi - lo) / (i + 1)
     return out
 
 
-@njit(inline="always", **_JIT)
-def _derivative_coefficient(d, j, i):
-    """Coefficient j of the i-th derivative of the zero-padded polynomial d (d itself for i = 0)."""
-    if i == 0:
-        return d[j]
-    return d[j + i] * _falling(j + i, i) if j + i < len(d) else 0.0
-
-
-@kernel("f3 f1 f2 i")
-def _poly_bound(p, lo, hpow, order):
-    """sup |p_bf^(order)| on [lo_b, hi_b] <= sum_i |p^(order + i)(lo)| / i! (hi - lo)^i, (B, F);
-    hpow (B, P): (hi - lo)^i.
-
-    Operation by operation the NumPy sum it replaced (kept in tests/test_kernels.py): the order-th
-    derivative's coefficients of :func:`hoistdyn.engine.expoly.poly_derivative` first, then each
-    i-th derivative of those, Horner from the highest padded power; the same bound to the last bit,
-    without NumPy's P^2 temporaries of (B, F) per scan window.
-    """
-    B, F, P = p.shape
-    out = np.zeros((B, F))
-    d = np.empty(P)
+@kernel("f3 f1 f1 i")
+def _poly_bound(p, lo, hi, order):
+    """sup |p_bf^(order)| on [lo_b, hi_b] of every case b and function f, (B, F): the scan windows'
+    bound of a closed form's polynomial part (the event search's bound, :func:`_taylor_bound`)."""
+    B, F, _ = p.shape
+    out = np.empty((B, F))
     for b in range(B):
-        t = lo[b]
         for f in range(F):
-            for j in range(P):  # the order-th derivative, zero-padded to P
-                d[j] = p[b, f, j + order] * _falling(j + order, order) if j + order < P else 0.0
-            acc = 0.0
-            for i in range(P):
-                # Horner on the i-th derivative of d (its coefficient j: d[j + i] (j + i)! / j!)
-                v = _derivative_coefficient(d, P - 1, i)
-                for q in range(P - 2, -1, -1):
-                    v = v * t + _derivative_coefficient(d, q, i)
-                acc = acc + abs(v / _falling(i, i)) * hpow[b, i]
-            out[b, f] = acc
+            out[b, f] = _taylor_bound(p, b, f, lo[b], hi[b], order)
     return out
 
 
@@ -382,14 +362,14 @@ def _field_columns(Y, S, Q, last):
                         a = abs(base[t] + s)
                         c[t] = a if (a > c[t] or a != a) else c[t]
         for o in range(no):
-            c, k = col[o, r], 0
+            c, k = col[o, r], _0
             for t in range(1, cnt):
                 top = c[k]
                 if top == top and (c[t] != c[t] or c[t] > top):
                     k = t
             it[o, r] = k
             s = S[o]
-            j, top = 0, _abs_field(Y, s, Q, r, k, 0)
+            j, top = 0, _abs_field(Y, s, Q, r, k, _0)
             if top == top:
                 for i in range(1, nx):
                     a = _abs_field(Y, s, Q, r, k, i)
@@ -566,10 +546,7 @@ def group_max(values, keys, elsewhere) -> np.ndarray:
 
 def poly_bound(p, lo, hi, order: int) -> np.ndarray:
     """sup |p^(order)| of each (case, function) on [lo_b, hi_b] (B, F), by Taylor's terms at lo."""
-    h = np.asarray(hi, float) - lo
-    # the powers by NumPy, as the NumPy sum took them (its pow differs from libm's in the last bit)
-    hpow = np.stack([h**i for i in range(p.shape[-1])], axis=1)
-    return _poly_bound(_real(p), _real(lo), _real(hpow), int(order))
+    return _poly_bound(_real(p), _real(lo), _real(hi), int(order))
 
 
 def field_bounds(lam, w, poly0, poly2, Y0, Y2, Y4, tau) -> tuple[np.ndarray, ...]:

@@ -22,7 +22,7 @@ import numpy as np
 from numba import njit
 
 from .._compiled import _JIT, _index, _real, kernel
-from .kernels import _point, _top
+from .kernels import _1, _point, _top
 
 EXPPOLY, CUBICS = 0, 1
 
@@ -50,7 +50,7 @@ def _orders(kind, lam, w, p, kn, koff, cf, poff, b, f, t, orders, out):
         for q in range(len(orders)):
             out[q, 0] = _cubic(kn, koff, cf, poff, b, f, t, orders[q])
     else:
-        _point(lam, w, p, b, f, 1, t, orders, out)
+        _point(lam, w, p, b, f, _1, t, orders, out[:, :])  # (a view, as _points passes: one compile)
 
 
 @njit(inline="always", **_JIT)

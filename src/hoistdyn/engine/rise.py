@@ -27,7 +27,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from .._compiled import _JIT, _real, kernel
-from .kernels import _grid_row, _poly
+from .kernels import _0, _1, _2, _grid_row, _poly, _taylor_bound
 from .search import MAX_LEVELS, RTOL, TTOL
 
 #: grids on which the interval bound is this fraction of a function's size (the roots do not depend on it)
@@ -41,7 +41,7 @@ NEWTON_ITERATIONS = 60
 @njit(inline="always", **_JIT)
 def _pair(lam, w, p, r, f0, f1, t):
     """g_f0(t) and g_f1(t) of case r from one exponential per exponent."""
-    a, b = _poly(p, r, f0, t, 0), _poly(p, r, f1, t, 0)
+    a, b = _poly(p, r, f0, t, _0), _poly(p, r, f1, t, _0)
     for j in range(lam.shape[1]):
         e = cmath.exp(lam[r, j] * t)
         a += (w[r, f0, j] * e).real
@@ -52,7 +52,7 @@ def _pair(lam, w, p, r, f0, f1, t):
 @njit(inline="always", **_JIT)
 def _jet(lam, w, p, r, f, t):
     """g_f(t) and g_f'(t) of case r."""
-    g, d = _poly(p, r, f, t, 0), _poly(p, r, f, t, 1)
+    g, d = _poly(p, r, f, t, _0), _poly(p, r, f, t, _1)
     for j in range(lam.shape[1]):
         e = w[r, f, j] * cmath.exp(lam[r, j] * t)
         g += e.real
@@ -61,20 +61,10 @@ def _jet(lam, w, p, r, f, t):
 
 
 @njit(inline="always", **_JIT)
-def _poly_bound(p, r, f, lo, hi, k):
-    """sup |p^(k)| on [lo, hi] <= sum_i |p^(k + i)(lo)| (hi - lo)^i / i!."""
-    out, c = 0.0, 1.0
-    for i in range(p.shape[2] - k):
-        out += abs(_poly(p, r, f, lo, k + i)) * c
-        c *= (hi - lo) / (i + 1)
-    return out
-
-
-@njit(inline="always", **_JIT)
 def _curvature(lam, p, a2, r, f, lo, hi):
     """An upper bound of |g_f''| on [lo, hi] (a2[f, j] = |w_fj| |lambda_j|^2; a growing damped term
     taken at its larger end)."""
-    out = _poly_bound(p, r, f, lo, hi, 2)
+    out = _taylor_bound(p, r, f, lo, hi, _2)
     for j in range(lam.shape[1]):
         lr = lam[r, j].real
         out += a2[f, j] * (math.exp(max(lr * lo, lr * hi)) if lr != 0 else 1.0)
@@ -97,7 +87,7 @@ def _value(lam, w, p, r, f, t, k):
 @njit(inline="always", **_JIT)
 def _bound(lam, w, p, r, f, lo, hi, k):
     """An upper bound of |g_f^(k)| on [lo, hi]."""
-    out = _poly_bound(p, r, f, lo, hi, k)
+    out = _taylor_bound(p, r, f, lo, hi, k)
     for j in range(lam.shape[1]):
         lj = lam[r, j]
         out += abs(w[r, f, j]) * abs(lj) ** k * math.exp(max(lj.real * lo, lj.real * hi))
@@ -113,8 +103,8 @@ def _tie_starts(lam, w, p, step, rtol, orders):
     for r in range(B):
         h = step[r]
         for f in range(F):
-            scale = _bound(lam, w, p, r, f, 0.0, h, 0) + 1e-300
-            g0 = _value(lam, w, p, r, f, 0.0, 0)
+            scale = _bound(lam, w, p, r, f, 0.0, h, _0) + 1e-300
+            g0 = _value(lam, w, p, r, f, 0.0, _0)
             neg[f] = g0 < -rtol * scale
             start[f] = 0.0
             if neg[f] or abs(g0) > rtol * scale:
@@ -272,7 +262,7 @@ def _first_rise(lam, w, p, step, lo, hi, rtol, ttol, levels, w0, w1):
             for f in range(F):
                 for i in range(last + 1):
                     scale[f] = max(scale[f], abs(V[f, i]))
-                c = _poly_bound(p, r, f, tau[0], tau[last], 2)
+                c = _taylor_bound(p, r, f, tau[0], tau[last], _2)
                 if damped:
                     for i in range(last):
                         gb[f, i] = c
