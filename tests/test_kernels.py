@@ -484,3 +484,49 @@ def test_field_bounds_are_the_grid_bounds_weighted_by_the_shapes_norms(B, n, m, 
     s = tau[:, :-1, None] + (tau[:, 1:] - tau[:, :-1])[:, :, None] * np.linspace(0.0, 1.0, 7)
     q2 = np.abs(fam.values(s.reshape(B, -1), 2)).reshape(B, n, W, 7)
     assert np.all(np.einsum("n,bnwk->bwk", Y0, q2) <= got[0][:, :, None] * (1 + 1e-12))
+
+
+def _bound_reference(fam, b, f, lo, hi, order):
+    """The NumPy bound the kernel replaced (ExpPolyFamily.bound before it)."""
+    from math import factorial
+
+    from hoistdyn.engine.expoly import poly_derivative, poly_values
+
+    mag = (np.abs(fam.w) * (np.abs(fam.lam) ** order)[:, None, :])[b, f]
+    if np.any(fam.lam.real != 0):
+        lr = fam.lam.real[b]
+        mag = mag * np.exp(np.maximum(lr * lo[:, None], lr * hi[:, None]))
+    osc = mag.sum(axis=1)
+    h = hi - lo
+    for i in range(fam.p.shape[-1] - order):
+        c = poly_values(poly_derivative(fam.p, order + i)[b, f], lo)
+        osc = osc + np.abs(c) * (h**i / factorial(i))
+    return osc
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    B=st.integers(1, 5),
+    F=st.integers(1, 4),
+    m=st.integers(1, 6),
+    P=st.integers(1, 5),
+    order=st.integers(0, 4),
+    damped=st.booleans(),
+    seed=st.integers(0, 2**32 - 1),
+)
+def test_bounds_of_single_functions_equal_the_numpy_sum_and_hold(B, F, m, P, order, damped, seed):
+    """The bound of |g^(order)| on an interval per (case, function) (the 1-D refinement's h^4 term,
+    the peak boxes' Taylor terms): the NumPy sum it replaced, to roundoff (NumPy's exp and pow differ
+    from libm's in the last bit); and never below |g^(order)| at points of the interval."""
+    rng = np.random.default_rng(seed)
+    lam, w, p = _family(rng, B, F, m, P, damped)
+    fam = ExpPolyFamily(lam, w, p, np.full(B, 2.0))
+    N = 30
+    b, f = rng.integers(0, B, N), rng.integers(0, F, N)
+    lo = rng.uniform(0.0, 1.5, N)
+    hi = lo + rng.uniform(0.0, 0.5, N)
+    got = fam.bound(b, f, lo, hi, order)
+    np.testing.assert_allclose(got, _bound_reference(fam, b, f, lo, hi, order), rtol=1e-14, atol=0)
+    for s in np.linspace(0.0, 1.0, 9):
+        v = np.abs(fam.point_values(b, f, lo + s * (hi - lo), order))
+        assert np.all(v <= got * (1 + 1e-12))

@@ -42,7 +42,7 @@ def test_a_run_after_compile_kernels_compiles_nothing(tmp_path):
 def test_every_kernel_python_calls_is_registered_once_with_its_types():
     precompile._registered()
     names = [d.py_func.__name__ for d, _ in _compiled.KERNELS]
-    assert len(names) == len(set(names)) == 20
+    assert len(names) == len(set(names)) == 21
     assert _compiled.argument_types("c2 f i ?")[1:] == (
         _compiled.nbtypes.float64,
         _compiled.nbtypes.int64,

@@ -163,38 +163,7 @@ class ExpPolyFamily:
 
     def bound(self, b: NDArray, f: NDArray, lo: NDArray, hi: NDArray, order: int) -> NDArray:
         """An upper bound of |g^(order)| on [lo, hi] for individual (case, function) pairs (N,)."""
-        mag = self._magnitude(order)[b, f]  # |w| |lambda|^order
-        if self._damped:
-            lr = self.lam.real[b]
-            mag = mag * np.exp(np.maximum(lr * lo[:, None], lr * hi[:, None]))
-        osc = mag.sum(axis=1)
-        P = self.p.shape[-1]
-        if P <= order:
-            return osc
-        # |p^(order)| on [lo, hi] <= sum_i |p^(order + i)(lo)| (hi - lo)^i / i!
-        h = hi - lo
-        for i in range(P - order):
-            c = poly_values(self._derivative(order + i)[b, f], lo)
-            osc = osc + np.abs(c) * (h**i / factorial(i))
-        return osc
-
-    @property
-    def _damped(self) -> bool:
-        if not hasattr(self, "_damped_flag"):
-            self._damped_flag = bool(np.any(self.lam.real != 0))
-        return self._damped_flag
-
-    def _magnitude(self, order: int) -> NDArray:
-        cache = self.__dict__.setdefault("_mag_cache", {})
-        if order not in cache:
-            cache[order] = np.abs(self.w) * (np.abs(self.lam) ** order)[:, None, :]
-        return cache[order]
-
-    def _derivative(self, order: int) -> NDArray:
-        cache = self.__dict__.setdefault("_der_cache", {})
-        if order not in cache:
-            cache[order] = poly_derivative(self.p, order)
-        return cache[order]
+        return kernels.bounds(self.lam, self.w, self.p, b, f, lo, hi, order)
 
     def grid_bound(self, tau: NDArray, order: int) -> NDArray:
         """Bounds of |g^(order)| on the intervals of per-case grids tau (B, k+1) -> (B, F, k)."""

@@ -134,6 +134,23 @@ def _poly_bound(p, lo, hi, order):
     return out
 
 
+@kernel("c2 c3 f3 i1 i1 f1 f1 i")
+def _bounds(lam, w, p, b, f, lo, hi, order):
+    """sup |g_{b f}^(order)| on [lo, hi] for each (case, function, interval) n (N,):
+    sum_m |w_m| |lam_m|^order exp(max(Re lam_m t) at the ends) + the polynomial part's Taylor bound."""
+    out = np.empty(len(b))
+    for n in range(len(b)):
+        bn, fn = b[n], f[n]
+        osc = 0.0
+        for k in range(lam.shape[1]):
+            lk = lam[bn, k]
+            lr = lk.real
+            grow = math.exp(max(lr * lo[n], lr * hi[n])) if lr != 0 else 1.0
+            osc += abs(w[bn, fn, k]) * abs(lk) ** order * grow
+        out[n] = osc + _taylor_bound(p, bn, fn, lo[n], hi[n], order)
+    return out
+
+
 @kernel("c2 c3 f2 f2 f1 f1 f1 f2")
 def _field_bounds(lam, w, poly0, poly2, Y0, Y2, Y4, tau):
     """The time bounds of a field's scan window, each (R, W) over the intervals of tau (R, W + 1):
@@ -552,6 +569,11 @@ def poly_bound(p, lo, hi, order: int) -> np.ndarray:
 def field_bounds(lam, w, poly0, poly2, Y0, Y2, Y4, tau) -> tuple[np.ndarray, ...]:
     """A field scan window's time bounds (Mtt, glob, x4, xtt), each (R, W): see :func:`_field_bounds`."""
     return _field_bounds(lam, w, *(_real(a) for a in (poly0, poly2, Y0, Y2, Y4, tau)))
+
+
+def bounds(lam, w, p, b, f, lo, hi, order: int) -> np.ndarray:
+    """sup |g_{b f}^(order)| on [lo, hi] for each (case, function, interval), see :func:`_bounds`."""
+    return _bounds(lam, w, p, _index(b), _index(f), _real(lo), _real(hi), int(order))
 
 
 def grid(lam, w, p, start, h, count: int) -> np.ndarray:
