@@ -60,6 +60,27 @@ def _needed(k0: NDArray, h: NDArray, hi: NDArray, W: int) -> int:
     return int(min(W, max(1, np.ceil(np.max((hi - k0 * h) / h) - 1e-9))))
 
 
+def _scan_windows(fam, hi: NDArray, key: NDArray, W: int, cells_per_row: int):
+    """The scan windows of every wanted row, block by block (:func:`_blocks`), each window's rows
+    side by side: yields (rows, family of those rows, tau, values, last interval index per row,
+    group_best) with group_best(best) each row's group best (the group's scan so far)."""
+    h = fam.step
+    for block in _blocks(key, cells_per_row):  # (a group's scan does not depend on the other groups)
+        kb = key[block]
+        k0 = np.zeros(len(block))
+        while True:
+            act = np.flatnonzero(k0 * h[block] < hi[block])
+            if not len(act):
+                break
+            rows = block[act]
+            sub = fam.subset(rows)
+            Wn = _needed(k0[act], h[rows], hi[rows], W)
+            tau, V, first = _window(sub, k0[act], Wn, hi[rows])
+            group_best = lambda best, block=block, kb=kb, act=act: _group_best(best[block], kb)[act]  # noqa: E731
+            yield rows, sub, tau, V, np.minimum(first, Wn), group_best
+            k0[act] += Wn
+
+
 #: grid values per block of a scan's rows: a scan window's arrays then stay in the processor's
 #: cache (some 4 MB each), which two cores scanning side by side feel (docs/speed.md)
 BLOCK_CELLS = 500_000
@@ -101,47 +122,35 @@ def maximize(
     a row whose function is not wanted (left at -inf). Only the group's maximum is certified: the
     tolerance is relative to the group's largest size, and a row's interval is dropped as soon as it
     cannot beat the best value of the whole group (so a segment that holds no peak costs little);
-    the other rows' values are the lower values their own search reached.
+    the other rows' values are the lower values their own search reached. The scan runs in blocks
+    of whole groups (:func:`_scan_windows`), so that a window's arrays stay in the processor's cache.
     """
     if hasattr(fam, "curvature_step"):
         fam = fam.with_step(fam.curvature_step(eps))
     B, F = fam.shape
     hi = fam.duration if hi is None else np.asarray(hi, float)
     W = window_size(B, F, fam.lam.shape[1] if hasattr(fam, "lam") else 4)
-    h = fam.step
     best = np.full((B, F), -np.inf)
     best_t = np.zeros((B, F))
     scale = np.zeros((B, F))
     key = _group_keys(groups, B, F)
     cands = []
-    for block in _blocks(key, F * (W + 1)):  # (a group's scan does not depend on the other groups)
-        kb = key[block]
-        k0 = np.zeros(len(block))
-        while True:
-            act = np.flatnonzero(k0 * h[block] < hi[block])
-            if not len(act):
-                break
-            rows = block[act]
-            sub = fam.subset(rows)
-            Wn = _needed(k0[act], h[rows], hi[rows], W)
-            tau, V, first = _window(sub, k0[act], Wn, hi[rows])
-            last = np.minimum(first, Wn)
-            # the largest and least value over the points up to the end (one pass, compiled)
-            j, v, vmin = kernels.extremes(V, last)
-            better = v > best[rows]
-            best[rows] = np.where(better, v, best[rows])
-            best_t[rows] = np.where(better, tau[np.arange(len(rows))[:, None], j], best_t[rows])
-            scale[rows] = np.maximum(scale[rows], np.maximum(np.abs(v), np.abs(vmin)))
-            bnd = sub.grid_bound(tau, 2)
-            hw = tau[:, 1:] - tau[:, :-1]
-            thr = _group_best(best[block], kb)[act] + PEAK_RTOL * scale[rows]
-            # an interval is kept when max(g_a, g_b) + bound h^2 / 8 > thr (one compiled pass)
-            r, f, jj = kernels.intervals_above(V, last, bnd, hw, thr).T
-            if len(r):
-                cands.append(
-                    (rows[r], f, tau[r, jj], tau[r, jj + 1], V[r, f, jj], V[r, f, jj + 1], bnd[r, f, jj])
-                )
-            k0[act] += Wn
+    for rows, sub, tau, V, last, group_best in _scan_windows(fam, hi, key, W, F * (W + 1)):
+        # the largest and least value over the points up to the end (one pass, compiled)
+        j, v, vmin = kernels.extremes(V, last)
+        better = v > best[rows]
+        best[rows] = np.where(better, v, best[rows])
+        best_t[rows] = np.where(better, tau[np.arange(len(rows))[:, None], j], best_t[rows])
+        scale[rows] = np.maximum(scale[rows], np.maximum(np.abs(v), np.abs(vmin)))
+        bnd = sub.grid_bound(tau, 2)
+        hw = tau[:, 1:] - tau[:, :-1]
+        thr = group_best(best) + PEAK_RTOL * scale[rows]
+        # an interval is kept when max(g_a, g_b) + bound h^2 / 8 > thr (one compiled pass)
+        r, f, jj = kernels.intervals_above(V, last, bnd, hw, thr).T
+        if len(r):
+            cands.append(
+                (rows[r], f, tau[r, jj], tau[r, jj + 1], V[r, f, jj], V[r, f, jj + 1], bnd[r, f, jj])
+            )
     scale = _group_scale(scale, key)
     if cands:
         b, f, a, c, va, vc, bd = (np.concatenate(x) for x in zip(*cands))
@@ -277,69 +286,53 @@ def maximize_field(
     s2 = static[3] if static is not None else 0.0
     s4 = static[4] if static is not None else 0.0
     W = window_size(B, n * max(len(x), 1), fam.lam.shape[1] if hasattr(fam, "lam") else 4)
-    h = fam.step
     best = np.full((B, no), -np.inf)
     best_x, best_t = np.zeros((B, no)), np.zeros((B, no))
     scale = np.zeros((B, no))
     key = _group_keys(groups, B, no)
     cands = []
     hx = np.diff(x)
-    # (a group's scan does not depend on the other groups; the window's Q and its two bounds,
-    # (rows, n, W) each, are its largest arrays)
-    for block in _blocks(key, 3 * n * (W + 1)):
-        kb = key[block]
-        k0 = np.zeros(len(block))
-        while True:
-            act = np.flatnonzero(k0 * h[block] < hi[block])
-            if not len(act):
-                break
-            rows = block[act]
-            R = len(rows)
-            sub = fam.subset(rows)
-            Wn = _needed(k0[act], h[rows], hi[rows], W)
-            tau, Q, first = _window(sub, k0[act], Wn, hi[rows])
-            # sum_j Y0_j sup|Q_j''|, and the same for Y2 |Q|, Y4 |Q|, Y2 |Q''| (each (R, W))
-            Mtt, glob, x4, xtt = sub.field_bounds(tau, Y0, Y2, Y4)
-            ht2 = (tau[:, 1:] - tau[:, :-1]) ** 2
-            last = np.minimum(first, Wn)
-            # the largest |f| over the x lines at each instant (compiled, one pass over the window)
-            col, it, ix = kernels.field_columns(Yx, S, Q, last)
-            val = np.take_along_axis(col, it[:, :, None], axis=2)[:, :, 0].T  # (R, no)
-            better = val > best[rows]
-            best[rows] = np.where(better, val, best[rows])
-            best_x[rows] = np.where(better, x[ix.T], best_x[rows])
-            best_t[rows] = np.where(better, tau[np.arange(R)[:, None], it.T], best_t[rows])
-            scale[rows] = np.maximum(scale[rows], val)
-            tol = (_group_best(best[block], kb)[act] + PEAK_RTOL * scale[rows]).T  # (no, R)
-            # then the rectangles that may hold a peak: the time intervals first, with the global bound
-            # of f_xx (gxx), then the x intervals of those alone, with ever finer bounds of f_xx
-            gxx = glob[None] + (ws * s2)[:, None, None]
-            x4 = x4[None] + (ws * s4)[:, None, None]
-            ints, reals = kernels.field_candidates(
-                Yx, Yxx, S, Sxx, Q, col, last, tol, gxx, Mtt, x4, xtt, hx, ht2
-            )
-            if len(ints):
-                o, r, j, i = ints.T
-                cands.append(
-                    (
-                        o,
-                        rows[r],
-                        x[i],
-                        x[i + 1],
-                        tau[r, j],
-                        tau[r, j + 1],
-                        *reals.T,
-                        Mtt[r, j],
-                        Yx[i],
-                        Yx[i + 1],
-                        S[o, i],
-                        S[o, i + 1],
-                        Q[r, :, j],
-                        Q[r, :, j + 1],
-                        ws[o],
-                    )
+    # (the window's Q, (rows, n, W), is its largest array)
+    for rows, sub, tau, Q, last, group_best in _scan_windows(fam, hi, key, W, 3 * n * (W + 1)):
+        R = len(rows)
+        # sum_j Y0_j sup|Q_j''|, and the same for Y2 |Q|, Y4 |Q|, Y2 |Q''| (each (R, W))
+        Mtt, glob, x4, xtt = sub.field_bounds(tau, Y0, Y2, Y4)
+        ht2 = (tau[:, 1:] - tau[:, :-1]) ** 2
+        # the largest |f| over the x lines at each instant (compiled, one pass over the window)
+        col, it, ix = kernels.field_columns(Yx, S, Q, last)
+        val = np.take_along_axis(col, it[:, :, None], axis=2)[:, :, 0].T  # (R, no)
+        better = val > best[rows]
+        best[rows] = np.where(better, val, best[rows])
+        best_x[rows] = np.where(better, x[ix.T], best_x[rows])
+        best_t[rows] = np.where(better, tau[np.arange(R)[:, None], it.T], best_t[rows])
+        scale[rows] = np.maximum(scale[rows], val)
+        tol = (group_best(best) + PEAK_RTOL * scale[rows]).T  # (no, R)
+        # then the rectangles that may hold a peak: the time intervals first, with the global bound
+        # of f_xx (gxx), then the x intervals of those alone, with ever finer bounds of f_xx
+        gxx = glob[None] + (ws * s2)[:, None, None]
+        x4 = x4[None] + (ws * s4)[:, None, None]
+        ints, reals = kernels.field_candidates(Yx, Yxx, S, Sxx, Q, col, last, tol, gxx, Mtt, x4, xtt, hx, ht2)
+        if len(ints):
+            o, r, j, i = ints.T
+            cands.append(
+                (
+                    o,
+                    rows[r],
+                    x[i],
+                    x[i + 1],
+                    tau[r, j],
+                    tau[r, j + 1],
+                    *reals.T,
+                    Mtt[r, j],
+                    Yx[i],
+                    Yx[i + 1],
+                    S[o, i],
+                    S[o, i + 1],
+                    Q[r, :, j],
+                    Q[r, :, j + 1],
+                    ws[o],
                 )
-            k0[act] += Wn
+            )
 
     def shape_at(xs):
         """Y(x) and s(x) at the points xs (each distinct x once: splits share their x lines)."""
