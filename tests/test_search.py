@@ -615,3 +615,157 @@ def test_searches_in_blocks_find_the_values_of_one_search_bit_for_bit(damped, mo
         runs.append((*one, *field))
     for a, b in zip(*runs):
         np.testing.assert_array_equal(a, b)
+
+
+def _polished_maxima(fam, n=100_001, near=1e-4):
+    """Each function's maximum to roundoff: every local maximum of a dense sample within ``near``
+    of its top (of the function's scale), polished by bounded Brent (scipy) on its two grid cells."""
+    from scipy.optimize import minimize_scalar
+
+    t, v = dense(fam, n)
+    B, F, _ = v.shape
+    out = np.empty((B, F))
+    for b in range(B):
+        for f in range(F):
+            g = v[b, f]
+            scale = np.abs(g).max()
+            k = np.flatnonzero(g >= g.max() - near * scale)
+            best = g.max()
+            for i in k:
+                lo, hi = t[b, max(i - 1, 0)], t[b, min(i + 1, n - 1)]
+                res = minimize_scalar(
+                    lambda s, b=b, f=f: -fam.point_values(np.array([b]), np.array([f]), np.array([s]), 0)[0],
+                    bounds=(lo, hi),
+                    method="bounded",
+                    options={"xatol": 1e-13},
+                )
+                best = max(best, -res.fun)
+            out[b, f] = best
+    return out, np.abs(v).max(axis=2)
+
+
+@pytest.mark.parametrize("windows", ["one", "many"])
+@pytest.mark.parametrize("seed", [1, 2])
+def test_maximum_is_the_polished_peak_to_its_certified_tolerance(seed, windows, monkeypatch):
+    """The 1-D search's maxima against each function's peaks polished by scipy's bounded Brent: never
+    below by more than PEAK_RTOL of the function's scale (what the search certifies), never above by
+    more than roundoff; with one scan window per row and with windows of 3 grid intervals (as large
+    batches scan), so no interval between windows is skipped."""
+    import hoistdyn.engine.search as search
+
+    rng = np.random.default_rng(seed)
+    fam = random_family(rng, 6, 4, damped=seed != 2)
+    if windows == "many":
+        monkeypatch.setattr(search, "window_size", lambda *args, **kwargs: 3)
+    val, _ = maximize(fam)
+    ref, scale = _polished_maxima(fam)
+    assert np.all(val >= ref - search.PEAK_RTOL * scale)
+    assert np.all(val <= ref + 1e-12 * scale)
+
+
+def test_field_maxima_in_small_windows_equal_those_in_one(monkeypatch):
+    """The field search scanning windows of 3 grid intervals (as a large batch does) finds the same
+    maxima as with one window per row: no interval between windows is skipped."""
+    import hoistdyn.engine.search as search
+
+    rng = np.random.default_rng(9)
+    n, L = 4, 10.0
+    fam = random_family(rng, 8, n)
+    shapes, norms = sine_modes(np.arange(1, n + 1) * np.pi / L)
+    x = np.linspace(0, L, 17)
+    one = maximize_field(fam, shapes, norms, x, [False])[0]
+    monkeypatch.setattr(search, "window_size", lambda *args, **kwargs: 3)
+    many = maximize_field(fam, shapes, norms, x, [False])[0]
+    np.testing.assert_allclose(many, one, rtol=1e-10)
+
+
+def test_the_refinement_shares_a_slope_only_within_one_function():
+    """Neighbouring candidate intervals of one function share their common point's slope; two
+    functions' intervals that meet at one time must not: the refinement gives the same maxima to
+    the last bit whichever order the two come in."""
+    import hoistdyn.engine.search as search
+
+    rng = np.random.default_rng(4)
+    fam = random_family(rng, 1, 2, damped=False)
+    T = fam.duration[0]
+    a = np.array([0.0, 0.5 * T])
+    c = np.array([0.5 * T, T])
+    b, f = np.zeros(2, int), np.array([0, 1])  # f0 on [0, T/2], then f1 on [T/2, T]
+    runs = []
+    for order in ([0, 1], [1, 0]):
+        o = np.array(order)
+        va = fam.point_values(b[o], f[o], a[o], 0)
+        vc = fam.point_values(b[o], f[o], c[o], 0)
+        best = np.full((1, 2), -np.inf)
+        best[0, f[o]] = np.maximum(va, vc)
+        best_t = np.zeros((1, 2))
+        bd = fam.bound(b[o], f[o], a[o], c[o], 2)
+        scale = np.abs(best) + 1.0
+        key = search._group_keys(None, 1, 2)
+        search._refine_1d(fam, best, best_t, scale, key, b[o], f[o], a[o], c[o], va, vc, bd)
+        runs.append((best, best_t))
+    np.testing.assert_array_equal(runs[0][0], runs[1][0])
+    np.testing.assert_array_equal(runs[0][1], runs[1][1])
+
+
+def test_maximum_of_a_drifting_cosine_is_its_last_crest(monkeypatch):
+    """5 + cos(w t + phi) + d t has crests of nearly one height, the highest the last in [0, T] (or
+    an end): at t_k = (2 pi k + asin(d / w) - phi) / w, of value 5 + sqrt(1 - (d / w)^2) + d t_k.
+    The 1-D search must find it to PEAK_RTOL of the scale with one scan window per row and with
+    windows of 3 intervals (a crest in an interval the scan skipped would leave a lower crest,
+    1e-7 below; the constant makes the scan's step no fraction of the period, so the grid meets
+    each crest elsewhere)."""
+    import hoistdyn.engine.search as search
+
+    rng = np.random.default_rng(12)
+    B, d = 60, 1e-5
+    w, phi = rng.uniform(50.0, 300.0, B), rng.uniform(0.0, 2 * np.pi, B)
+    T = rng.uniform(1.0, 3.0, B)
+    poly = np.stack([np.full(B, 5.0), np.full(B, d)], axis=1)[:, None]
+    fam = ExpPolyFamily((1j * w)[:, None], np.exp(1j * phi)[:, None, None], poly, T)
+    k = np.floor((w * T + phi - np.arcsin(d / w)) / (2 * np.pi))
+    t_last = (2 * np.pi * k + np.arcsin(d / w) - phi) / w
+    crest = 5 + np.sqrt(1 - (d / w) ** 2) + d * t_last
+    ref = np.maximum.reduce([crest, 5 + np.cos(phi), 5 + np.cos(w * T + phi) + d * T])
+    for windows in ("one", "many"):
+        if windows == "many":
+            monkeypatch.setattr(search, "window_size", lambda *args, **kwargs: 3)
+        val, _ = maximize(fam)
+        np.testing.assert_allclose(val[:, 0], ref, rtol=0, atol=6 * search.PEAK_RTOL)
+
+
+def test_the_refinement_keeps_every_interval_its_first_level_keeps():
+    """The 1-D refinement drops, before it starts, the intervals whose h^2 bound cannot beat their
+    group's best: its maxima must equal, to the last bit, those of the compiled refinement given
+    every interval, on a grid 16 times finer than the scan's (the intervals holding the peaks then
+    have bounds of 1e-5 to 1e-4 of a function's scale above its best, near that threshold)."""
+    import hoistdyn.engine.search as search
+    from hoistdyn.engine import peaks
+
+    rng = np.random.default_rng(13)
+    fam = random_family(rng, 2, 2)
+    fine = fam.with_step(fam.step / 16)
+    n = np.ceil(fine.duration / fine.step).astype(int)
+    B, F = fam.shape
+    rows = [(b, f, j) for b in range(B) for f in range(F) for j in range(n[b])]
+    b, f, j = (np.array(x) for x in zip(*rows))
+    a = np.minimum(j * fine.step[b], fine.duration[b])
+    c = np.minimum((j + 1) * fine.step[b], fine.duration[b])
+    va, vc = fine.point_values(b, f, a, 0), fine.point_values(b, f, c, 0)
+    bd = fine.bound(b, f, a, c, 2)
+    key = search._group_keys(None, B, F)
+    start = np.full((B, F), -np.inf)
+    np.maximum.at(start, (b, f), np.maximum(va, vc))
+    scale = np.abs(start) + 1e-300
+    runs = []
+    for direct in (False, True):
+        best, best_t = start.copy(), np.zeros((B, F))
+        if direct:  # every interval, as the refinement's first level sees them
+            b4 = fine.bound(b, f, a, c, 4)
+            args = (va, vc, bd, b4, True, search.PEAK_RTOL, search.TTOL, search.MAX_LEVELS)
+            peaks.refine(fine, best, best_t, scale, key, b, f, a, c, *args)
+        else:
+            search._refine_1d(fine, best, best_t, scale, key, b, f, a, c, va, vc, bd)
+        runs.append((best, best_t))
+    np.testing.assert_array_equal(runs[0][0], runs[1][0])
+    np.testing.assert_array_equal(runs[0][1], runs[1][1])
