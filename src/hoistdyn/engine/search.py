@@ -76,7 +76,11 @@ def _scan_windows(fam, hi: NDArray, key: NDArray, W: int, cells_per_row: int):
             sub = fam.subset(rows)
             Wn = _needed(k0[act], h[rows], hi[rows], W)
             tau, V, first = _window(sub, k0[act], Wn, hi[rows])
-            group_best = lambda best, block=block, kb=kb, act=act: _group_best(best[block], kb)[act]  # noqa: E731
+
+            def group_best(best, block=block, kb=kb, act=act):
+                """This window's rows' group bests in ``best`` (B, F), their groups' scan so far."""
+                return _group_best(best[block], kb)[act]
+
             yield rows, sub, tau, V, np.minimum(first, Wn), group_best
             k0[act] += Wn
 
