@@ -34,15 +34,15 @@ def test_a_run_after_compile_kernels_compiles_nothing(tmp_path):
     stats = json.loads(out.stdout.splitlines()[-1])
     assert {name: miss for name, (_, miss) in stats.items() if miss} == {}
     loaded = {name for name, (hit, _) in stats.items() if hit}
-    # every kernel but the cubic peak's helper of the tests (hermite_max) runs in these runs
-    assert loaded == set(stats) - {"_hermite_maxima"}
+    # every registered kernel runs in these runs
+    assert loaded == set(stats)
     assert len(list(tmp_path.rglob("*.nbi"))) >= len(stats)
 
 
 def test_every_kernel_python_calls_is_registered_once_with_its_types():
     precompile._registered()
     names = [d.py_func.__name__ for d, _ in _compiled.KERNELS]
-    assert len(names) == len(set(names)) == 21
+    assert len(names) == len(set(names)) == 20
     assert _compiled.argument_types("c2 f i ?")[1:] == (
         _compiled.nbtypes.float64,
         _compiled.nbtypes.int64,

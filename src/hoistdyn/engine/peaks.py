@@ -212,7 +212,7 @@ def _polish(kind, lam, w, p, kn, koff, cf, poff, step, best, best_t, hi, b, f, s
         best[bi, fi], best_t[bi, fi] = v, t
 
 
-@kernel("f1 f1 f1 f1 f1")
+@njit(**_JIT)  # (for the tests alone: no run calls it, so compile_kernels leaves it out)
 def _hermite_maxima(va, vc, da, dc, h):
     out, where = np.empty(len(va)), np.empty(len(va))
     for i in range(len(va)):
