@@ -487,21 +487,15 @@ def test_field_bounds_are_the_grid_bounds_weighted_by_the_shapes_norms(B, n, m, 
 
 
 def _bound_reference(fam, b, f, lo, hi, order):
-    """The NumPy bound the kernel replaced (ExpPolyFamily.bound before it)."""
-    from math import factorial
-
-    from hoistdyn.engine.expoly import poly_derivative, poly_values
+    """The NumPy bound the kernel replaced (ExpPolyFamily.bound before it): the oscillating terms'
+    magnitudes, grown at the interval's worse end, and the polynomial part's Taylor sum."""
+    from hoistdyn.engine.expoly import poly_derivative
 
     mag = (np.abs(fam.w) * (np.abs(fam.lam) ** order)[:, None, :])[b, f]
     if np.any(fam.lam.real != 0):
         lr = fam.lam.real[b]
         mag = mag * np.exp(np.maximum(lr * lo[:, None], lr * hi[:, None]))
-    osc = mag.sum(axis=1)
-    h = hi - lo
-    for i in range(fam.p.shape[-1] - order):
-        c = poly_values(poly_derivative(fam.p, order + i)[b, f], lo)
-        osc = osc + np.abs(c) * (h**i / factorial(i))
-    return osc
+    return mag.sum(axis=1) + _poly_abs_bound_reference(poly_derivative(fam.p, order)[b, f], lo, hi)
 
 
 @settings(max_examples=40, deadline=None)
