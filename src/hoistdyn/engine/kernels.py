@@ -134,20 +134,23 @@ def _poly_bound(p, lo, hi, order):
     return out
 
 
+@njit(inline="always", **_JIT)
+def _bound(lam, w, p, r, f, lo, hi, k):
+    """An upper bound of |g_rf^(k)| on [lo, hi]: the polynomial part's Taylor bound, and
+    sum_j |w_j| |lam_j|^k exp(max(Re lam_j t) at the ends)."""
+    out = _taylor_bound(p, r, f, lo, hi, k)
+    for j in range(lam.shape[1]):
+        lj = lam[r, j]
+        out += abs(w[r, f, j]) * abs(lj) ** k * math.exp(max(lj.real * lo, lj.real * hi))
+    return out
+
+
 @kernel("c2 c3 f3 i1 i1 f1 f1 i")
 def _bounds(lam, w, p, b, f, lo, hi, order):
-    """sup |g_{b f}^(order)| on [lo, hi] for each (case, function, interval) n (N,):
-    sum_m |w_m| |lam_m|^order exp(max(Re lam_m t) at the ends) + the polynomial part's Taylor bound."""
+    """:func:`_bound` of g_{b f}^(order) on [lo, hi] for each (case, function, interval) n (N,)."""
     out = np.empty(len(b))
     for n in range(len(b)):
-        bn, fn = b[n], f[n]
-        osc = 0.0
-        for k in range(lam.shape[1]):
-            lk = lam[bn, k]
-            lr = lk.real
-            grow = math.exp(max(lr * lo[n], lr * hi[n])) if lr != 0 else 1.0
-            osc += abs(w[bn, fn, k]) * abs(lk) ** order * grow
-        out[n] = osc + _taylor_bound(p, bn, fn, lo[n], hi[n], order)
+        out[n] = _bound(lam, w, p, b[n], f[n], lo[n], hi[n], order)
     return out
 
 

@@ -27,7 +27,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from .._compiled import _JIT, _real, kernel
-from .kernels import _0, _1, _2, _grid_row, _poly, _taylor_bound
+from .kernels import _0, _1, _2, _bound, _grid_row, _poly, _taylor_bound
 from .search import MAX_LEVELS, RTOL, TTOL
 
 #: grids on which the interval bound is this fraction of a function's size (the roots do not depend on it)
@@ -81,16 +81,6 @@ def _value(lam, w, p, r, f, t, k):
         for _ in range(k):
             e *= lj
         out += e.real
-    return out
-
-
-@njit(inline="always", **_JIT)
-def _bound(lam, w, p, r, f, lo, hi, k):
-    """An upper bound of |g_f^(k)| on [lo, hi]."""
-    out = _taylor_bound(p, r, f, lo, hi, k)
-    for j in range(lam.shape[1]):
-        lj = lam[r, j]
-        out += abs(w[r, f, j]) * abs(lj) ** k * math.exp(max(lj.real * lo, lj.real * hi))
     return out
 
 
