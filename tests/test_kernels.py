@@ -7,11 +7,14 @@ products and run Horner on the derivative's coefficients. Agreement is to roundo
 function's size for points, 1e-11 on grids of 3,000 steps (the products' rounding grows as i eps).
 """
 
+import numba
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from hoistdyn import _compiled
+from hoistdyn._compiled import pieces_before
 from hoistdyn.engine import kernels
 from hoistdyn.engine.expoly import ExpPolyFamily
 
@@ -320,10 +323,9 @@ def test_each_kernel_is_compiled_for_one_argument_type_only():
     for the event search's kernels, so a second type would double a first run's compile time.
     Checked over every version this process has compiled or loaded so far (in a full run, those of
     all the tests before it on this worker)."""
-    import numba
-
     import hoistdyn.engine.peaks as peaks
     import hoistdyn.engine.rise as rise
+    import hoistdyn.model.beam as beam
     from hoistdyn._compiled import _complex, _index, _real
 
     fixed = np.arange(3.0)
@@ -337,9 +339,9 @@ def test_each_kernel_is_compiled_for_one_argument_type_only():
     rise.first_rise(fam, np.zeros((B, 1)), np.ones(B))
     fam.point_values(np.zeros(1, int), np.zeros(1, int), np.zeros(1), 0)
     # (the nested functions too: an int literal or an array view where others pass an array would
-    # compile one of them once more; kernels._0, _1, _2 and views stand in for those)
+    # compile one of them once more; _compiled._0, _1, _2 and views stand in for those)
     seen = 0
-    for module in (rise, kernels, peaks):
+    for module in (rise, kernels, peaks, _compiled, beam):
         for name, f in vars(module).items():
             if not isinstance(f, numba.core.registry.CPUDispatcher):
                 continue
@@ -349,6 +351,28 @@ def test_each_kernel_is_compiled_for_one_argument_type_only():
             if name != "_grown":  # (grown for int64 and float64 tables alike)
                 assert len(f.signatures) <= 1, (name, f.signatures)
     assert seen >= 2  # (first_rise and points ran above)
+
+
+@numba.njit
+def _pieces_before(knots, lo, hi, t):
+    return pieces_before(knots, lo, hi, t)  # (a nested kernel: Python calls it through this)
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    st.lists(st.sampled_from([-2.0, 0.0, 0.5, 1.0, 1.0, 3.0, 1e300]), max_size=9),
+    st.integers(0, 9),
+    st.integers(0, 9),
+    st.sampled_from([-np.inf, -3.0, 0.0, 0.25, 0.5, 1.0, 2.0, 3.0, 1e300, np.inf, np.nan]),
+)
+def test_pieces_before_is_searchsorted_right_less_one(knots, lo, hi, t):
+    """The bisection that replaced np.searchsorted(side="right") - 1 in the kernels (a fifth of a
+    second of compiling in every process): on sorted knots with repeats, any sub-range, t at a knot,
+    between, beyond either end, infinite or NaN."""
+    knots = np.sort(np.array(knots, float))
+    lo, hi = min(lo, len(knots)), min(max(lo, hi), len(knots))
+    want = np.searchsorted(knots[lo:hi], t, side="right") - 1
+    assert _pieces_before(knots, np.int64(lo), np.int64(hi), t) == want
 
 
 def _largest_by_key_reference(keys, values):

@@ -11,7 +11,9 @@ import numpy as np
 from numba import njit
 from numba.core import types as nbtypes
 
-_JIT = {"nogil": True, "cache": True, "fastmath": False}
+# (no_cfunc_wrapper: no kernel is passed as a first-class function, so the C wrapper that would
+# need is not compiled)
+_JIT = {"nogil": True, "cache": True, "fastmath": False, "no_cfunc_wrapper": True}
 
 # The wrappers give each kernel one argument type (int64 indices, float64 times, complex128
 # exponents, contiguous and writeable: Numba types a read-only array apart), so Numba compiles,
@@ -29,6 +31,32 @@ def _real(a) -> np.ndarray:
 
 def _complex(a) -> np.ndarray:
     return np.require(a, np.complex128, _ONE_LAYOUT)
+
+
+def nested(function):
+    """A kernel that only other kernels call: compiled with :data:`_JIT`, without the wrapper that
+    Python would call it through (that wrapper is a tenth of a first run's compiling)."""
+    return njit(**_JIT, no_cpython_wrapper=True)(function)
+
+
+# Orders and counts passed to a nested function as these, not as int literals: Numba would compile
+# that function once more for each literal value it meets (seconds of a first run's compiling).
+_0, _1, _2 = np.int64(0), np.int64(1), np.int64(2)
+
+
+@nested
+def pieces_before(knots, lo, hi, t):
+    """The number of knots[lo:hi] (ascending) at or before t, less one: the piece that holds t, as
+    ``np.searchsorted(knots[lo:hi], t, side="right") - 1`` (NaN t after every knot). A bisection
+    written out, for NumPy's searchsorted takes half a second to compile in every process."""
+    a, b = lo, hi
+    while a < b:
+        mid = (a + b) >> 1
+        if t < knots[mid]:
+            b = mid
+        else:
+            a = mid + 1
+    return a - lo - 1
 
 
 #: every kernel that Python calls, with the argument types its wrapper gives it (:func:`kernel`);

@@ -19,14 +19,10 @@ import math
 import numpy as np
 from numba import njit
 
-from .._compiled import _JIT, _complex, _index, _real, kernel
-
-# Orders and counts passed to a nested function as these, not as int literals: Numba would compile
-# that function once more for each literal value it meets (seconds of a first run's compiling).
-_0, _1, _2 = np.int64(0), np.int64(1), np.int64(2)
+from .._compiled import _JIT, _0, _complex, _index, _real, kernel, nested
 
 
-@njit(**_JIT)
+@nested
 def _poly(p, b, f, t, k):
     """k-th derivative of the polynomial p[b, f] at t (Horner on the derivative's coefficients)."""
     acc = 0.0
@@ -38,7 +34,7 @@ def _poly(p, b, f, t, k):
     return acc
 
 
-@njit(**_JIT)
+@nested
 def _point(lam, w, p, b, f0, G, t, orders, out):
     """g_{b, f0 + g}^(k)(t) for each order k of ``orders`` and g < G into out[q, g], from one
     exponential per exponent (the one evaluation at a point: :func:`_points` and the compiled
@@ -71,7 +67,7 @@ def _points(lam, w, p, b, f, tau, orders):
     return out
 
 
-@njit(**_JIT)
+@nested
 def _grid_row(lam, w, p, r, start, h, count, out, er, ei, t):
     """g of every function of case r at t_i = start + i h, i = 0 .. count - 1, into out[:, :count]
     (and t_i into t; er, ei: (m, >= count) scratch). The exponentials advance by one complex product
@@ -163,7 +159,7 @@ def _field_bounds(lam, w, poly0, poly2, Y0, Y2, Y4, tau):
     R, n, m = w.shape
     W = tau.shape[1] - 1
     Mtt, glob, x4, xtt = np.empty((R, W)), np.empty((R, W)), np.empty((R, W)), np.empty((R, W))
-    grow = np.ones(m)
+    grow = np.empty(m)
     for r in range(R):
         damped = False
         for k in range(m):
@@ -201,7 +197,8 @@ def _extremes(V, last):
     largest value (the first of equals; the first NaN, as np.argmax), the largest and the least
     value (NaN if any is)."""
     R, F, _ = V.shape
-    j = np.zeros((R, F), np.int64)
+    j = np.empty((R, F), np.int64)
+    j[:] = 0
     hi, lo = np.empty((R, F)), np.empty((R, F))
     for r in range(R):
         for f in range(F):
@@ -229,11 +226,23 @@ def _top(a, b):
     return a if a >= b else b
 
 
+@nested
+def _key_count(keys):
+    """1 + the largest key, 0 if none is >= 0 (a loop: NumPy's max() alone takes a third of a second
+    to compile)."""
+    n = 0
+    for k in keys:
+        if k >= n:
+            n = k + 1
+    return n
+
+
 @kernel("i1 f1")
 def _largest_by_key(keys, values):
     """Index of the largest of ``values`` for each distinct key (>= 0), in the keys' ascending order;
     among equal values the last in order, NaN above every number (as a stable sort puts it)."""
-    best = np.full(keys.max() + 1 if len(keys) else 0, -1, np.int64)
+    best = np.empty(_key_count(keys), np.int64)
+    best[:] = -1
     for i in range(len(keys)):
         k = keys[i]
         j = best[k]
@@ -257,7 +266,8 @@ def _largest_by_key(keys, values):
 def _group_max(values, keys, elsewhere):
     """The largest of ``values`` over each entry's key (NaN if any is, as np.maximum), ``elsewhere``
     where the key is < 0."""
-    top = np.full(keys.max() + 1 if len(keys) else 0, -np.inf)
+    top = np.empty(_key_count(keys))
+    top[:] = -np.inf
     for i in range(len(keys)):
         k = keys[i]
         if k >= 0:
@@ -270,7 +280,7 @@ def _group_max(values, keys, elsewhere):
     return out
 
 
-@njit(**_JIT)
+@nested
 def _grown(a, cap):
     """a (K, c) copied into the first rows of a new (cap, c) array (element by element: a slice
     assignment would compile Numba's shape-mismatch error path, seconds of compile time)."""
@@ -313,7 +323,8 @@ def _box_widths(f, fx, fxx, ft, ftt, fxt, room, dl, reach, T0, M30, M21, M12, M0
     limit less f, dl the sliver at a knot, reach the x room to the next knot, M_ab (P,) the
     third-derivative bounds; rx = reach lad[i], rt = T0 lad[j] as in the NumPy ladder it replaces."""
     P, S = f.shape[0], len(lad)
-    R = np.zeros((P, 2, S))
+    R = np.empty((P, 2, S))
+    R[:] = 0
     for p in range(P):
         for sd in range(2):
             side = -1.0 if sd == 0 else 1.0
@@ -338,7 +349,7 @@ def _box_widths(f, fx, fxx, ft, ftt, fxt, room, dl, reach, T0, M30, M21, M12, M0
     return R
 
 
-@njit(**_JIT)
+@nested
 def _abs_field(Y, s, Q, r, t, i):
     """|Y_i . Q[r, :, t] + s_i|: the field at x line i and grid point t of row r."""
     acc = 0.0
@@ -356,9 +367,12 @@ def _field_columns(Y, S, Q, last):
     points (the loops over the points innermost, where they vectorise)."""
     no, nx = S.shape
     R, n, T = Q.shape
-    col = np.zeros((no, R, T))
-    it = np.zeros((no, R), np.int64)
-    ix = np.zeros((no, R), np.int64)
+    col = np.empty((no, R, T))
+    col[:] = 0
+    it = np.empty((no, R), np.int64)
+    it[:] = 0
+    ix = np.empty((no, R), np.int64)
+    ix[:] = 0
     base = np.empty(T)
     for r in range(R):
         cnt = last[r] + 1
@@ -467,8 +481,10 @@ def _readouts(E0, E1, E2, D, psi, lam, amp, poly):
     B, F, nz = E0.shape
     m, P = lam.shape[1], poly.shape[2]
     Pw = max(P, D.shape[2])
-    w = np.zeros((B, F, m), np.complex128)
-    p = np.zeros((B, F, Pw))
+    w = np.empty((B, F, m), np.complex128)
+    w[:] = 0
+    p = np.empty((B, F, Pw))
+    p[:] = 0
     for b in range(B):
         for f in range(F):
             for j in range(m):

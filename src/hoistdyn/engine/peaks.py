@@ -21,19 +21,28 @@ import math
 import numpy as np
 from numba import njit
 
-from .._compiled import _JIT, _index, _real, kernel
-from .kernels import _1, _point, _top
+from .._compiled import _JIT, _0, _1, _2, _index, _real, kernel, nested, pieces_before
+from .kernels import _point, _top
 
 EXPPOLY, CUBICS = 0, 1
 
 
-@njit(**_JIT)
+@nested
+def _order_range(first, count):
+    """The derivative orders first .. first + count - 1 (int64), as np.arange but without its
+    compiling."""
+    out = np.empty(count, np.int64)
+    for i in range(count):
+        out[i] = first + i
+    return out
+
+
+@nested
 def _cubic(kn, koff, cf, poff, b, f, t, order):
     """g^(order)(t) of function f of case b, a piecewise cubic (Taylor coefficients per piece)."""
     k0, n = koff[b], poff[b + 1] - poff[b]
     # the piece: the last knot at or before t (clipped to the pieces)
-    j = np.searchsorted(kn[k0 : koff[b + 1]], t, side="right") - 1
-    j = min(max(j, 0), n - 1)
+    j = min(max(pieces_before(kn, k0, koff[b + 1], t), 0), n - 1)
     u = t - kn[k0 + j]
     c = cf[f, poff[b] + j]
     fact = (1.0, 1.0, 2.0, 6.0)
@@ -43,7 +52,7 @@ def _cubic(kn, koff, cf, poff, b, f, t, order):
     return out
 
 
-@njit(**_JIT)
+@nested
 def _orders(kind, lam, w, p, kn, koff, cf, poff, b, f, t, orders, out):
     """g^(k)(t) of function f of case b for each order k of ``orders`` into out[q, 0]."""
     if kind == CUBICS:
@@ -118,13 +127,14 @@ def _refine(
     for i in range(key.shape[0]):
         for j in range(key.shape[1]):
             G = max(G, key[i, j] + 1)
-    gtop = np.full(G, -np.inf)
+    gtop = np.empty(G)
+    gtop[:] = -np.inf
     for i in range(key.shape[0]):
         for j in range(key.shape[1]):
             if key[i, j] >= 0 and best[i, j] > gtop[key[i, j]]:
                 gtop[key[i, j]] = best[i, j]
     jet = np.empty((2, 1))
-    value, value_slope = np.zeros(1, np.int64), np.arange(2)
+    value, value_slope = _order_range(_0, _1), _order_range(_0, _2)
     N = len(b)
     da, dc = np.empty(N), np.empty(N)
     if hermite:
@@ -195,7 +205,7 @@ def _polish(kind, lam, w, p, kn, koff, cf, poff, step, best, best_t, hi, b, f, s
     """Newton on g' = 0 from best_t[b, f] of each listed function, each step capped at the grid step
     and kept within [0, hi[b]] if it does not lower g; best, best_t updated in place."""
     d, v0 = np.empty((2, 1)), np.empty((1, 1))
-    slope_curvature, value = np.arange(1, 3), np.zeros(1, np.int64)
+    slope_curvature, value = _order_range(_1, _2), _order_range(_0, _1)
     for i in range(len(b)):
         bi, fi = b[i], f[i]
         t, v = best_t[bi, fi], best[bi, fi]

@@ -26,8 +26,8 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-from .._compiled import _JIT, _real, kernel
-from .kernels import _0, _1, _2, _bound, _grid_row, _poly, _taylor_bound
+from .._compiled import _JIT, _0, _1, _2, _real, kernel, nested
+from .kernels import _bound, _grid_row, _poly, _taylor_bound
 from .search import MAX_LEVELS, RTOL, TTOL
 
 #: grids on which the interval bound is this fraction of a function's size (the roots do not depend on it)
@@ -87,9 +87,12 @@ def _value(lam, w, p, r, f, t, k):
 @kernel("c2 c3 f3 f1 f i")
 def _tie_starts(lam, w, p, step, rtol, orders):
     B, F = w.shape[0], w.shape[1]
-    out = np.zeros((B, F // 2))
-    start = np.zeros(F)
-    neg = np.zeros(F, np.bool_)
+    out = np.empty((B, F // 2))
+    out[:] = 0
+    start = np.empty(F)
+    start[:] = 0
+    neg = np.empty(F, np.bool_)
+    neg[:] = 0
     for r in range(B):
         h = step[r]
         for f in range(F):
@@ -126,7 +129,7 @@ def start_after_ties(fam, rtol: float = 1e-9, orders: int = 4) -> NDArray:
     return _tie_starts(fam.lam, fam.w, fam.p, _real(fam.step), float(rtol), int(orders))
 
 
-@njit(**_JIT)
+@nested
 def _newton(lam, w, p, r, f, lo, hi, h, ttol):
     """The root of g_f increasing on [lo, hi] (g(lo) < 0 <= g(hi)): Newton kept in the bracket."""
     x = hi
@@ -151,7 +154,7 @@ def _push(stack, n, a, b, va0, va1, vb0, vb1, depth):
     row[0], row[1], row[2], row[3], row[4], row[5], row[6] = a, b, va0, va1, vb0, vb1, depth
 
 
-@njit(**_JIT)
+@nested
 def _resolve(lam, w, p, a2, r, f0, a, b, va0, va1, vb0, vb1, stack, scale, h, rtol, ttol):
     """The first root of min(g_f0, g_f0+1) in [a, b] (values at the ends given), or inf: split depth
     first, left half first, at most len(stack) - 1 times (``stack``: (levels + 1, 7) scratch)."""
@@ -195,7 +198,8 @@ def _resolve(lam, w, p, a2, r, f0, a, b, va0, va1, vb0, vb1, stack, scale, h, rt
 def _first_rise(lam, w, p, step, lo, hi, rtol, ttol, levels, w0, w1):
     B, F = w.shape[0], w.shape[1]
     E = F // 2
-    out = np.full((B, E), np.inf)
+    out = np.empty((B, E))
+    out[:] = np.inf
     V = np.empty((F, w1 + 1))
     tau = np.empty(w1 + 1)
     scale = np.empty(F)

@@ -23,7 +23,8 @@ def _series(Minv, Kr, Cr, fr, r0, r1, t, order, T):
     B, nr = r0.shape
     nz = T.shape[1]
     count = max(order + 1, 2)
-    out = np.zeros((B, count, nz))
+    out = np.empty((B, count, nz))
+    out[:] = 0
     r = np.empty((count, nr))
     rhs = np.empty(nr)
     for b in range(B):
@@ -66,7 +67,8 @@ def _first_signs(E0, E1, E2, D, series, weight, rtol):
     :func:`first_signs`. g^(k) = sum_d E_d z^(k + d) + k! D_k; weight (R, K + 1) = tau^k / k!."""
     R, F, nz = E0.shape
     K1 = weight.shape[1]
-    out = np.zeros((R, F))
+    out = np.empty((R, F))
+    out[:] = 0
     g = np.empty(K1)
     mag = np.empty(K1)
     fact = (1.0, 1.0, 2.0)

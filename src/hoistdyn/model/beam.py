@@ -21,7 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import brentq
 
-from .._compiled import _index, _real, kernel
+from .._compiled import _0, _index, _real, kernel, pieces_before
 
 #: segments shorter than this (of the span) take the Krylov basis: the exponential one degenerates
 SHORT_SEGMENT = 0.05
@@ -73,7 +73,7 @@ def _modes_at(nodes, betas, coeffs, xi, orders):
     last = len(nodes) - 2
     for p in range(N):
         x = min(max(xi[p], 0.0), 1.0)
-        k = min(max(np.searchsorted(nodes, x, side="right") - 1, 0), last)
+        k = min(max(pieces_before(nodes, _0, len(nodes), x), 0), last)
         s, Lk = x - nodes[k], nodes[k + 1] - nodes[k]
         for j in range(n):
             b = betas[j]
