@@ -1,42 +1,58 @@
-"""The kernels compiled ahead, side by side on worker processes (hoistdyn.compile_kernels): each is
-compiled once, with the argument types its wrapper gives it, and a run afterwards compiles nothing."""
+"""The kernels compiled ahead, side by side in this process and forked helpers
+(hoistdyn.compile_kernels): each is compiled once, with the argument types its wrapper gives it, and
+a run afterwards compiles nothing."""
 
 import json
 import os
 import subprocess
 import sys
+import time
 
 import hoistdyn as hd
 from hoistdyn import _compiled
 from hoistdyn.engine import precompile
 
 _AFTER = """
-import json, warnings
+import json, sys, warnings
 import hoistdyn as hd
 from hoistdyn import _compiled
+from hoistdyn.engine import precompile
 warnings.simplefilter("ignore")
-hd.compile_kernels()
+def misses():
+    return {d.py_func.__name__: sum(d.stats.cache_misses.values()) for d, _ in _compiled.KERNELS}
+precompile._registered()  # (every module that defines a kernel imported)
+if sys.argv[1] == "compile":
+    hd.compile_kernels()
+before = misses()
 hd.simulate(hd.paper_case())
 hd.simulate(hd.builtin_case("paper-on-ground"))
 hd.sweep(hd.paper_case(), {"hoist.speed": [0.1, 0.3]})
-print(json.dumps({d.py_func.__name__: [sum(d.stats.cache_hits.values()), sum(d.stats.cache_misses.values())]
-                  for d, _ in _compiled.KERNELS}))
+print(json.dumps({d.py_func.__name__: [sum(d.stats.cache_hits.values()), misses()[d.py_func.__name__]
+                  - before[d.py_func.__name__]] for d, _ in _compiled.KERNELS}))
 """
 
 
-def test_a_run_after_compile_kernels_compiles_nothing(tmp_path):
-    """In a fresh cache: the workers compile every registered kernel, and the runs (both built-in
-    cases, a sweep) load each one they call from the cache; a kernel called with other argument
-    types than it declares would be compiled again (a miss)."""
-    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
-    out = subprocess.run([sys.executable, "-c", _AFTER], env=env, capture_output=True, text=True, timeout=600)
+def _runs(cache, *args) -> dict:
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(cache)}
+    out = subprocess.run(
+        [sys.executable, "-c", _AFTER, *args], env=env, capture_output=True, text=True, timeout=600
+    )
     assert out.returncode == 0, out.stderr
-    stats = json.loads(out.stdout.splitlines()[-1])
-    assert {name: miss for name, (_, miss) in stats.items() if miss} == {}
-    loaded = {name for name, (hit, _) in stats.items() if hit}
-    # every registered kernel runs in these runs
-    assert loaded == set(stats)
-    assert len(list(tmp_path.rglob("*.nbi"))) >= len(stats)
+    return json.loads(out.stdout.splitlines()[-1])
+
+
+def test_a_run_after_compile_kernels_compiles_nothing(tmp_path):
+    """In a fresh cache: compile_kernels compiles every registered kernel, and the runs after it
+    (both built-in cases, a sweep) compile none again; in a new process, the same runs load every
+    kernel from the cache. A kernel called with other argument types than it declares would be
+    compiled again (a miss)."""
+    first = _runs(tmp_path, "compile")
+    assert {name: miss for name, (_, miss) in first.items() if miss} == {}
+    assert len(list(tmp_path.rglob("*.nbi"))) >= len(first)
+    later = _runs(tmp_path, "run")
+    assert {name: miss for name, (_, miss) in later.items() if miss} == {}
+    # every registered kernel runs in these runs, and is loaded from the cache
+    assert {name for name, (hit, _) in later.items() if hit} == set(later)
 
 
 def test_every_kernel_python_calls_is_registered_once_with_its_types():
@@ -52,8 +68,8 @@ def test_every_kernel_python_calls_is_registered_once_with_its_types():
 
 
 def test_the_costliest_kernels_go_first():
-    """The event search and the 1-D peak refinement are the largest (half the compile time): they
-    start first, so the workers end together."""
+    """The event search and the 1-D peak refinement are the largest (a third of the compile time):
+    they start first, so the processes end together."""
     registered = precompile._registered()
     order = sorted(registered, key=lambda k: -precompile._size(k[0], set()))
     assert {d.py_func.__name__ for d, _ in order[:2]} == {"_first_rise", "_refine"}
@@ -74,13 +90,54 @@ def test_with_numba_disabled_there_is_nothing_to_compile():
     assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr
 
 
-def test_a_worker_that_dies_leaves_the_compiling_to_the_run(monkeypatch):
-    """A compile worker killed (out of memory) ends compile_kernels without an error or a hang; a run
-    then compiles (or loads) what is missing itself."""
-    monkeypatch.setattr(precompile, "_compile", _die)
+_SPLIT = """
+import json, os, sys, time
+from hoistdyn import _compiled
+from hoistdyn.engine import precompile
+from hoistdyn.engine import precompile
+compile = precompile._compile
+def logged(i):
+    compile(i)
+    print(json.dumps([os.getpid(), i]), flush=True)
+precompile._compile = logged
+precompile.compile_kernels(workers=int(sys.argv[1]))
+print(json.dumps(["here", os.getpid(), [bool(d.signatures) for d, _ in _compiled.KERNELS]]))
+"""
+
+
+def test_this_process_and_its_helper_share_the_kernels_each_once(tmp_path):
+    """Two processes: this one and one forked helper take the kernels from one queue, each kernel
+    once; this process keeps what it compiled, and every kernel is in the cache afterwards."""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
+    run = subprocess.run(
+        [sys.executable, "-c", _SPLIT, "2"], env=env, capture_output=True, text=True, timeout=600
+    )
+    assert run.returncode == 0, run.stderr
+    *done, (_, here, compiled) = [json.loads(line) for line in run.stdout.splitlines()]
+    by = {}
+    for pid, i in done:
+        by.setdefault(pid, []).append(i)
+    assert sorted(i for _, i in done) == list(range(len(compiled)))  # each kernel once
+    assert len(by) == 2 and here in by  # both compiled some, the helper in its own process
+    assert [i for i, c in enumerate(compiled) if c] == sorted(by[here])  # this one keeps its own
+    assert len(list(tmp_path.rglob("*.nbi"))) >= len(compiled)
+
+
+def test_a_helper_that_dies_leaves_the_compiling_to_the_run(monkeypatch):
+    """A compile helper killed (out of memory) ends compile_kernels without an error or a hang: this
+    process compiles the rest of the queue, and a run compiles (or loads) the kernel that was lost."""
+    parent = os.getpid()
+    compile = precompile._compile
+    mine = []
+
+    def die_in_the_helper(i: int) -> None:
+        if os.getpid() != parent:
+            os._exit(9)
+        mine.append(i)
+        compile(i)
+        time.sleep(0.05)  # (already compiled here, so leave the helper time to take one)
+
+    monkeypatch.setattr(precompile, "_compile", die_in_the_helper)
     hd.compile_kernels(workers=2)
+    assert len(mine) == len(_compiled.KERNELS) - 1  # all but the one the helper took and lost
     assert hd.simulate(hd.paper_case()).lift_off_time > 0
-
-
-def _die(i: int) -> None:
-    os._exit(9)

@@ -3,9 +3,9 @@
 The first run after installing compiles the kernels (Numba keeps them in its on-disk cache for
 every later run). Numba compiles one function at a time in one process; so the kernels that Python
 calls (:data:`hoistdyn._compiled.KERNELS`, with their declared argument types) are handed out to
-forked worker processes, the costliest first, each writing its kernels into the cache; the calling
-process then loads them from there as it meets them. On two cores this about halves the compiling
-(docs/speed.md).
+this process and forked helpers, the costliest first, each writing its kernels into the cache;
+this process then loads the helpers' from there as it meets them. On two cores this about halves
+the compiling (docs/speed.md).
 """
 
 from __future__ import annotations
@@ -15,7 +15,6 @@ import os
 import sys
 
 from .. import _compiled
-from .pools import end_pool
 
 
 def _registered() -> list:
@@ -45,13 +44,32 @@ def _compile(i: int) -> None:
     dispatcher.compile(types)
 
 
+def _take(queue: int) -> None:
+    """Compile kernels as they come out of ``queue`` (a pipe of one byte per kernel, read one at a
+    time: a read that small is atomic, so the processes need no lock that a killed one could
+    hold) until it is empty."""
+    while index := os.read(queue, 1):
+        _compile(index[0])
+
+
+def _helper(queue: int) -> None:
+    """A forked helper's work; it then ends at once (its own exit, Numba's teardown, took 0.5 s)."""
+    try:
+        _take(queue)
+    finally:
+        os._exit(0)
+
+
 def compile_kernels(workers: int | None = None) -> None:
     """Compile (or load from Numba's cache) every kernel a run calls, on ``workers`` processes
-    (default: one per core; forked, where the platform forks), so that no run compiles them later.
+    (default: one per core): this one and ``workers - 1`` forked helpers (where the platform
+    forks), so that no run compiles them later.
 
     The kernels go out the costliest first (their bytecode with their callees': the event search
-    and the 1-D peak refinement are half of it), one at a time to whichever worker is free. Without
-    a writeable cache, or should a worker be killed, the runs compile what is missing, as before.
+    and the 1-D peak refinement are a third of it), one at a time to whichever process is free.
+    This process keeps what it compiles; the helpers' kernels it loads from the cache when a run
+    first calls them. Without a writeable cache, or should a helper be killed, the runs compile
+    what is missing, as before.
     """
     registered = _registered()
     if not all(hasattr(d, "compile") for d, _ in registered):  # NUMBA_DISABLE_JIT: plain Python
@@ -63,14 +81,18 @@ def compile_kernels(workers: int | None = None) -> None:
         for i in order:
             _compile(i)
         return
-    from concurrent.futures import ProcessPoolExecutor
-    from concurrent.futures.process import BrokenProcessPool
-
-    pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork"))
-    try:  # (the workers take the kernels in this order as they come free)
-        for _ in pool.map(_compile, order):
-            pass
-    except BrokenProcessPool:  # a worker killed (out of memory): the run compiles what is missing
-        pass
-    finally:  # the workers ended now: their own exit (Numba's teardown) took 0.5 s
-        end_pool(pool)
+    queue, feed = os.pipe()
+    try:
+        os.write(feed, bytes(order))  # (20 bytes: far below a pipe's buffer, so this never blocks)
+    finally:
+        os.close(feed)  # once read to the end, the queue reads empty: every process stops
+    try:
+        context = multiprocessing.get_context("fork")
+        helpers = [context.Process(target=_helper, args=(queue,), daemon=True) for _ in range(workers - 1)]
+        for helper in helpers:
+            helper.start()
+        _take(queue)
+        for helper in helpers:  # (each ends with its last kernel, or already has, if killed)
+            helper.join()
+    finally:
+        os.close(queue)
