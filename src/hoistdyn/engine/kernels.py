@@ -108,7 +108,7 @@ def _grid(lam, w, p, start, h, count):
     return out
 
 
-@njit(inline="always", **_JIT)
+@nested
 def _taylor_bound(p, r, f, lo, hi, k):
     """sup |p_rf^(k)| on [lo, hi] <= sum_i |p^(k + i)(lo)| (hi - lo)^i / i! (Taylor's terms at lo)."""
     out, c = 0.0, 1.0
@@ -130,7 +130,7 @@ def _poly_bound(p, lo, hi, order):
     return out
 
 
-@njit(inline="always", **_JIT)
+@nested
 def _bound(lam, w, p, r, f, lo, hi, k):
     """An upper bound of |g_rf^(k)| on [lo, hi]: the polynomial part's Taylor bound, and
     sum_j |w_j| |lam_j|^k exp(max(Re lam_j t) at the ends)."""

@@ -38,7 +38,7 @@ WINDOW_START, WINDOW_MAX = 32, 4096
 NEWTON_ITERATIONS = 60
 
 
-@njit(inline="always", **_JIT)
+@nested
 def _pair(lam, w, p, r, f0, f1, t):
     """g_f0(t) and g_f1(t) of case r from one exponential per exponent."""
     a, b = _poly(p, r, f0, t, _0), _poly(p, r, f1, t, _0)
@@ -49,7 +49,7 @@ def _pair(lam, w, p, r, f0, f1, t):
     return a, b
 
 
-@njit(inline="always", **_JIT)
+@nested
 def _jet(lam, w, p, r, f, t):
     """g_f(t) and g_f'(t) of case r."""
     g, d = _poly(p, r, f, t, _0), _poly(p, r, f, t, _1)
@@ -60,7 +60,7 @@ def _jet(lam, w, p, r, f, t):
     return g, d
 
 
-@njit(inline="always", **_JIT)
+@nested
 def _curvature(lam, p, a2, r, f, lo, hi):
     """An upper bound of |g_f''| on [lo, hi] (a2[f, j] = |w_fj| |lambda_j|^2; a growing damped term
     taken at its larger end)."""
@@ -71,7 +71,7 @@ def _curvature(lam, p, a2, r, f, lo, hi):
     return out
 
 
-@njit(inline="always", **_JIT)
+@nested
 def _value(lam, w, p, r, f, t, k):
     """g_f^(k)(t) of case r."""
     out = _poly(p, r, f, t, k)
