@@ -708,9 +708,12 @@ def test_the_refinement_shares_a_slope_only_within_one_function():
     np.testing.assert_array_equal(runs[0][1], runs[1][1])
 
 
-def test_maximum_of_a_drifting_cosine_is_its_last_crest(monkeypatch):
-    """5 + cos(w t + phi) + d t has crests of nearly one height, the highest the last in [0, T] (or
-    an end): at t_k = (2 pi k + asin(d / w) - phi) / w, of value 5 + sqrt(1 - (d / w)^2) + d t_k.
+@pytest.mark.parametrize("c", [5.0, -5.0])
+def test_maximum_of_a_drifting_cosine_is_its_last_crest(c, monkeypatch):
+    """c + cos(w t + phi) + d t has crests of nearly one height, the highest the last in [0, T] (or
+    an end): at t_k = (2 pi k + asin(d / w) - phi) / w, of value c + sqrt(1 - (d / w)^2) + d t_k.
+    With c = -5 every value is negative (a least force sought as the largest of its negative): the
+    refinement's thresholds start from each group's best, not from 0.
     The 1-D search must find it to PEAK_RTOL of the scale with one scan window per row and with
     windows of 3 intervals (a crest in an interval the scan skipped would leave a lower crest,
     1e-7 below; the constant makes the scan's step no fraction of the period, so the grid meets
@@ -721,12 +724,12 @@ def test_maximum_of_a_drifting_cosine_is_its_last_crest(monkeypatch):
     B, d = 60, 1e-5
     w, phi = rng.uniform(50.0, 300.0, B), rng.uniform(0.0, 2 * np.pi, B)
     T = rng.uniform(1.0, 3.0, B)
-    poly = np.stack([np.full(B, 5.0), np.full(B, d)], axis=1)[:, None]
+    poly = np.stack([np.full(B, c), np.full(B, d)], axis=1)[:, None]
     fam = ExpPolyFamily((1j * w)[:, None], np.exp(1j * phi)[:, None, None], poly, T)
     k = np.floor((w * T + phi - np.arcsin(d / w)) / (2 * np.pi))
     t_last = (2 * np.pi * k + np.arcsin(d / w) - phi) / w
-    crest = 5 + np.sqrt(1 - (d / w) ** 2) + d * t_last
-    ref = np.maximum.reduce([crest, 5 + np.cos(phi), 5 + np.cos(w * T + phi) + d * T])
+    crest = c + np.sqrt(1 - (d / w) ** 2) + d * t_last
+    ref = np.maximum.reduce([crest, c + np.cos(phi), c + np.cos(w * T + phi) + d * T])
     for windows in ("one", "many"):
         if windows == "many":
             monkeypatch.setattr(search, "window_size", lambda *args, **kwargs: 3)
