@@ -873,7 +873,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _kernels_cached(directory: Path | None = None) -> bool:
     """Whether Numba's cache of the engine's compiled kernels exists (next to the modules, or in
-    NUMBA_CACHE_DIR): without it the first run compiles them, which takes about half a minute."""
+    NUMBA_CACHE_DIR): without it the first run compiles them, which takes some seconds."""
     if directory is None:
         if os.environ.get("NUMBA_CACHE_DIR"):
             directory = Path(os.environ["NUMBA_CACHE_DIR"])

@@ -1,4 +1,4 @@
-"""A pool of worker processes ended at once (the sweeps' workers, the kernels' compilers)."""
+"""A pool of worker processes ended at once (the sweeps' workers)."""
 
 from __future__ import annotations
 
