@@ -6,7 +6,8 @@ Each run is a fresh interpreter with ``NUMBA_CACHE_DIR`` set to a new empty dire
 kernel is compiled as on a fresh install; ``--baseline DIR``: a checkout of another commit (e.g.
 ``git worktree add /tmp/base main``), its ``src`` first on PYTHONPATH, the two trees alternately
 so that the machine's drift falls on both alike. Reported: the least and the median wall time of
-the whole first run, and of a warm run after it (the cache then full).
+the whole first run, and of a warm run after it (the cache then full); and the compiling alone,
+the first run less the warm run.
 """
 
 from __future__ import annotations
@@ -50,6 +51,12 @@ def main() -> None:
         for j in ("first run", "warm run"):
             r = statistics.median(times["baseline", j]) / statistics.median(times["this tree", j])
             print(f"{j}: this tree is {r:.2f}x the baseline's speed (medians)")
+        # the compiling alone: the first run less the warm run's own work (imports, the run)
+        base, this = (
+            statistics.median(times[t, "first run"]) - statistics.median(times[t, "warm run"])
+            for t in ("baseline", "this tree")
+        )
+        print(f"compiling (first run less warm run): {base:.2f} -> {this:.2f} s, {base / this:.2f}x faster")
 
 
 if __name__ == "__main__":
