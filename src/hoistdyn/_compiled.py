@@ -37,7 +37,7 @@ def nested(function):
     """A kernel that only other kernels call: compiled with :data:`_JIT` once, as a function of its
     own, and without the wrapper that Python would call it through (that wrapper is a tenth of a
     first run's compiling). Numba's ``inline="always"`` would type and lower its body again at every
-    call site; only a few one-line helpers in the innermost loops are inlined so."""
+    call site; LLVM still inlines the small ones where it pays."""
     return njit(**_JIT, no_cpython_wrapper=True)(function)
 
 

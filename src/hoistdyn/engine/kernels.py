@@ -17,9 +17,8 @@ import cmath
 import math
 
 import numpy as np
-from numba import njit
 
-from .._compiled import _JIT, _0, _complex, _index, _real, kernel, nested
+from .._compiled import _0, _complex, _index, _real, kernel, nested
 
 
 @nested
@@ -218,7 +217,7 @@ def _extremes(V, last):
     return j, hi, lo
 
 
-@njit(inline="always", **_JIT)
+@nested
 def _top(a, b):
     """max(a, b), NaN if either is (as np.maximum)."""
     if a != a or b != b:

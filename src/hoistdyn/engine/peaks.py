@@ -62,7 +62,7 @@ def _orders(kind, lam, w, p, kn, koff, cf, poff, b, f, t, orders, out):
         _point(lam, w, p, b, f, _1, t, orders, out[:, :])  # (a view, as _points passes: one compile)
 
 
-@njit(inline="always", **_JIT)
+@nested
 def _hermite_max(va, vc, da, dc, h):
     """The largest value on [0, h] of the cubic with values va, vc and slopes da, dc at its ends, and
     where it is (as a fraction of h).

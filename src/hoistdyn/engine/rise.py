@@ -23,10 +23,9 @@ import cmath
 import math
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
-from .._compiled import _JIT, _0, _1, _2, _real, kernel, nested
+from .._compiled import _0, _1, _2, _real, kernel, nested
 from .kernels import _bound, _grid_row, _poly, _taylor_bound
 from .search import MAX_LEVELS, RTOL, TTOL
 
@@ -148,7 +147,7 @@ def _newton(lam, w, p, r, f, lo, hi, h, ttol):
     return x
 
 
-@njit(inline="always", **_JIT)
+@nested
 def _push(stack, n, a, b, va0, va1, vb0, vb1, depth):
     row = stack[n]
     row[0], row[1], row[2], row[3], row[4], row[5], row[6] = a, b, va0, va1, vb0, vb1, depth
