@@ -141,3 +141,36 @@ def test_a_helper_that_dies_leaves_the_compiling_to_the_run(monkeypatch):
     hd.compile_kernels(workers=2)
     assert len(mine) == len(_compiled.KERNELS) - 1  # all but the one the helper took and lost
     assert hd.simulate(hd.paper_case()).lift_off_time > 0
+
+
+_ORPHAN = """
+import os, sys, time
+from hoistdyn.engine import precompile
+def slow(i):  # (a stand-in for compiling: a fixed time per kernel, logged)
+    time.sleep(0.3)
+    print(os.getpid(), i, flush=True)
+precompile._compile = slow
+print("parent", os.getpid(), flush=True)
+precompile.compile_kernels(workers=2)
+"""
+
+
+def test_a_helper_stops_when_its_parent_is_gone():
+    """The first run killed or interrupted while it compiles (Ctrl-C reaching only it): its helper
+    finishes the kernel in hand and stops, instead of compiling the rest of the queue for no one."""
+    import signal
+
+    run = subprocess.Popen([sys.executable, "-c", _ORPHAN], stdout=subprocess.PIPE, text=True)
+    parent = int(run.stdout.readline().split()[1])
+    lines = []
+    while True:  # until the helper has logged a kernel
+        lines.append(run.stdout.readline().split())
+        if int(lines[-1][0]) != parent:
+            break
+    helper = int(lines[-1][0])
+    os.kill(parent, signal.SIGKILL)
+    t = time.monotonic()
+    after = [line.split() for line in run.stdout]  # (to the end: the helper holds the pipe open)
+    run.wait()
+    assert time.monotonic() - t < 3.0  # not the 10 or so kernels left at 0.3 s each
+    assert all(int(pid) == helper for pid, _ in after) and len(after) <= 1

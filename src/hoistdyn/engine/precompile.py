@@ -44,18 +44,19 @@ def _compile(i: int) -> None:
     dispatcher.compile(types)
 
 
-def _take(queue: int) -> None:
+def _take(queue: int, parent: int | None = None) -> None:
     """Compile kernels as they come out of ``queue`` (a pipe of one byte per kernel, read one at a
     time: a read that small is atomic, so the processes need no lock that a killed one could
-    hold) until it is empty."""
-    while index := os.read(queue, 1):
+    hold) until it is empty, or, in a helper, until its ``parent`` has gone (interrupted, killed:
+    no one would load what it compiles)."""
+    while (parent is None or os.getppid() == parent) and (index := os.read(queue, 1)):
         _compile(index[0])
 
 
-def _helper(queue: int) -> None:
+def _helper(queue: int, parent: int) -> None:
     """A forked helper's work; it then ends at once (its own exit, Numba's teardown, took 0.5 s)."""
     try:
-        _take(queue)
+        _take(queue, parent)
     finally:
         os._exit(0)
 
@@ -88,7 +89,8 @@ def compile_kernels(workers: int | None = None) -> None:
         os.close(feed)  # once read to the end, the queue reads empty: every process stops
     try:
         context = multiprocessing.get_context("fork")
-        helpers = [context.Process(target=_helper, args=(queue,), daemon=True) for _ in range(workers - 1)]
+        me = os.getpid()
+        helpers = [context.Process(target=_helper, args=(queue, me), daemon=True) for _ in range(workers - 1)]
         for helper in helpers:
             helper.start()
         _take(queue)
