@@ -1,5 +1,6 @@
 """One set of Numba compile options and argument conversions for every compiled kernel of hoistdyn,
-and the register of the kernels that Python calls, with their argument types.
+the register of the kernels that Python calls, with their argument types, and the one search for a
+knot that kernels of two stages share (the girder's mode shapes, the RK4 family's cubic pieces).
 
 Below every stage: it imports nothing of hoistdyn. ``nogil`` lets a sweep's threads run the kernels
 side by side; ``cache`` keeps the compiled code between runs.
