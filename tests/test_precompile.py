@@ -143,6 +143,22 @@ def test_a_helper_that_dies_leaves_the_compiling_to_the_run(monkeypatch):
     assert hd.simulate(hd.paper_case()).lift_off_time > 0
 
 
+def test_without_a_fork_this_process_compiles_every_kernel(monkeypatch):
+    """A helper that cannot be started (the system out of processes, or compile_kernels called in a
+    daemonic worker, which may have no children) leaves the whole queue to this process."""
+    import multiprocessing.context
+
+    def no_fork(self):
+        raise OSError(11, "Resource temporarily unavailable")
+
+    monkeypatch.setattr(multiprocessing.context.ForkProcess, "start", no_fork)
+    compile = precompile._compile
+    mine = []
+    monkeypatch.setattr(precompile, "_compile", lambda i: (mine.append(i), compile(i)))
+    hd.compile_kernels(workers=2)
+    assert sorted(mine) == list(range(len(_compiled.KERNELS)))
+
+
 _ORPHAN = """
 import os, sys, time
 from hoistdyn.engine import precompile

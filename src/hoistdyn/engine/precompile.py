@@ -90,9 +90,14 @@ def compile_kernels(workers: int | None = None) -> None:
     try:
         context = multiprocessing.get_context("fork")
         me = os.getpid()
-        helpers = [context.Process(target=_helper, args=(queue, me), daemon=True) for _ in range(workers - 1)]
-        for helper in helpers:
-            helper.start()
+        helpers = []
+        for _ in range(workers - 1):
+            helper = context.Process(target=_helper, args=(queue, me), daemon=True)
+            try:
+                helper.start()
+            except (OSError, AssertionError):  # no fork (out of processes; inside a daemonic
+                break  # process): this process compiles what the helpers would have
+            helpers.append(helper)
         _take(queue)
         for helper in helpers:  # (each ends with its last kernel, or already has, if killed)
             helper.join()
