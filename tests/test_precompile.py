@@ -190,3 +190,30 @@ def test_a_helper_stops_when_its_parent_is_gone():
     run.wait()
     assert time.monotonic() - t < 3.0  # not the 10 or so kernels left at 0.3 s each
     assert all(int(pid) == helper for pid, _ in after) and len(after) <= 1
+
+
+def test_no_kernel_calls_the_numpy_functions_that_cost_a_first_run_seconds():
+    """Numba compiles its own version of each NumPy function a kernel calls, anew in every process:
+    searchsorted, max, zeros, full, arange and ones took 3.1 of a first run's 12.2 s of compiling
+    (docs/speed.md). The kernels use np.empty and a fill, loops, and _compiled.pieces_before; this
+    keeps a new kernel from bringing them back."""
+    import inspect
+    import re
+
+    from numba.core.registry import CPUDispatcher
+
+    from hoistdyn.engine import kernels, peaks, rise, taylor
+    from hoistdyn.model import beam
+
+    costly = re.compile(r"np\.(zeros|ones|full|arange|searchsorted|max|min|sort|argsort)\b|\.(max|min)\(\)")
+    seen, found = 0, {}
+    for module in (_compiled, kernels, peaks, rise, taylor, beam):
+        for name, f in vars(module).items():
+            if isinstance(f, CPUDispatcher) and f.py_func.__module__ == module.__name__:
+                seen += 1
+                code = re.sub(r'"""(.|\n)*?"""|#.*', "", inspect.getsource(f.py_func))  # (not the prose)
+                hits = costly.findall(code)
+                if hits:
+                    found[name] = hits
+    assert seen >= 41  # the 20 kernels Python calls, the 21 only kernels call
+    assert found == {}

@@ -3,7 +3,9 @@ the register of the kernels that Python calls, with their argument types, and th
 knot that kernels of two stages share (the girder's mode shapes, the RK4 family's cubic pieces).
 
 Below every stage: it imports nothing of hoistdyn. ``nogil`` lets a sweep's threads run the kernels
-side by side; ``cache`` keeps the compiled code between runs.
+side by side; ``cache`` keeps the compiled code between runs. Kernels allocate with ``np.empty`` and
+call none of NumPy's searchsorted, max, zeros, full, arange or ones: Numba compiles its own version
+of each anew in every process, seconds of a first run (a test keeps them out).
 """
 
 from __future__ import annotations
