@@ -197,7 +197,6 @@ def _extremes(V, last):
     value (NaN if any is)."""
     R, F, _ = V.shape
     j = np.empty((R, F), np.int64)
-    j[:] = 0
     hi, lo = np.empty((R, F)), np.empty((R, F))
     for r in range(R):
         for f in range(F):
@@ -323,7 +322,6 @@ def _box_widths(f, fx, fxx, ft, ftt, fxt, room, dl, reach, T0, M30, M21, M12, M0
     third-derivative bounds; rx = reach lad[i], rt = T0 lad[j] as in the NumPy ladder it replaces."""
     P, S = f.shape[0], len(lad)
     R = np.empty((P, 2, S))
-    R[:] = 0
     for p in range(P):
         for sd in range(2):
             side = -1.0 if sd == 0 else 1.0
@@ -369,9 +367,7 @@ def _field_columns(Y, S, Q, last):
     col = np.empty((no, R, T))
     col[:] = 0
     it = np.empty((no, R), np.int64)
-    it[:] = 0
     ix = np.empty((no, R), np.int64)
-    ix[:] = 0
     base = np.empty(T)
     for r in range(R):
         cnt = last[r] + 1
@@ -481,7 +477,6 @@ def _readouts(E0, E1, E2, D, psi, lam, amp, poly):
     m, P = lam.shape[1], poly.shape[2]
     Pw = max(P, D.shape[2])
     w = np.empty((B, F, m), np.complex128)
-    w[:] = 0
     p = np.empty((B, F, Pw))
     p[:] = 0
     for b in range(B):

@@ -88,10 +88,8 @@ def _tie_starts(lam, w, p, step, rtol, orders):
     B, F = w.shape[0], w.shape[1]
     out = np.empty((B, F // 2))
     out[:] = 0
-    start = np.empty(F)
-    start[:] = 0
+    start = np.empty(F)  # (both set for each function before they are read)
     neg = np.empty(F, np.bool_)
-    neg[:] = 0
     for r in range(B):
         h = step[r]
         for f in range(F):

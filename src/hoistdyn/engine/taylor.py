@@ -24,7 +24,6 @@ def _series(Minv, Kr, Cr, fr, r0, r1, t, order, T):
     nz = T.shape[1]
     count = max(order + 1, 2)
     out = np.empty((B, count, nz))
-    out[:] = 0
     r = np.empty((count, nr))
     rhs = np.empty(nr)
     for b in range(B):
