@@ -22,7 +22,7 @@ import numpy as np
 from numba import njit
 
 from .._compiled import _JIT, _0, _1, _2, _index, _real, kernel, nested, pieces_before
-from .kernels import _point, _top
+from .kernels import _key_count, _point, _top
 
 EXPPOLY, CUBICS = 0, 1
 
@@ -123,11 +123,7 @@ def _refine(
     """Split the candidate intervals (b, f, [a, c], g(a), g(c), sup|g''|, sup|g''''|) until none can
     hold a value above its group's best (key[b, f]) by rtol scale[b, f]; best and best_t are raised
     in place. See :func:`hoistdyn.engine.search._refine_1d`."""
-    G = 0
-    for i in range(key.shape[0]):
-        for j in range(key.shape[1]):
-            G = max(G, key[i, j] + 1)
-    gtop = np.empty(G)
+    gtop = np.empty(_key_count(key.reshape(-1)))
     gtop[:] = -np.inf
     for i in range(key.shape[0]):
         for j in range(key.shape[1]):
