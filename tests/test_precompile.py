@@ -3,6 +3,7 @@
 a run afterwards compiles nothing."""
 
 import json
+import multiprocessing
 import os
 import subprocess
 import sys
@@ -135,7 +136,11 @@ def test_a_helper_that_dies_leaves_the_compiling_to_the_run(monkeypatch):
             os._exit(9)
         mine.append(i)
         compile(i)
-        time.sleep(0.05)  # (already compiled here, so leave the helper time to take one)
+        # (already compiled here: before the next, wait until the helper has taken one and died,
+        # however slowly a loaded machine forks it)
+        end = time.monotonic() + 30
+        while len(mine) == 1 and multiprocessing.active_children() and time.monotonic() < end:
+            time.sleep(0.01)
 
     monkeypatch.setattr(precompile, "_compile", die_in_the_helper)
     hd.compile_kernels(workers=2)
@@ -189,7 +194,8 @@ def test_a_helper_stops_when_its_parent_is_gone():
     after = [line.split() for line in run.stdout]  # (to the end: the helper holds the pipe open)
     run.wait()
     assert time.monotonic() - t < 3.0  # not the 10 or so kernels left at 0.3 s each
-    assert all(int(pid) == helper for pid, _ in after) and len(after) <= 1
+    # (a line of the parent's may have come out between the helper's and the kill: it logs too)
+    assert sum(int(pid) == helper for pid, _ in after) <= 1
 
 
 def test_no_kernel_calls_the_numpy_functions_that_cost_a_first_run_seconds():
