@@ -289,28 +289,36 @@ def _grown(a, cap):
     return out
 
 
+@nested
+def _interval_above(V, bnd, hw, thr, one, r, f, j):
+    """Whether max(g_j, g_j+1) + bnd h_j^2 / 8 > thr on grid interval j of row r, function f."""
+    return _top(V[r, f, j], V[r, f, j + 1]) + bnd[r, f, 0 if one else j] * hw[r, j] ** 2 / 8 > thr[r, f]
+
+
 @kernel("f3 i1 f3 f2 f2")
 def _intervals_above(V, last, bnd, hw, thr):
     """(r, f, j) of the grid intervals j < last[r] of V (R, F, W+1) on which g may exceed thr[r, f]:
     max(g_j, g_j+1) + bnd[r, f, j] hw[r, j]^2 / 8 > thr (bnd (R, F, W), or (R, F, 1) when it is
-    the same over the window), in the order r, f, j."""
+    the same over the window), in the order r, f, j. Counted, then listed: an output array that
+    grew inside the loops would have its reference count kept at every grid point (15 ns each,
+    against 0.5 for the test itself)."""
     R, F, _ = V.shape
     one = bnd.shape[2] == 1
-    cap = 64
-    out = np.empty((cap, 3), np.int64)
     K = 0
     for r in range(R):
         for f in range(F):
-            row, t = V[r, f], thr[r, f]
             for j in range(last[r]):
-                ub = _top(row[j], row[j + 1]) + bnd[r, f, 0 if one else j] * hw[r, j] ** 2 / 8
-                if ub > t:
-                    if K == cap:
-                        cap *= 2
-                        out = _grown(out, cap)
+                if _interval_above(V, bnd, hw, thr, one, r, f, j):
+                    K += 1
+    out = np.empty((K, 3), np.int64)
+    K = 0
+    for r in range(R):
+        for f in range(F):
+            for j in range(last[r]):
+                if _interval_above(V, bnd, hw, thr, one, r, f, j):
                     out[K, 0], out[K, 1], out[K, 2] = r, f, j
                     K += 1
-    return out[:K]
+    return out
 
 
 @kernel("f2 f2 f2 f2 f2 f2 f2 f2 f2 f1 f1 f1 f1 f1 f1", error_model="numpy")
@@ -430,10 +438,19 @@ def _field_candidates(Y, Yxx, S, Sxx, Q, col, last, tol, gxx, Mtt, x4, xtt, hx, 
     K = 0
     lo = np.empty(nx)
     hi = np.empty(nx)
+    # one row's rectangles go to a scratch table first, the output grows once per row: an output
+    # that grew inside the loops over the rectangles would have its reference count kept at each
+    # of them (as in _intervals_above)
+    most = 0
+    for r in range(R):
+        most = max(most, last[r])
+    row_ints = np.empty((most * max(nx - 1, 0), 2), np.int64)
+    row_reals = np.empty((most * max(nx - 1, 0), 5))
     for o in range(no):
         s, sxx = S[o], Sxx[o]
         for r in range(R):
             th = tol[o, r]
+            kr = 0
             for j in range(last[r]):
                 h2t = ht2[r, j]
                 screen = _top(col[o, r, j], col[o, r, j + 1]) + (hx2max * gxx[o, r, j] + h2t * Mtt[r, j]) / 8
@@ -457,14 +474,20 @@ def _field_candidates(Y, Yxx, S, Sxx, Q, col, last, tol, gxx, Mtt, x4, xtt, hx, 
                     mxx = -_top(-(cxx + (h2x * x4[o, r, j] + h2t * xtt[r, j]) / 8), -gxx[o, r, j])
                     if not corner + (h2x * mxx + h2t * Mtt[r, j]) / 8 > th:
                         continue
-                    if K == cap:
-                        cap *= 2
-                        ints, reals = _grown(ints, cap), _grown(reals, cap)
-                    ints[K, 0], ints[K, 1], ints[K, 2], ints[K, 3] = o, r, j, i
-                    reals[K, 0], reals[K, 1] = lo[i], lo[i + 1]
-                    reals[K, 2], reals[K, 3] = hi[i], hi[i + 1]
-                    reals[K, 4] = mxx
-                    K += 1
+                    row_ints[kr, 0], row_ints[kr, 1] = j, i
+                    row_reals[kr, 0], row_reals[kr, 1] = lo[i], lo[i + 1]
+                    row_reals[kr, 2], row_reals[kr, 3] = hi[i], hi[i + 1]
+                    row_reals[kr, 4] = mxx
+                    kr += 1
+            if K + kr > cap:
+                while K + kr > cap:
+                    cap *= 2
+                ints, reals = _grown(ints, cap), _grown(reals, cap)
+            for q in range(kr):
+                ints[K, 0], ints[K, 1], ints[K, 2], ints[K, 3] = o, r, row_ints[q, 0], row_ints[q, 1]
+                for c in range(5):
+                    reals[K, c] = row_reals[q, c]
+                K += 1
     return ints[:K], reals[:K]
 
 

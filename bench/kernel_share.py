@@ -1,0 +1,113 @@
+"""How much of a sweep is compiled work, and the most a sweep could gain by losing all its Python.
+
+Run:  python bench/kernel_share.py          (about a minute)
+
+paper-on-ground over hoisting speed x acceleration, 1,000 cases, 3 and 6 girder modes (the sweeps
+of ``bench/lift_off_throughput.py``). Each sweep is timed in this process with 1 and with 2 workers
+(best of 3), then run once on 1 worker under cProfile, which gives each compiled kernel's own time
+(a Numba dispatcher's call is one profiled call: its time is the machine code's, not Python's).
+
+The bound printed is optimistic: a sweep whose every line of Python and NumPy were gone would still
+run the compiled kernels' work, at best as fast as now, on 2 workers that share it perfectly (2x;
+today's speed-up is printed beside it). Its
+cases/s and its ratio against ``solve_ivp`` (same engine and read-outs, DOP853 rtol 1e-8, the
+mean of 4 cases drawn from the grid) are what a compiled regime loop alone could reach; beyond them
+the searches themselves must do less work.
+"""
+
+from __future__ import annotations
+
+import cProfile
+import importlib
+import os
+import platform
+import pstats
+import sys
+import time
+import warnings
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(__file__))
+from numba.core.registry import CPUDispatcher  # noqa: E402
+
+import hoistdyn as hd  # noqa: E402
+import hoistdyn.studies.sweeps as sw  # noqa: E402
+from _ivp import simulate_ivp  # noqa: E402
+from _timing import best_of  # noqa: E402
+
+VARY = {"hoist.speed": np.linspace(0.05, 0.5, 40), "hoist.acceleration": np.linspace(0.2, 1.0, 25)}
+
+
+def kernel_times(stats: pstats.Stats) -> dict[str, float]:
+    """Own time [s] of each compiled kernel in a profile (the functions that are Numba dispatchers)."""
+    out: dict[str, float] = {}
+    for (path, _, name), (_, _, own, _, _) in stats.stats.items():
+        if "/hoistdyn/" not in path or not path.endswith(".py"):
+            continue
+        module = "hoistdyn." + path.split("/hoistdyn/")[-1][:-3].replace("/", ".")
+        if isinstance(getattr(importlib.import_module(module), name, None), CPUDispatcher):
+            out[name] = out.get(name, 0.0) + own
+    return out
+
+
+def main():
+    warnings.simplefilter("ignore", hd.AssumptionWarning)
+    cases = len(VARY["hoist.speed"]) * len(VARY["hoist.acceleration"])
+    print(
+        f"machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}; "
+        f"paper-on-ground, {cases} cases (hoist.speed x hoist.acceleration)"
+    )
+    base = hd.builtin_case("paper-on-ground")
+    picks = np.random.default_rng(1).choice(cases, 4, replace=False)
+    ivp = []
+    for i in picks:
+        c = base.replace(
+            hoist={
+                "speed": float(np.repeat(VARY["hoist.speed"], 25)[i]),
+                "acceleration": float(np.tile(VARY["hoist.acceleration"], 40)[i]),
+            }
+        )
+        t = time.perf_counter()
+        simulate_ivp(c, 1e-8)
+        ivp.append(time.perf_counter() - t)
+    t_ivp = float(np.mean(ivp))
+    print(f"solve_ivp DOP853 rtol 1e-8, same engine and read-outs: {1e3 * t_ivp:.1f} ms per case")
+    for modes in (3, 6):
+        case = base.replace(analysis={"modes": modes})
+        sw.sweep(case, {"hoist.speed": [0.1]})  # the kernels and the girder modes loaded
+        times = {}
+        for workers in (1, 2):
+            sw.WORKERS = workers
+            _, times[workers] = best_of(lambda case=case: sw.sweep(case, VARY))
+        sw.WORKERS = 1
+        own = {}
+        for _ in range(3):  # the least kernel time of 3 profiled sweeps (the machine drifts)
+            prof = cProfile.Profile()
+            prof.enable()
+            sw.sweep(case, VARY)
+            prof.disable()
+            run = kernel_times(pstats.Stats(prof))
+            if not own or sum(run.values()) < sum(own.values()):
+                own = run
+        kern = sum(own.values())
+        gain = times[1] / times[2]
+        floor = kern / 2  # s per sweep with only the kernels left, both cores fully used
+        print(
+            f"\n{modes} modes: 1 worker {times[1]:.3f} s ({cases / times[1]:.0f} cases/s), "
+            f"2 workers {times[2]:.3f} s ({cases / times[2]:.0f} cases/s, {gain:.2f}x)"
+        )
+        print(
+            f"  compiled kernels: {kern:.3f} s of the 1-worker sweep ({100 * kern / times[1]:.0f} %); "
+            "the largest:"
+        )
+        for name, t in sorted(own.items(), key=lambda kv: -kv[1])[:8]:
+            print(f"    {name:<20} {1e3 * t:7.1f} ms")
+        print(
+            f"  with every line of Python gone: at most {cases / floor:.0f} cases/s on 2 workers, "
+            f"{t_ivp / (floor / cases):.0f}x against solve_ivp (today {t_ivp / (times[2] / cases):.0f}x)"
+        )
+
+
+if __name__ == "__main__":
+    main()
