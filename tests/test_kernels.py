@@ -548,3 +548,49 @@ def test_bounds_of_single_functions_equal_the_numpy_sum_and_hold(B, F, m, P, ord
     for s in np.linspace(0.0, 1.0, 9):
         v = np.abs(fam.point_values(b, f, lo + s * (hi - lo), order))
         assert np.all(v <= got * (1 + 1e-12))
+
+
+def _innermost_loops(node):
+    """The loops under ``node`` (an AST) whose bodies hold no loop of their own."""
+    import ast
+
+    loops = [n for n in ast.walk(node) if isinstance(n, ast.For | ast.While)]
+    return [
+        lp
+        for lp in loops
+        if not any(isinstance(n, ast.For | ast.While) for b in lp.body for n in ast.walk(b))
+    ]
+
+
+def test_no_kernel_allocates_or_grows_an_array_in_an_innermost_loop():
+    """An array created or grown inside a kernel's innermost loop (an output list that doubles when
+    full) has its reference count kept at every pass of that loop: _intervals_above spent 15 ns per
+    grid point on it against 0.5 for its test (docs/speed.md). The kernels count first, or grow
+    once per row; this keeps a new kernel from bringing the pattern back."""
+    import ast
+    import inspect
+    import textwrap
+
+    from numba.core.registry import CPUDispatcher
+
+    from hoistdyn.engine import peaks, rise, taylor
+    from hoistdyn.model import beam
+
+    makers = {"_grown", "empty", "zeros", "concatenate", "copy", "array"}
+    seen, found = 0, {}
+    for module in (_compiled, kernels, peaks, rise, taylor, beam):
+        for name, f in vars(module).items():
+            if not (isinstance(f, CPUDispatcher) and f.py_func.__module__ == module.__name__):
+                continue
+            seen += 1
+            tree = ast.parse(textwrap.dedent(inspect.getsource(f.py_func)))
+            for loop in _innermost_loops(tree):
+                for n in (n for b in loop.body for n in ast.walk(b)):
+                    if isinstance(n, ast.Call):
+                        called = (
+                            n.func.attr if isinstance(n.func, ast.Attribute) else getattr(n.func, "id", "")
+                        )
+                        if called in makers:
+                            found.setdefault(name, []).append((n.lineno, called))
+    assert seen >= 41
+    assert found == {}
