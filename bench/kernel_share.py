@@ -4,15 +4,16 @@ Run:  python bench/kernel_share.py          (about a minute)
 
 paper-on-ground over hoisting speed x acceleration, 1,000 cases, 3 and 6 girder modes (the sweeps
 of ``bench/lift_off_throughput.py``). Each sweep is timed in this process with 1 and with 2 workers
-(best of 3), then run once on 1 worker under cProfile, which gives each compiled kernel's own time
-(a Numba dispatcher's call is one profiled call: its time is the machine code's, not Python's).
+(best of 3), then run three times on 1 worker under cProfile, which gives each compiled kernel's own
+time (a Numba dispatcher's call is one profiled call: its time is the machine code's, not Python's);
+the least of the three is kept.
 
 The bound printed is optimistic: a sweep whose every line of Python and NumPy were gone would still
 run the compiled kernels' work, at best as fast as now, on 2 workers that share it perfectly (2x;
-today's speed-up is printed beside it). Its
-cases/s and its ratio against ``solve_ivp`` (same engine and read-outs, DOP853 rtol 1e-8, the
-mean of 4 cases drawn from the grid) are what a compiled regime loop alone could reach; beyond them
-the searches themselves must do less work.
+today's speed-up is printed beside it). Its cases/s, and its ratio against ``solve_ivp`` (the same
+engine and read-outs, DOP853 rtol 1e-8; the mean over 4 cases drawn from the grid of the best of 2
+runs each), are what a compiled regime loop alone could reach. Beyond them the searches themselves
+must do less work.
 """
 
 from __future__ import annotations
@@ -23,7 +24,6 @@ import os
 import platform
 import pstats
 import sys
-import time
 import warnings
 
 import numpy as np
@@ -68,9 +68,7 @@ def main():
                 "acceleration": float(np.tile(VARY["hoist.acceleration"], 40)[i]),
             }
         )
-        t = time.perf_counter()
-        simulate_ivp(c, 1e-8)
-        ivp.append(time.perf_counter() - t)
+        ivp.append(best_of(lambda c=c: simulate_ivp(c, 1e-8), 2)[1])
     t_ivp = float(np.mean(ivp))
     print(f"solve_ivp DOP853 rtol 1e-8, same engine and read-outs: {1e3 * t_ivp:.1f} ms per case")
     for modes in (3, 6):
