@@ -193,3 +193,48 @@ def test_a_runs_modes_are_solved_once_per_case_and_regime_and_again_after_a_rele
     assert memo_rows < sum(solved) / 3  # (17 and 22 segments for the first two cases)
     for name in every:
         np.testing.assert_array_equal(kept[name], every[name], err_msg=name)
+
+
+def test_a_stiff_girder_lifts_the_load_off_when_its_support_opens():
+    """A girder 1e5 times stiffer than the paper's (EI 900-3,200 m^4: its modes at 1e5 rad/s) leaves
+    roundoff of 1e-9 of the terms in a support reaction whose root the search has just located. That
+    roundoff, taken for a value, kept the support that had just lifted on the ground, pulling the load
+    down, and 11 of these 60 cranes failed with "the payload does not leave the ground". Each lifts
+    off, at the time the series springs' limit gives: t = t_inf + a / EI (the girder's flexibility
+    adds to the ropes'), to 1e-8 s."""
+    import warnings
+
+    from hoistdyn.studies.sweeps import sweep
+
+    ei = np.logspace(-3, 3.5, 600)[540:]  # (the grid on which the 11 failed)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        df = sweep(hd.builtin_case("paper-on-ground"), {"beam.second_moment": ei})
+    assert df["error"].isna().all(), df.loc[df["error"].notna(), "beam.second_moment"].tolist()
+    t = df["lift_off_time"].to_numpy()
+    A = np.stack([np.ones_like(ei), 1 / ei], axis=1)
+    fit = A @ np.linalg.lstsq(A, t, rcond=None)[0]
+    assert np.abs(t - fit).max() < 1e-8
+    assert np.all(np.diff(t) < 0)  # (stiffer, sooner)
+
+
+def test_a_stiff_damped_girder_in_a_calibration_lifts_off():
+    """The calibration benchmark's crane (damped ropes and girder) at the EI its optimiser reached,
+    1017.89 m^4, failed to lift off while 1016.87 did; both lift off now, within 1e-6 s."""
+    import warnings
+
+    case = hd.builtin_case("paper-on-ground")
+    ropes = [
+        {
+            **c.model_dump(exclude_none=True),
+            "rope": {**c.rope.model_dump(exclude_none=True), "stiffness": 2.5e6 / 1.3, "damping": 1.0e4},
+        }
+        for c in case.carriage
+    ]
+    times = []
+    for ei in (1016.87, 1017.88687):
+        c = case.replace(beam={"second_moment": ei, "damping_ratio": 0.039}, carriage=ropes)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            times.append(hd.simulate(c).summary["lift_off_time"])
+    assert abs(times[1] - times[0]) < 1e-6

@@ -27,7 +27,7 @@ def _reference_series(Minv, Kr, Cr, fr, r0, r1, t, order, T):
     return np.einsum("bmj,bkj->bkm", T, np.stack(r, axis=1))
 
 
-def _reference_signs(E0, E1, E2, D, series, K, tau, rtol):
+def _reference_signs(E0, E1, E2, D, series, K, tau, rtol, rtol0=None):
     R, F, _ = E0.shape
     g = np.zeros((R, F, K + 1))
     mag = np.zeros((R, F, K + 1))
@@ -41,7 +41,10 @@ def _reference_signs(E0, E1, E2, D, series, K, tau, rtol):
     mag[:, :, :n] += np.abs(dk)
     weight = tau[:, None] ** np.arange(K + 1) / np.array([factorial(k) for k in range(K + 1)])
     contrib = np.abs(g) * weight[:, None, :]
-    nonzero = (np.abs(g) > rtol * mag + 1e-300) & (contrib > rtol * contrib.max(axis=2, keepdims=True))
+    cancel = np.full((R, F, K + 1), rtol)
+    if rtol0 is not None:
+        cancel[:, :, 0] = rtol0
+    nonzero = (np.abs(g) > cancel * mag + 1e-300) & (contrib > rtol * contrib.max(axis=2, keepdims=True))
     first = np.argmax(nonzero, axis=2)
     sign = np.sign(np.take_along_axis(g, first[:, :, None], axis=2)[:, :, 0])
     return np.where(nonzero.any(axis=2), sign, 0.0)
@@ -132,3 +135,31 @@ def test_first_signs_equal_the_numpy_reductions(R, F, nz, K, zeros, seed):
     tau = rng.uniform(0.01, 2.0, R)
     got = taylor.first_signs(*E, D, series, K, tau, 1e-9)
     np.testing.assert_array_equal(got, _reference_signs(*E, D, series, K, tau, 1e-9))
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    R=st.integers(1, 6),
+    F=st.integers(1, 4),
+    K=st.integers(1, 4),
+    seed=st.integers(0, 2**32 - 1),
+)
+def test_a_value_at_a_located_root_counts_as_zero_below_its_own_tolerance(R, F, K, seed):
+    """g(0) left at 1e-7 of its terms (a root's roundoff on a stiff girder): with the order-0
+    tolerance 1e-6 of an event that has just fired, the next order decides; with the ordinary 1e-9,
+    the residual does. Per functional, as the NumPy reductions."""
+    rng = np.random.default_rng(seed)
+    nz = 4
+    E = [rng.normal(size=(R, F, nz)) for _ in range(3)]
+    D = rng.normal(size=(R, F, 3))
+    series = rng.normal(size=(R, K + 3, nz))
+    g0 = sum(np.einsum("bfm,bm->bf", E[d], series[:, d]) for d in range(3))
+    mag0 = sum(np.einsum("bfm,bm->bf", np.abs(E[d]), np.abs(series[:, d])) for d in range(3))
+    residual = 1e-7 * mag0 * rng.choice([-1.0, 1.0], (R, F))
+    D[:, :, 0] = -g0 + residual
+    tau = rng.uniform(0.01, 2.0, R)
+    rtol0 = np.where(rng.uniform(size=(R, F)) < 0.5, 1e-6, 1e-9)
+    got = taylor.first_signs(*E, D, series, K, tau, 1e-9, rtol0)
+    np.testing.assert_array_equal(got, _reference_signs(*E, D, series, K, tau, 1e-9, rtol0))
+    ordinary = rtol0 == 1e-9
+    np.testing.assert_array_equal(got[ordinary], np.sign(residual)[ordinary])

@@ -25,6 +25,11 @@ from . import taylor
 TIE_ORDER = 4
 #: a coefficient is zero when below this fraction of the sum of its terms' magnitudes
 TIE_RTOL = 1e-9
+#: the same for the value now of an event function whose root the search has just located, in the
+#: regime it was found in: it is zero, and what is left is the closed form's roundoff, which a very
+#: stiff girder raises to ~1e-9 of the terms (paper-on-ground with EI >= 600 m^4: girder modes at
+#: 1e5 rad/s against the payload's 10)
+ROOT_RTOL = 1e-6
 MAX_SEGMENTS = 5000
 MAX_ZERO_SEGMENTS = 20
 #: a landing whose approach rate is below this fraction of the payload's rates is plastic
@@ -296,7 +301,10 @@ def run(
             if not len(moving):
                 continue
             Dm, _ = drive_coeffs(rows[moving])
-            new = settle(model, rows[moving], reg, z, zd, Dm, lifted, tie[moving])
+            at_root = np.zeros((len(rows), 5), bool)
+            for e, name in enumerate(names):
+                at_root[:, ELEMENTS.index(name)] |= fired[:, e]
+            new = settle(model, rows[moving], reg, z, zd, Dm, lifted, tie[moving], at_root[moving])
             old = reg[rows[moving]]
             reg[rows[moving]] = new
             gm = rows[moving]
@@ -416,6 +424,7 @@ def settle(
     D: NDArray,
     lifted: NDArray,
     tied: NDArray,
+    at_root: NDArray | None = None,
 ) -> NDArray:
     """The regime that the state of cases ``rows`` leads into (R, 5), given which elements are tied.
 
@@ -425,6 +434,11 @@ def settle(
     switched" is chosen; where none is consistent, the one with the fewest violations. Of equally
     good candidates the first is kept: the natural one, then the tied elements' values counted up
     (False before True, the first element the slowest).
+
+    at_root (R, 5): the elements whose events have just fired (their roots located). In the current
+    regime their event functions are at zero, so a value now below :data:`ROOT_RTOL` of its terms is
+    roundoff and the next derivative decides (else a stiff girder's roundoff of 1e-9 could keep a
+    support that has just lifted on the ground, pulling the load down).
     """
     R = len(rows)
     cur = reg[rows]
@@ -442,7 +456,10 @@ def settle(
             if key not in subs:
                 subs[key] = model[rows[sel]]
             sys = subs[key].system(Regime(*c), D[sel], lifted[rows[sel]])
-            viol = violations(sys, z[rows[sel]], zd[rows[sel]])
+            zero = None
+            if at_root is not None:  # (only in the current regime are they the functions that fired)
+                zero = at_root[sel] & np.all(cur[sel] == np.array(c), axis=1)[:, None]
+            viol = violations(sys, z[rows[sel]], zd[rows[sel]], zero)
             s = viol * 16.0 + np.sum(np.array(c)[None, :] != natural[sel], axis=1)
             better = s < best_score[sel]
             best[sel[better]] = np.array(c)
@@ -463,15 +480,31 @@ def settle(
     return best
 
 
-def violations(sys: RegimeSystem, z: NDArray, zd: NDArray) -> NDArray:
-    """Number of elements whose event function in ``sys`` would rise above 0 just after now (R,)."""
+def violations(sys: RegimeSystem, z: NDArray, zd: NDArray, at_root: NDArray | None = None) -> NDArray:
+    """Number of elements whose event function in ``sys`` would rise above 0 just after now (R,).
+
+    at_root (R, 5): elements whose event functions are at a located root now (their value counts as
+    zero below :data:`ROOT_RTOL` of its terms, see :func:`settle`)."""
     K = TIE_ORDER
     events = sys.events()
     if not events:
         return np.zeros(len(z), int)
     series = taylor.regime_series(sys, z, zd, K + 2)  # (R, K + 3, nz)
     fn = Functional.stack([e.parts for e in events])
-    sign = first_signs(fn, series, K, time_scale(sys))  # (R, parts)
+    rtol0 = None
+    if at_root is not None and at_root.any():
+        rtol0 = np.concatenate(
+            [
+                np.repeat(
+                    np.where(at_root[:, ELEMENTS.index(e.element)], ROOT_RTOL, TIE_RTOL)[:, None],
+                    e.parts.F,
+                    1,
+                )
+                for e in events
+            ],
+            axis=1,
+        )
+    sign = first_signs(fn, series, K, time_scale(sys), rtol0)  # (R, parts)
     out = np.zeros(len(z), int)
     c = 0
     for ev in events:
@@ -488,12 +521,13 @@ def time_scale(sys: RegimeSystem) -> NDArray:
     return 1.0 / np.maximum(np.sqrt(w2) + c, 1e-300)
 
 
-def first_signs(fn: Functional, series: NDArray, K: int, tau: NDArray) -> NDArray:
+def first_signs(fn: Functional, series: NDArray, K: int, tau: NDArray, rtol0=None) -> NDArray:
     """Sign of the first non-zero Taylor coefficient g^(k)(0), k = 0..K, of each functional (R, F).
 
     A coefficient is zero when it is below TIE_RTOL of the magnitude of its own terms (cancellation)
     or when its contribution g^(k) tau^k / k! over the regime's time scale tau is below TIE_RTOL of
     the largest contribution of any order (roundoff left in a rate that is 0, e.g. after an impact).
+    rtol0 (R, F): the cancellation tolerance of g^(0) per functional instead (default TIE_RTOL).
     g^(k) = sum_d E_d z^(k + d) + k! D_k (compiled: :func:`hoistdyn.engine.taylor.first_signs`).
     """
-    return taylor.first_signs(fn.E0, fn.E1, fn.E2, fn.D, series, K, tau, TIE_RTOL)
+    return taylor.first_signs(fn.E0, fn.E1, fn.E2, fn.D, series, K, tau, TIE_RTOL, rtol0)
