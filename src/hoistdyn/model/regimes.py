@@ -310,7 +310,9 @@ class CraneModel:
                     K += self.Kg[:, None, None] * Gs[:, :, None] * Gs[:, None, :]
                     f[:, :, 0] += (self.Kg * self.delta0[:, s])[:, None] * Gs
         C = self.damping(regime)
-        return RegimeSystem(self, regime, m, K, C, f, self.basis(regime), np.asarray(drive, float))
+        out = RegimeSystem(self, regime, m, K, C, f, self.basis(regime), np.asarray(drive, float))
+        out.__dict__["stretch_drive"] = (s0, s1)  # (the offsets its read-outs use: computed once)
+        return out
 
     def ropes_load_girder(self, regime: Regime) -> bool:
         """Whether the rope stretch loads the girder (eq. 21 as printed leaves it out during the hold)."""
@@ -432,22 +434,33 @@ class RegimeSystem:
         return np.linalg.solve(self.reduced[0], Tt @ (self.mass * z)[..., None])[..., 0]
 
     # -- read-outs ------------------------------------------------------------------------------
+    @cached_property
+    def stretch_drive(self) -> tuple[NDArray, NDArray]:
+        """The ropes' stretch offsets of this system's drive, s0 and s1 (B, 2, 3) each (see
+        :meth:`CraneModel.rope_drive`; once per system: its events and read-outs all use them)."""
+        return self.model.rope_drive(self.drive)
+
     def rope_force(self) -> Functional:
-        """F_i (B, 2) [N], tension positive; zero while slack (eq. 25; LIFT-OFF-PHYSICS "Ropes")."""
-        md = self.model
-        out = self.rope_potential_force()
-        on = np.array(md.taut(self.regime), float)
-        return out.scaled(on[None, :])
+        """F_i (B, 2) [N], tension positive; zero while slack (eq. 25; LIFT-OFF-PHYSICS "Ropes").
+        (Built once per system, as :meth:`events`; a read-out is never changed in place.)"""
+        if "_rope_force" not in self.__dict__:
+            on = np.array(self.model.taut(self.regime), float)
+            self.__dict__["_rope_force"] = self.rope_potential_force().scaled(on[None, :])
+        return self.__dict__["_rope_force"]
 
     def rope_potential_force(self) -> Functional:
-        """k_i s_i + c_i s_i' (B, 2) [N] whether or not the rope is taut."""
-        md = self.model
-        B, nz = md.B, md.nz
-        S = md.stretch_rows
-        s0, s1 = md.rope_drive(self.drive)
-        fs = md.force[:, None, None]
-        K, C = md.K[:, :, None], md.C[:, :, None]
-        return Functional(fs * K * S, fs * C * S, np.zeros((B, 2, nz)), fs * (K * s0 + C * s1))
+        """k_i s_i + c_i s_i' (B, 2) [N] whether or not the rope is taut (built once per system)."""
+        if "_rope_potential_force" not in self.__dict__:
+            md = self.model
+            B, nz = md.B, md.nz
+            S = md.stretch_rows
+            s0, s1 = self.stretch_drive
+            fs = md.force[:, None, None]
+            K, C = md.K[:, :, None], md.C[:, :, None]
+            self.__dict__["_rope_potential_force"] = Functional(
+                fs * K * S, fs * C * S, np.zeros((B, 2, nz)), fs * (K * s0 + C * s1)
+            )
+        return self.__dict__["_rope_potential_force"]
 
     def girder_load(self) -> Functional:
         """Downward point loads of the ropes on the girder at the roped carriages (B, 2) [N].
@@ -464,7 +477,7 @@ class RegimeSystem:
         """s_i (B, 2) [m]."""
         md = self.model
         S = md.stretch_rows
-        s0, _ = md.rope_drive(self.drive)
+        s0, _ = self.stretch_drive
         L = md.length[:, None, None]
         z = np.zeros_like(S)
         return Functional(L * S, z, z.copy(), L * s0)
@@ -585,7 +598,7 @@ class RegimeSystem:
         if md.tension_only:
             F = self.rope_force()
             pot = self.rope_potential_force()
-            s0, _ = md.rope_drive(self.drive)
+            s0, _ = self.stretch_drive
             # k s alone, its polynomial written directly (not k s + c s' minus c s': no roundoff at 0)
             spring = Functional(
                 pot.E0, np.zeros_like(pot.E1), pot.E2, md.force[:, None, None] * md.K[:, :, None] * s0
