@@ -238,3 +238,35 @@ def test_a_stiff_damped_girder_in_a_calibration_lifts_off():
             warnings.simplefilter("ignore")
             times.append(hd.simulate(c).summary["lift_off_time"])
     assert abs(times[1] - times[0]) < 1e-6
+
+
+def test_a_ropes_tension_at_its_located_root_counts_as_zero_and_elsewhere_as_a_value():
+    """A taut rope without a dashpot, its tension 1e-7 of its terms and falling, tied at this
+    instant. Tied at a drive breakpoint (no root located) that tension is real: the rope stays taut.
+    At the root the search has just located (at_root), it is the closed form's roundoff: the falling
+    stretch decides, and the rope goes slack; both the taut rope's tension and the slack rope's
+    stretch, the function that takes over, count as zero there."""
+    model = _model("fast_hoist_plastic_landing", 1)  # (no dashpots: tension k s)
+    rng = np.random.default_rng(3)
+    z = rng.normal(0.0, 1e-4, (1, model.nz))
+    zd = rng.normal(0.0, 1e-3, (1, model.nz))
+    z[0, model.n :] = [1e-2, 0.0]  # the payload 1 cm up, level: both supports clear of the ground
+    zd[0, model.n :] = [1e-3, 0.0]
+    S2 = model.stretch_rows[0, 1]  # rope 2 (no slack): s = S2 . z + u
+    terms = np.abs(S2 * z[0]).sum()
+    u0 = -S2 @ z[0] + 1e-7 * terms  # the tension 1e-7 of its terms
+    u1 = -S2 @ zd[0] - 1e-2 * np.abs(S2 * zd[0]).sum()  # the stretch falling
+    D = np.array([[u0, u1, 0.0]])
+    reg = np.array([[False, False, False, False, True]])  # in the air, rope 1 slack, rope 2 taut
+    lifted = np.array([True])
+    tied = np.array([[False, False, False, False, True]])
+    kept = loop.settle(model, np.array([0]), reg, z, zd, D, lifted, tied)
+    assert kept[0].tolist() == [False, False, False, False, True]
+    slack = loop.settle(model, np.array([0]), reg, z, zd, D, lifted, tied, at_root=tied)
+    assert slack[0].tolist() == [False, False, False, False, False]
+    # both by consistency, not by the fewest violations: taut is consistent as a value, and slack
+    # as a root (its stretch falling), and neither the other way
+    taut = model.system(Regime(*reg[0]), D, lifted)
+    loose = model.system(Regime(False, False, False, False, False), D, lifted)
+    assert loop.violations(taut, z, zd)[0] == 0 and loop.violations(loose, z, zd)[0] == 1
+    assert loop.violations(taut, z, zd, tied)[0] == 1 and loop.violations(loose, z, zd, tied)[0] == 0

@@ -25,10 +25,10 @@ from . import taylor
 TIE_ORDER = 4
 #: a coefficient is zero when below this fraction of the sum of its terms' magnitudes
 TIE_RTOL = 1e-9
-#: the same for the value now of an event function whose root the search has just located, in the
-#: regime it was found in: it is zero, and what is left is the closed form's roundoff, which a very
-#: stiff girder raises to ~1e-9 of the terms (paper-on-ground with EI >= 600 m^4: girder modes at
-#: 1e5 rad/s against the payload's 10)
+#: the same for the value now of the event functions of an element whose root the search has just
+#: located: they are zero, and what is left is the closed form's roundoff, which a very stiff girder
+#: raises to ~1e-9 of the terms (paper-on-ground with EI >= 600 m^4: girder modes at 1e5 rad/s
+#: against the payload's 10)
 ROOT_RTOL = 1e-6
 MAX_SEGMENTS = 5000
 MAX_ZERO_SEGMENTS = 20
@@ -435,10 +435,13 @@ def settle(
     good candidates the first is kept: the natural one, then the tied elements' values counted up
     (False before True, the first element the slowest).
 
-    at_root (R, 5): the elements whose events have just fired (their roots located). In the current
-    regime their event functions are at zero, so a value now below :data:`ROOT_RTOL` of its terms is
-    roundoff and the next derivative decides (else a stiff girder's roundoff of 1e-9 could keep a
-    support that has just lifted on the ground, pulling the load down).
+    at_root (R, 5): the elements whose events have just fired (their roots located). Their event
+    functions are at zero now in every candidate, or clearly not: the function that fired where the
+    element keeps its state, and where it switches the one that takes over at the same threshold
+    (the gap of a support that opens, the stretch of a rope that goes slack; a landing's reaction is
+    no such function, and is far from zero). So a value below :data:`ROOT_RTOL` of its terms is the
+    closed form's roundoff and the next derivative decides (a stiff girder's roundoff of 1e-9, taken
+    for a value, kept a support that had just lifted on the ground, pulling the load down).
     """
     R = len(rows)
     cur = reg[rows]
@@ -456,10 +459,7 @@ def settle(
             if key not in subs:
                 subs[key] = model[rows[sel]]
             sys = subs[key].system(Regime(*c), D[sel], lifted[rows[sel]])
-            zero = None
-            if at_root is not None:  # (only in the current regime are they the functions that fired)
-                zero = at_root[sel] & np.all(cur[sel] == np.array(c), axis=1)[:, None]
-            viol = violations(sys, z[rows[sel]], zd[rows[sel]], zero)
+            viol = violations(sys, z[rows[sel]], zd[rows[sel]], None if at_root is None else at_root[sel])
             s = viol * 16.0 + np.sum(np.array(c)[None, :] != natural[sel], axis=1)
             better = s < best_score[sel]
             best[sel[better]] = np.array(c)
