@@ -5,6 +5,19 @@ from __future__ import annotations
 import time
 
 
+def machine(detail: str) -> str:
+    """The first line of a benchmark's output: this machine, Python, NumPy, and what is measured."""
+    import os
+    import platform
+
+    import numpy as np
+
+    return (
+        f"machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
+        f"numpy {np.__version__}; {detail}"
+    )
+
+
 def best_of(f, n: int = 3):
     """(the last result of ``f()``, the least wall time of ``n`` calls in s)."""
     out, best = None, float("inf")

@@ -21,7 +21,6 @@ from __future__ import annotations
 import cProfile
 import importlib
 import os
-import platform
 import pstats
 import sys
 import warnings
@@ -34,9 +33,8 @@ from numba.core.registry import CPUDispatcher  # noqa: E402
 import hoistdyn as hd  # noqa: E402
 import hoistdyn.studies.sweeps as sw  # noqa: E402
 from _ivp import simulate_ivp  # noqa: E402
-from _timing import best_of  # noqa: E402
-
-VARY = {"hoist.speed": np.linspace(0.05, 0.5, 40), "hoist.acceleration": np.linspace(0.2, 1.0, 25)}
+from _timing import best_of, machine  # noqa: E402
+from lift_off_throughput import VARY  # noqa: E402
 
 
 def kernel_times(stats: pstats.Stats) -> dict[str, float]:
@@ -54,10 +52,7 @@ def kernel_times(stats: pstats.Stats) -> dict[str, float]:
 def main():
     warnings.simplefilter("ignore", hd.AssumptionWarning)
     cases = len(VARY["hoist.speed"]) * len(VARY["hoist.acceleration"])
-    print(
-        f"machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}; "
-        f"paper-on-ground, {cases} cases (hoist.speed x hoist.acceleration)"
-    )
+    print(machine(f"paper-on-ground, {cases} cases (hoist.speed x hoist.acceleration)"))
     base = hd.builtin_case("paper-on-ground")
     picks = np.random.default_rng(1).choice(cases, 4, replace=False)
     ivp = []

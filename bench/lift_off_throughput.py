@@ -12,7 +12,6 @@ accuracy against the closed form. Times are the best of 3 runs (the baseline: th
 from __future__ import annotations
 
 import os
-import platform
 import sys
 import time
 import warnings
@@ -23,7 +22,7 @@ sys.path.insert(0, os.path.dirname(__file__))
 import hoistdyn as hd  # noqa: E402
 import hoistdyn.studies.sweeps as sw  # noqa: E402
 from _ivp import simulate_ivp  # noqa: E402
-from _timing import best_of  # noqa: E402
+from _timing import best_of, machine  # noqa: E402
 
 VARY = {"hoist.speed": np.linspace(0.05, 0.5, 40), "hoist.acceleration": np.linspace(0.2, 1.0, 25)}
 KEYS = ["lift_off_time", "max_beam_deflection", "max_rope_force_sum", "phi1", "phi2"]
@@ -32,10 +31,7 @@ KEYS = ["lift_off_time", "max_beam_deflection", "max_rope_force_sum", "phi1", "p
 def main():
     warnings.simplefilter("ignore", hd.AssumptionWarning)
     cases = len(VARY["hoist.speed"]) * len(VARY["hoist.acceleration"])
-    print(
-        f"machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
-        f"numpy {np.__version__}; paper-on-ground, {cases} cases (hoist.speed x hoist.acceleration)"
-    )
+    print(machine(f"paper-on-ground, {cases} cases (hoist.speed x hoist.acceleration)"))
     rows = []
     frames = {}
     for modes in (3, 6):
