@@ -2,6 +2,8 @@
 leaves the other cases of its batch as a single run would compute them (engine/loop.py, exact.py).
 
 * no lift-off by the statics' bound (`lift_off_bound`): "does not leave the ground within ... s";
+  unless the regime the case is in by then no longer holds (a support kept on the ground with a
+  pulling reaction): then it is the engine that lost the case, and it says so;
 * the chattering guard: more than MAX_SEGMENTS regimes (or MAX_ZERO_SEGMENTS of zero length in a row);
 * a solver that fails on a regime (a critically damped mode, where the closed form degenerates):
   `simulate` raises SimulationError with the solver's words, a sweep puts them in the row's `error`.
@@ -45,6 +47,32 @@ def test_no_lift_off_within_the_bound():
     assert run.errors[1] is None and run.lift_off_time[1] == pytest.approx(
         hd.simulate(hd.paper_case()).lift_off_time
     )
+
+
+def test_a_lost_regime_is_the_engines_failure_not_the_ropes(monkeypatch):
+    """With the stiff-girder defect put back (a root's roundoff read as a value: ROOT_RTOL as tight
+    as TIE_RTOL), support b stays on the ground after it opens and pulls the load down until the
+    bound. The words name the engine and the regime it kept, not ropes that cannot lift; the other
+    cases of the batch are as a single run gives them."""
+    import warnings
+
+    from hoistdyn.studies import sweeps
+
+    monkeypatch.setattr(loop, "ROOT_RTOL", loop.TIE_RTOL)
+    monkeypatch.setattr(sweeps, "WORKERS", 1)  # (the patch reaches this process only)
+    ei = np.logspace(-3, 3.5, 600)[540:]  # (test_loop's stiff girders: each EI its own modes)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        df = sweeps.sweep(ON_GROUND, {"beam.second_moment": ei})
+    lost = df["error"].notna().to_numpy()
+    assert lost.sum() >= 5  # (the defect is back: else this test tests nothing)
+    for words in df["error"][lost]:
+        assert words.startswith("the engine lost this case: from t = ")
+        assert "with the payload on support b, although that regime's constraints no longer held" in words
+        assert "cannot lift" not in words
+    kept = int(np.flatnonzero(~lost)[0])
+    case = ON_GROUND.replace(beam={"second_moment": float(ei[kept])})
+    assert df["lift_off_time"][kept] == pytest.approx(hd.simulate(case).lift_off_time, rel=1e-12)
 
 
 def test_the_chattering_guard_ends_the_case_and_spares_the_batch(monkeypatch):

@@ -254,6 +254,14 @@ def run(
             fail = at_end & ~lifted[rows]
             for k in np.flatnonzero(fail):
                 errors[rows[k]] = no_lift_off_message(bounds[rows[k]])
+            if fail.any():
+                # a regime that no longer holds at the bound (a support kept on the ground pulling
+                # the load down) is the engine's failure, not the ropes': say so
+                kf = np.flatnonzero(fail)
+                Df, _ = drive_coeffs(rows[kf])
+                held = violations(sub[kf].system(regime, Df, lifted[rows[kf]]), z[rows[kf]], zd[rows[kf]])
+                for k in kf[held > 0]:
+                    errors[rows[k]] = lost_regime_message(regime.label(model.ground), seg.t0[k])
             done[rows[stop | fail]] = True
             bad = (nseg[rows] > MAX_SEGMENTS) | (nzero[rows] > MAX_ZERO_SEGMENTS)
             for k in np.flatnonzero(bad & ~done[rows]):
@@ -352,6 +360,15 @@ def run(
         switch,
         errors,
         released,
+    )
+
+
+def lost_regime_message(regime: str, since: float) -> str:
+    return (
+        f"the engine lost this case: from t = {since:.6g} s it carried on with the payload {regime}, "
+        "although that regime's constraints no longer held (an event it could not decide, e.g. a "
+        "support kept on the ground pulling the load down); the results would be wrong, so none are "
+        "given. Please report the case file"
     )
 
 
