@@ -276,9 +276,10 @@ def run(
             if not (live | brk).any():
                 continue
             cur = reg[rows].copy()
-            tie = np.zeros((len(rows), 5), bool)
+            at_root = np.zeros((len(rows), 5), bool)  # the elements whose events fired now
             for e, name in enumerate(names):
-                tie[:, ELEMENTS.index(name)] |= fired[:, e]
+                at_root[:, ELEMENTS.index(name)] |= fired[:, e]
+            tie = at_root.copy()
             tie[brk, 3:5] = True
             if model.ground == "rigid":
                 # a rope that takes load (or a drive's speed step) jumps its dashpot's force, and so
@@ -309,9 +310,6 @@ def run(
             if not len(moving):
                 continue
             Dm, _ = drive_coeffs(rows[moving])
-            at_root = np.zeros((len(rows), 5), bool)
-            for e, name in enumerate(names):
-                at_root[:, ELEMENTS.index(name)] |= fired[:, e]
             new = settle(model, rows[moving], reg, z, zd, Dm, lifted, tie[moving], at_root[moving])
             old = reg[rows[moving]]
             reg[rows[moving]] = new
