@@ -9,6 +9,8 @@ import subprocess
 import sys
 import time
 
+import pytest
+
 import hoistdyn as hd
 from hoistdyn import _compiled
 from hoistdyn.engine import precompile
@@ -124,6 +126,27 @@ def test_this_process_and_its_helper_share_the_kernels_each_once(tmp_path):
     assert len(list(tmp_path.rglob("*.nbi"))) >= len(compiled)
 
 
+def test_kernels_already_here_are_not_compiled_or_handed_out_again(monkeypatch):
+    """With every kernel loaded in this process, compile_kernels returns at once: nothing compiled,
+    no helper forked (a sweep calls it before it forks its workers, every time)."""
+    import multiprocessing.context
+
+    hd.compile_kernels(workers=1)
+
+    def no_fork(self):
+        raise AssertionError("a helper was forked")
+
+    monkeypatch.setattr(multiprocessing.context.ForkProcess, "start", no_fork)
+    monkeypatch.setattr(precompile, "_compile", lambda i: pytest.fail(f"kernel {i} compiled again"))
+    hd.compile_kernels(workers=2)
+    # one missing: only it goes out
+    mine = []
+    monkeypatch.setattr(precompile, "_compile", mine.append)
+    monkeypatch.setattr(precompile, "_loaded", lambda i: i != 3)
+    hd.compile_kernels(workers=1)
+    assert mine == [3]
+
+
 def test_a_helper_that_dies_leaves_the_compiling_to_the_run(monkeypatch):
     """A compile helper killed (out of memory) ends compile_kernels without an error or a hang: this
     process compiles the rest of the queue, and a run compiles (or loads) the kernel that was lost."""
@@ -143,6 +166,7 @@ def test_a_helper_that_dies_leaves_the_compiling_to_the_run(monkeypatch):
             time.sleep(0.01)
 
     monkeypatch.setattr(precompile, "_compile", die_in_the_helper)
+    monkeypatch.setattr(precompile, "_loaded", lambda i: False)  # (as in a process with none yet)
     hd.compile_kernels(workers=2)
     assert len(mine) == len(_compiled.KERNELS) - 1  # all but the one the helper took and lost
     assert hd.simulate(hd.paper_case()).lift_off_time > 0
@@ -160,6 +184,7 @@ def test_without_a_fork_this_process_compiles_every_kernel(monkeypatch):
     compile = precompile._compile
     mine = []
     monkeypatch.setattr(precompile, "_compile", lambda i: (mine.append(i), compile(i)))
+    monkeypatch.setattr(precompile, "_loaded", lambda i: False)  # (as in a process with none yet)
     hd.compile_kernels(workers=2)
     assert sorted(mine) == list(range(len(_compiled.KERNELS)))
 

@@ -354,6 +354,49 @@ def test_chunks_hold_every_nth_point_and_the_rows_come_back_in_the_grid_order(pa
     pd.testing.assert_frame_equal(strided, whole, check_exact=False, rtol=1e-12, atol=0)
 
 
+_FRESH_SCRIPT = """
+import json, sys
+import numpy as np
+import hoistdyn as hd
+import hoistdyn.studies.sweeps as sw
+from hoistdyn import _compiled
+from hoistdyn.engine import precompile
+from hoistdyn.results import batch
+sw.CHUNK, sw.WORKERS, sw.POOL = 60, 2, "processes"
+run = sw.run_combinations
+def loads():
+    return sum(sum(d.stats.cache_hits.values()) + sum(d.stats.cache_misses.values())
+               for d, _ in _compiled.KERNELS)
+def counted(*args):  # (found by name in the forked workers: they share this __main__)
+    before = loads()
+    df = run(*args)
+    df["loads"] = loads() - before
+    return df
+sw.run_combinations = counted
+case = hd.paper_case()
+df = sw.sweep(case, {"hoist.speed": [0.1, 0.2, 0.3], "payload.centre": np.linspace(2.6, 5.4, 70)})
+print(json.dumps({"here": [precompile._loaded(i) for i in range(len(_compiled.KERNELS))],
+                  "modes": batch.girder_modes(case) is batch._MODES_CACHE[next(iter(batch._MODES_CACHE))][1],
+                  "loads": sorted(set(df["loads"].tolist())), "errors": int(df["error"].notna().sum())}))
+"""
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="forked workers: Linux only")
+def test_a_script_sweep_forks_its_workers_with_the_kernels_and_modes_loaded(tmp_path):
+    """In a process that has run no case (a user's script), a sweep on forked workers loads every
+    kernel and the base case's girder modes before it forks: the workers load no kernel themselves
+    (from the cache, or by compiling), in this sweep or any later one. Before, each worker of each
+    sweep loaded them all again: a script's sweeps ran at half the rate."""
+    import json
+    import subprocess
+
+    out = subprocess.run([sys.executable, "-c", _FRESH_SCRIPT], capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr
+    got = json.loads(out.stdout.splitlines()[-1])
+    assert got["errors"] == 0 and all(got["here"]) and got["modes"]
+    assert got["loads"] == [0]
+
+
 _FAILURE = {"how": "raises"}  # (read in the forked worker, which inherits it)
 
 

@@ -44,6 +44,12 @@ def _compile(i: int) -> None:
     dispatcher.compile(types)
 
 
+def _loaded(i: int) -> bool:
+    """Kernel i is compiled, or loaded from the cache, in this process already."""
+    dispatcher, types = _compiled.KERNELS[i]
+    return tuple(types) in dispatcher.overloads
+
+
 def _take(queue: int, parent: int | None = None) -> None:
     """Compile kernels as they come out of ``queue`` (a pipe of one byte per kernel, read one at a
     time: a read that small is atomic, so the processes need no lock that a killed one could
@@ -70,12 +76,17 @@ def compile_kernels(workers: int | None = None) -> None:
     and the 1-D peak refinement are a third of it), one at a time to whichever process is free.
     This process keeps what it compiles; the helpers' kernels it loads from the cache when a run
     first calls them. Without a writeable cache, or should a helper be killed, the runs compile
-    what is missing, as before.
+    what is missing, as before. The kernels this process has already are left out: once all are
+    here, a call returns at once (no helper forked).
     """
     registered = _registered()
     if not all(hasattr(d, "compile") for d, _ in registered):  # NUMBA_DISABLE_JIT: plain Python
         return
-    order = sorted(range(len(registered)), key=lambda i: -_size(registered[i][0], set()))
+    order = sorted(
+        (i for i in range(len(registered)) if not _loaded(i)), key=lambda i: -_size(registered[i][0], set())
+    )
+    if not order:
+        return
     workers = min(workers or os.cpu_count() or 1, len(order))
     forks = sys.platform == "linux" and "fork" in multiprocessing.get_all_start_methods()
     if workers < 2 or not forks:

@@ -21,7 +21,8 @@ from .metrics import summary_columns as _columns
 _MODES_CACHE: dict[tuple, tuple[float, BeamModes]] = {}
 
 
-def _modes(case: Case) -> BeamModes:
+def girder_modes(case: Case) -> BeamModes:
+    """The girder modes of a case (cached by the girder, carriages and mode count; EI rescales them)."""
     b = case.beam
     # EI is not in the key: it scales the frequencies only (a calibration or sweep of EI reuses
     # the kernel's roots and shapes)
@@ -46,7 +47,7 @@ def solve_group(
     cases: Sequence[Case], solver, modes: BeamModes | None = None, bounds: NDArray | None = None
 ) -> tuple[Run, BeamModes]:
     """One engine run for cases of one group (``bounds``: their :func:`lift_off_bound`, if known)."""
-    modes = modes or _modes(cases[0])
+    modes = modes or girder_modes(cases[0])
     model = crane_model(cases, modes)
     drives = [drive(c) for c in cases]
     durations = np.array([c.analysis.duration for c in cases])

@@ -36,7 +36,8 @@ MIN_CHUNK = 250
 #: the cores a sweep's tasks are cut for (the machine's; fixed, so WORKERS does not change the rows)
 CORES = max(1, os.cpu_count() or 1)
 #: workers for in-process sweeps (the machine has 2 cores): forked processes where the platform
-#: forks (Linux; they start with the package and its kernels loaded), threads elsewhere
+#: forks (Linux; they start with the package, its kernels and the base case's girder modes, which
+#: the sweep loads before it forks them), threads elsewhere
 WORKERS = max(1, min(4, os.cpu_count() or 1))
 #: "processes" (forked, where available) or "threads": threads share the interpreter lock, which a
 #: quarter of a case's work holds (the engine's regime loop, the metrics' peak searches)
@@ -286,14 +287,36 @@ def _start_worker(parent: int) -> None:
         os._exit(1)
 
 
+def _forks() -> bool:
+    """The in-process pool forks its workers (:data:`POOL`, and the platform can fork)."""
+    import multiprocessing
+    import sys
+
+    forkable = sys.platform == "linux" and "fork" in multiprocessing.get_all_start_methods()
+    return POOL == "processes" and forkable
+
+
+def _before_forking(base: dict) -> None:
+    """What every worker would load or compute again, here before they fork, so that each starts
+    with it: the kernels (from Numba's cache; the CLI compiles them on every core first where the
+    cache lacks them) and the base case's girder modes. Forked from a process that had run no case,
+    each worker of each sweep loaded every kernel from the cache again (0.25 s) and computed the
+    modes again: a script's sweeps of 1,000 cases ran at half the rate of a warm one's
+    (bench/script_sweeps.py). With both here already (every later sweep), this costs nothing."""
+    from ..engine.precompile import compile_kernels
+    from ..results.batch import girder_modes
+
+    compile_kernels(workers=1)
+    girder_modes(case_from_dict(base))
+
+
 def _local_pool(workers: int):
     """The in-process pool: forked processes where the platform forks and :data:`POOL` asks for
     them, else threads (NumPy releases the interpreter lock in its array kernels)."""
     import multiprocessing
-    import sys
     from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 
-    if POOL == "processes" and sys.platform == "linux" and "fork" in multiprocessing.get_all_start_methods():
+    if _forks():
         ctx = multiprocessing.get_context("fork")
         return ProcessPoolExecutor(
             workers, mp_context=ctx, initializer=_start_worker, initargs=(os.getpid(),)
@@ -315,6 +338,8 @@ def _run_chunks(client, base, paths, keys, chunks, progress, quantities="all") -
         from concurrent.futures import wait
         from concurrent.futures.process import BrokenProcessPool
 
+        if _forks():
+            _before_forking(base)
         pool = _local_pool(min(WORKERS, len(chunks)))
         try:
             futures = [pool.submit(run_combinations, base, paths, keys, ch, quantities) for ch in chunks]
