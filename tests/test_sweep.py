@@ -323,6 +323,21 @@ def test_worker_processes_threads_and_one_process_give_the_same_rows(paper, monk
         pd.testing.assert_frame_equal(_pool_sweep(paper, monkeypatch, pool), one, check_exact=True)
 
 
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="forked workers: Linux only")
+def test_a_sweeps_workers_are_ended_once_every_result_is_in(paper, monkeypatch):
+    """The sweep does not wait for its idle workers to exit (Numba's teardown): it ends them. None
+    is left behind, and the next sweep forks its own."""
+    import multiprocessing
+    import time
+
+    first = _pool_sweep(paper, monkeypatch, "processes")
+    end = time.monotonic() + 10
+    while multiprocessing.active_children() and time.monotonic() < end:
+        time.sleep(0.01)
+    assert multiprocessing.active_children() == []
+    pd.testing.assert_frame_equal(_pool_sweep(paper, monkeypatch, "processes"), first, check_exact=True)
+
+
 def test_chunks_hold_every_nth_point_and_the_rows_come_back_in_the_grid_order(paper, monkeypatch):
     """Neighbouring grid points cost alike, so each chunk takes every n-th (the workers end together);
     the table is in the grid's order and its rows are those of one chunk (to roundoff: a batch's

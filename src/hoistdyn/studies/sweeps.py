@@ -360,7 +360,7 @@ def _run_chunks(client, base, paths, keys, chunks, progress, quantities="all") -
         except BaseException:
             end_pool(pool)
             raise
-        pool.shutdown()
+        end_pool(pool)  # (every result is in: the idle workers are ended, not waited for)
         return frames
     from dask.distributed import as_completed
 
