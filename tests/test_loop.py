@@ -137,6 +137,118 @@ def test_settle_chooses_for_each_case_of_a_batch_what_a_brute_force_does_alone(n
         assert not (chosen[i][0] and not reg[b][0])
 
 
+def _rope_at_its_root(model):
+    """The state of :func:`test_a_ropes_tension_at_its_located_root_counts_as_zero_and_elsewhere_as_a_value`
+    (rope 2's tension 1e-7 of its terms and falling): z, z', D, regime, tied (each (1, ...))."""
+    rng = np.random.default_rng(3)
+    z = rng.normal(0.0, 1e-4, (1, model.nz))
+    zd = rng.normal(0.0, 1e-3, (1, model.nz))
+    z[0, model.n :] = [1e-2, 0.0]
+    zd[0, model.n :] = [1e-3, 0.0]
+    S2 = model.stretch_rows[0, 1]
+    u0 = -S2 @ z[0] + 1e-7 * np.abs(S2 * z[0]).sum()
+    u1 = -S2 @ zd[0] - 1e-2 * np.abs(S2 * zd[0]).sum()
+    reg = np.array([[False, False, False, False, True]])
+    return z, zd, np.array([[u0, u1, 0.0]]), reg, reg.copy()
+
+
+def test_settle_of_a_batch_with_alike_cases_chooses_for_each_what_it_would_alone():
+    """Cases alike in every input are settled once (a sweep of the hoist's speed starts them all
+    alike), and each still gets what it would alone. The batch: a case whose rope goes slack at the
+    root just located, and for each input (the crane, z, z', the drive, the regime, the tied set,
+    at_root) a case that differs from it in that input alone, and settles otherwise; each twice, in
+    a scrambled order."""
+    model1 = _model("fast_hoist_plastic_landing", 1)
+    z, zd, D, reg, tied = _rope_at_its_root(model1)
+    S2 = model1.stretch_rows[0, 1]
+    terms = np.abs(S2 * z[0]).sum()
+    other = model1[np.array([0])]
+    other.slack[:, 1] -= 1e-3 * terms  # a rope 1e-3 of the stretch shorter: taut by its value
+    rate = S2 @ zd[0] + D[0, 1]
+    variants = {
+        "crane": {},
+        "z": {"z": z + 1e-3 * terms * S2 / (S2 @ S2)},  # stretched: taut by its value
+        "zd": {"zd": zd - 2 * rate * S2 / (S2 @ S2)},  # the stretch rising: taut at the root
+        "D": {"D": D + [[1e-3 * terms, 0.0, 0.0]]},  # wound in: taut by its value
+        "reg": {"reg": reg | [[False, False, False, True, False]]},  # rope 1 taut (not tied: kept)
+        "tied": {"tied": np.zeros_like(tied)},  # nothing tied: the regime kept
+        "at_root": {"at_root": np.zeros_like(tied)},  # no root located: the tension is a value
+    }
+    base = {"z": z, "zd": zd, "D": D, "reg": reg, "tied": tied, "at_root": tied}
+    rows = [base, base] + [{**base, **v} for v in variants.values() for _ in range(2)]
+    crane = np.array([name == "crane" for name in ["", ""] + [n for n in variants for _ in range(2)]])
+    model = model1[np.zeros(len(rows), int)]
+    for field in model.__dataclass_fields__:
+        v = getattr(model, field)
+        if isinstance(v, np.ndarray) and field != "root_rows":
+            v[crane] = getattr(other, field)[0]
+    Z, ZD, DD, REG, TIE, ROOT = (
+        np.concatenate([r[k] for r in rows]) for k in ("z", "zd", "D", "reg", "tied", "at_root")
+    )
+    lifted = np.ones(len(rows), bool)
+    sub = np.random.default_rng(0).permutation(len(rows))
+    chosen = loop.settle(model, sub, REG, Z, ZD, DD[sub], lifted, TIE[sub], ROOT[sub])
+    alone = [
+        loop._settle(model, sub[[i]], REG, Z, ZD, DD[sub][[i]], lifted, TIE[sub][[i]], ROOT[sub][[i]])[0]
+        for i in range(len(sub))
+    ]
+    np.testing.assert_array_equal(chosen, np.array(alone))
+    # the base case's rope goes slack, and every variant settles otherwise
+    by_row = dict(zip(sub.tolist(), chosen.tolist()))
+    assert by_row[0] == by_row[1] == [False] * 5
+    for k in range(len(variants)):
+        assert by_row[2 + 2 * k] == by_row[3 + 2 * k] != [False] * 5, list(variants)[k]
+
+
+def test_distinct_rows_are_the_first_of_each_set_of_equal_rows():
+    """Against a dictionary of the rows' values: the first row of each set, in order, and each
+    row's set; the arrays side by side (a row is alike only if it is in every array)."""
+    rng = np.random.default_rng(3)
+    x = rng.integers(0, 3, (200, 2)).astype(float)
+    flag = rng.random((200, 1)) < 0.5
+    first, inverse = loop.distinct_rows(x, flag)
+    seen: dict = {}
+    for i, row in enumerate(zip(map(tuple, x), map(tuple, flag))):
+        seen.setdefault(row, i)
+    assert first.tolist() == sorted(seen.values())
+    for i, row in enumerate(zip(map(tuple, x), map(tuple, flag))):
+        assert first[inverse[i]] == seen[row]
+    # -0.0 and 0.0 are different bytes: kept apart (settled twice, never merged wrongly)
+    assert len(loop.distinct_rows(np.array([[0.0], [-0.0]]))[0]) == 2
+
+
+@pytest.mark.parametrize("name", _MODELS)
+def test_a_models_row_bytes_tell_cases_apart_by_any_of_their_data(name):
+    """Two rows of one case are equal; a change in any one number of any of the model's per-case
+    arrays makes them differ (a field left out would merge cases that settle apart)."""
+    model = _model(name, 2)
+    rows = np.arange(2)
+    same = model.row_bytes(rows)
+    assert np.array_equal(same[0], same[1])
+    fields = [f for f in model.__dataclass_fields__ if isinstance(getattr(model, f), np.ndarray)]
+    assert {"M", "K", "omega", "rope_modes"} <= set(fields)
+    for f in fields:
+        if f == "root_rows":
+            continue
+        for j in range(getattr(model, f)[1].size):
+            changed = model[rows]
+            flat = getattr(changed, f).reshape(2, -1)  # (a view: the copy is contiguous)
+            old = flat[1, j]
+            flat[1, j] = (
+                ~old
+                if flat.dtype == bool
+                else np.nextafter(old, np.inf)
+                if flat.dtype.kind == "f"
+                else old + 1
+            )
+            got = changed.row_bytes(rows)
+            assert not np.array_equal(got[0], got[1]), (f, j)
+    # every other field is one value for the whole batch (a string, a flag, the memo)
+    for f in model.__dataclass_fields__:
+        v = getattr(model, f)
+        assert isinstance(v, (np.ndarray, str, bool, type(None), loop.CaseMemo)), f
+
+
 def test_a_case_memo_computes_each_missing_row_once_and_again_after_forget():
     from hoistdyn.model.regimes import CaseMemo
 

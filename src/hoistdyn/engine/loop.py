@@ -458,6 +458,32 @@ def settle(
     closed form's roundoff and the next derivative decides (a stiff girder's roundoff of 1e-9, taken
     for a value, kept a support that had just lifted on the ground, pulling the load down).
     """
+    # cases alike in every input (a sweep of the hoist's speed starts them all alike) are settled once
+    extra = [] if at_root is None else [at_root]
+    first, alike = distinct_rows(
+        model.row_bytes(rows), reg[rows], z[rows], zd[rows], D, lifted[rows], tied, *extra
+    )
+    if len(first) < len(rows):
+        some = None if at_root is None else at_root[first]
+        return _settle(model, rows[first], reg, z, zd, D[first], lifted, tied[first], some)[alike]
+    return _settle(model, rows, reg, z, zd, D, lifted, tied, at_root)
+
+
+def distinct_rows(*arrays: NDArray) -> tuple[NDArray, NDArray]:
+    """(first, inverse): the first of each set of equal rows of ``arrays`` (each (R, ...), read as
+    bytes and side by side), ascending, and for each row the index of its set in ``first``."""
+    R = len(arrays[0])
+    rows = np.concatenate([np.ascontiguousarray(a).reshape(R, -1).view(np.uint8) for a in arrays], axis=1)
+    as_one = np.ascontiguousarray(rows).view(np.dtype((np.void, rows.shape[1])))[:, 0]
+    _, first, inverse = np.unique(as_one, return_index=True, return_inverse=True)
+    order = np.argsort(first)  # (the sets in the order of their first rows)
+    rank = np.empty_like(order)
+    rank[order] = np.arange(len(order))
+    return first[order], rank[inverse.reshape(-1)]
+
+
+def _settle(model, rows, reg, z, zd, D, lifted, tied, at_root=None) -> NDArray:
+    """:func:`settle` of cases that are all distinct."""
     R = len(rows)
     cur = reg[rows]
     natural = cur ^ tied
