@@ -306,7 +306,8 @@ def _before_forking(base: dict) -> None:
     from ..engine.precompile import compile_kernels
     from ..results.batch import girder_modes
 
-    compile_kernels(workers=1)
+    compile_kernels()  # (what the cache lacks, on every core; nothing when all are here)
+    compile_kernels(workers=1)  # (and the helpers' from the cache, here)
     girder_modes(case_from_dict(base))
 
 
