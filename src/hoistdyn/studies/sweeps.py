@@ -298,8 +298,8 @@ def _forks() -> bool:
 
 def _before_forking(base: dict) -> None:
     """What every worker would load or compute again, here before they fork, so that each starts
-    with it: the kernels (from Numba's cache; the CLI compiles them on every core first where the
-    cache lacks them) and the base case's girder modes. Forked from a process that had run no case,
+    with it: the kernels (from Numba's cache, or compiled on every core where it lacks them, once
+    after installing) and the base case's girder modes. Forked from a process that had run no case,
     each worker of each sweep loaded every kernel from the cache again (0.25 s) and computed the
     modes again: a script's sweeps of 1,000 cases ran at half the rate of a warm one's
     (bench/script_sweeps.py). With both here already (every later sweep), this costs nothing."""
