@@ -594,3 +594,26 @@ def test_no_kernel_allocates_or_grows_an_array_in_an_innermost_loop():
                             found.setdefault(name, []).append((n.lineno, called))
     assert seen >= 41
     assert found == {}
+
+
+def test_the_argument_conversions_pass_a_fit_array_through_and_copy_any_other():
+    """A kernel's arguments: a C-contiguous, writeable array of the kernel's dtype passes as itself
+    (no copy); a strided, read-only or other-typed one comes back as np.require's copy, equal to it."""
+    from hoistdyn._compiled import _complex, _index, _real
+
+    a = np.arange(12.0).reshape(3, 4)
+    assert _real(a) is a
+    frozen = a.copy()
+    frozen.flags.writeable = False
+    for other, convert, dtype in [
+        (a[:, ::2], _real, np.float64),
+        (a.T, _real, np.float64),
+        (frozen, _real, np.float64),
+        (a.astype(np.float32), _real, np.float64),
+        (np.arange(5, dtype=np.int32), _index, np.int64),
+        ([1, 2], _index, np.int64),
+        (a, _complex, np.complex128),
+    ]:
+        got = convert(other)
+        assert got is not other and got.dtype == dtype and got.flags.c_contiguous and got.flags.writeable
+        np.testing.assert_array_equal(got, np.asarray(other))

@@ -24,16 +24,24 @@ _JIT = {"nogil": True, "cache": True, "fastmath": False, "no_cfunc_wrapper": Tru
 _ONE_LAYOUT = ("C", "W")
 
 
+def _as(a, dtype) -> np.ndarray:
+    """``a`` as a C-contiguous, writeable array of ``dtype``: itself when it is one already (checked
+    in a fifth of np.require's time; a sweep converts some 30,000 arguments), else np.require's copy."""
+    if type(a) is np.ndarray and a.dtype == dtype and a.flags.c_contiguous and a.flags.writeable:
+        return a
+    return np.require(a, dtype, _ONE_LAYOUT)
+
+
 def _index(a) -> np.ndarray:
-    return np.require(a, np.int64, _ONE_LAYOUT)
+    return _as(a, np.int64)
 
 
 def _real(a) -> np.ndarray:
-    return np.require(a, np.float64, _ONE_LAYOUT)
+    return _as(a, np.float64)
 
 
 def _complex(a) -> np.ndarray:
-    return np.require(a, np.complex128, _ONE_LAYOUT)
+    return _as(a, np.complex128)
 
 
 def nested(function):
