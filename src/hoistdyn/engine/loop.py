@@ -459,10 +459,13 @@ def settle(
     for a value, kept a support that had just lifted on the ground, pulling the load down).
     """
     # cases alike in every input (a sweep of the hoist's speed starts them all alike) are settled once
-    extra = [] if at_root is None else [at_root]
-    first, alike = distinct_rows(
-        model.row_bytes(rows), reg[rows], z[rows], zd[rows], D, lifted[rows], tied, *extra
-    )
+    # (cases in distinct states are distinct: the whole of their inputs is compared only otherwise)
+    first, alike = distinct_rows(z[rows], zd[rows])
+    if len(first) < len(rows):
+        extra = [] if at_root is None else [at_root]
+        first, alike = distinct_rows(
+            model.row_bytes(rows), reg[rows], z[rows], zd[rows], D, lifted[rows], tied, *extra
+        )
     if len(first) < len(rows):
         some = None if at_root is None else at_root[first]
         return _settle(model, rows[first], reg, z, zd, D[first], lifted, tied[first], some)[alike]
