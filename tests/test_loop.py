@@ -215,6 +215,14 @@ def test_distinct_rows_are_the_first_of_each_set_of_equal_rows():
         assert first[inverse[i]] == seen[row]
     # -0.0 and 0.0 are different bytes: kept apart (settled twice, never merged wrongly)
     assert len(loop.distinct_rows(np.array([[0.0], [-0.0]]))[0]) == 2
+    # no rows: none (and settle of no cases is no regime, as before)
+    assert [len(a) for a in loop.distinct_rows(np.zeros((0, 3)), np.zeros((0, 5), bool))] == [0, 0]
+    model = _model("fast_hoist_plastic_landing", 2)
+    assert model.row_bytes(np.arange(0)).shape == (0, model.row_bytes(np.arange(1)).shape[1])
+    none = np.arange(0)
+    z = np.zeros((2, model.nz))
+    reg = np.zeros((2, 5), bool)
+    assert loop.settle(model, none, reg, z, z, np.zeros((0, 3)), np.zeros(2, bool), reg[none]).shape == (0, 5)
 
 
 @pytest.mark.parametrize("name", _MODELS)

@@ -476,6 +476,8 @@ def distinct_rows(*arrays: NDArray) -> tuple[NDArray, NDArray]:
     """(first, inverse): the first of each set of equal rows of ``arrays`` (each (R, ...), read as
     bytes and side by side), ascending, and for each row the index of its set in ``first``."""
     R = len(arrays[0])
+    if not R:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
     rows = np.concatenate([np.ascontiguousarray(a).reshape(R, -1).view(np.uint8) for a in arrays], axis=1)
     as_one = np.ascontiguousarray(rows).view(np.dtype((np.void, rows.shape[1])))[:, 0]
     _, first, inverse = np.unique(as_one, return_index=True, return_inverse=True)

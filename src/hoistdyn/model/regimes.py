@@ -170,7 +170,7 @@ class CraneModel:
         """The data of the cases ``rows`` as bytes (R, bytes): two rows are equal exactly when the two
         cases' data are, bit for bit (which of the batch's rows they are aside)."""
         parts = [
-            np.ascontiguousarray(v[rows]).reshape(len(rows), -1).view(np.uint8)
+            np.ascontiguousarray(v[rows]).reshape(len(rows), int(np.prod(v.shape[1:]))).view(np.uint8)
             for name in self.__dataclass_fields__
             if name != "root_rows" and isinstance(v := getattr(self, name), np.ndarray)
         ]

@@ -308,7 +308,10 @@ def _before_forking(base: dict) -> None:
 
     compile_kernels()  # (what the cache lacks, on every core; nothing when all are here)
     compile_kernels(workers=1)  # (and the helpers' from the cache, here)
-    girder_modes(case_from_dict(base))
+    try:
+        girder_modes(case_from_dict(base))
+    except Exception:  # noqa: BLE001 (a head start only: the workers compute and report as before)
+        pass
 
 
 def _local_pool(workers: int):
