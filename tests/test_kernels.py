@@ -7,6 +7,8 @@ products and run Horner on the derivative's coefficients. Agreement is to roundo
 function's size for points, 1e-11 on grids of 3,000 steps (the products' rounding grows as i eps).
 """
 
+import cmath
+
 import numba
 import numpy as np
 import pytest
@@ -617,3 +619,20 @@ def test_the_argument_conversions_pass_a_fit_array_through_and_copy_any_other():
         got = convert(other)
         assert got is not other and got.dtype == dtype and got.flags.c_contiguous and got.flags.writeable
         np.testing.assert_array_equal(got, np.asarray(other))
+
+
+@settings(max_examples=300, deadline=None, derandomize=True)
+@given(
+    re=st.one_of(st.just(0.0), st.just(-0.0), st.floats(-50, 50)),
+    im=st.floats(-1e8, 1e8, allow_nan=False, allow_infinity=False),
+)
+def test_the_exponential_of_a_mode_is_cmaths_to_the_last_bit(re, im):
+    """An undamped mode's exponent is imaginary: its exponential is taken as cos and sin alone, the
+    very number cmath.exp gives (exp(0) = 1); any other exponent goes to cmath.exp."""
+    a, b = _both_exponentials(complex(re, im))
+    assert (a.real, a.imag) == (b.real, b.imag)
+
+
+@numba.njit
+def _both_exponentials(z):
+    return cmath.exp(z), kernels._exp(z)

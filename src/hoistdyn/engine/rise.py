@@ -19,14 +19,13 @@ not depend on the other cases of its batch.
 
 from __future__ import annotations
 
-import cmath
 import math
 
 import numpy as np
 from numpy.typing import NDArray
 
 from .._compiled import _0, _1, _2, _real, kernel, nested
-from .kernels import _bound, _grid_row, _poly, _taylor_bound
+from .kernels import _bound, _exp, _grid_row, _poly, _taylor_bound
 from .search import MAX_LEVELS, RTOL, TTOL
 
 #: grids on which the interval bound is this fraction of a function's size (the roots do not depend on it)
@@ -42,7 +41,7 @@ def _pair(lam, w, p, r, f0, f1, t):
     """g_f0(t) and g_f1(t) of case r from one exponential per exponent."""
     a, b = _poly(p, r, f0, t, _0), _poly(p, r, f1, t, _0)
     for j in range(lam.shape[1]):
-        e = cmath.exp(lam[r, j] * t)
+        e = _exp(lam[r, j] * t)
         a += (w[r, f0, j] * e).real
         b += (w[r, f1, j] * e).real
     return a, b
@@ -53,7 +52,7 @@ def _jet(lam, w, p, r, f, t):
     """g_f(t) and g_f'(t) of case r."""
     g, d = _poly(p, r, f, t, _0), _poly(p, r, f, t, _1)
     for j in range(lam.shape[1]):
-        e = w[r, f, j] * cmath.exp(lam[r, j] * t)
+        e = w[r, f, j] * _exp(lam[r, j] * t)
         g += e.real
         d += (e * lam[r, j]).real
     return g, d
@@ -76,7 +75,7 @@ def _value(lam, w, p, r, f, t, k):
     out = _poly(p, r, f, t, k)
     for j in range(lam.shape[1]):
         lj = lam[r, j]
-        e = w[r, f, j] * cmath.exp(lj * t)
+        e = w[r, f, j] * _exp(lj * t)
         for _ in range(k):
             e *= lj
         out += e.real
