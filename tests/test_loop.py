@@ -299,18 +299,26 @@ def test_a_runs_modes_are_solved_once_per_case_and_regime_and_again_after_a_rele
     ]
     cases.append(cases[0].replace(payload={"release": {"mass": 4000.0, "at": 0.4}}))
     cases += [c.replace(beam={"damping_ratio": 0.02}) for c in cases[:2]]  # (their state-space modes)
-    solved = []
+    from hoistdyn.model.regimes import CraneModel
+
+    solved, counted = [], []
     modes = exact._modes
     monkeypatch.setattr(exact, "_modes", lambda Mr, Kr: solved.append(len(Mr)) or modes(Mr, Kr))
+    rigid = CraneModel._rigid_modes  # (and the rigid-body motions' count, by an SVD per case)
+    monkeypatch.setattr(
+        CraneModel, "_rigid_modes", lambda self, *a: counted.append(self.B) or rigid(self, *a)
+    )
     kept, _ = summary_columns(cases)
-    memo_rows = sum(solved)
+    memo_rows, memo_counts = sum(solved), sum(counted)
     from hoistdyn.results.batch import solve_group
 
     assert solve_group(cases[:1], exact.ExactSolver())[0].model.memo is None
     solved.clear()
+    counted.clear()
     monkeypatch.setattr(CaseMemo, "get", lambda self, key, rows, compute: compute(np.arange(len(rows))))
     every, _ = summary_columns(cases)
     assert memo_rows < sum(solved) / 3  # (17 and 22 segments for the first two cases)
+    assert memo_counts < sum(counted) / 3
     for name in every:
         np.testing.assert_array_equal(kept[name], every[name], err_msg=name)
 

@@ -237,8 +237,17 @@ class CraneModel:
 
         A payload direction is rigid when no taut rope and no compliant contact resists it (the
         girder modes always have stiffness). Restraints weaker than ``tol`` (a rope right above the
-        pivot, to rounding) count as none.
+        pivot, to rounding) count as none. The count depends on the geometry alone: a run keeps it
+        per case and regime in its memo (a chattering rope's cases re-enter the same regimes, each
+        entry an SVD per case).
         """
+        if self.memo is None:
+            return self._rigid_modes(regime, tol)
+        return self.memo.get(
+            ("rigid modes", regime, tol), self.root_rows, lambda sel: (self[sel]._rigid_modes(regime, tol),)
+        )[0]
+
+    def _rigid_modes(self, regime: Regime, tol: float) -> NDArray:
         T = self.basis(regime)
         P = T[:, self.n :, self.n :]  # payload block of the basis, (B, 2, nr - n)
         free = P.shape[2]
