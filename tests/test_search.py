@@ -772,3 +772,53 @@ def test_the_refinement_keeps_every_interval_its_first_level_keeps():
         runs.append((best, best_t))
     np.testing.assert_array_equal(runs[0][0], runs[1][0])
     np.testing.assert_array_equal(runs[0][1], runs[1][1])
+
+
+@settings(max_examples=20, deadline=None, derandomize=True)
+@given(seed=st.integers(0, 2**32 - 1), damped=st.booleans())
+def test_the_refinement_shares_a_points_exponentials_and_finds_the_same_maxima(seed, damped):
+    """The 1-D refinement takes an exponential polynomial's slopes at its intervals' ends point by
+    point, the read-outs whose intervals meet at one instant sharing its exponentials. Its maxima
+    and their times are those of the slopes taken interval by interval, to the bit: every grid
+    interval of every function of every row a candidate (many meeting at one instant), some ends
+    moved off the grid by a few ulps (the same grid point, another time: not shared)."""
+    from hoistdyn._compiled import _index, _real
+    from hoistdyn.engine import peaks, search
+
+    rng = np.random.default_rng(seed)
+    B, F, n = 4, 5, 24
+    fam = random_family(rng, B, F, damped=damped)
+    fam = fam.with_step(fam.duration / n)
+    grid = fam.step[:, None] * np.arange(n + 1)
+    b, f, j = (x.ravel() for x in np.meshgrid(np.arange(B), np.arange(F), np.arange(n), indexing="ij"))
+    a, c = grid[b, j], grid[b, j + 1]
+    moved = rng.random(len(a)) < 0.2
+    a = np.where(moved, a * (1 + 4e-16 * rng.integers(1, 4, len(a))), a)
+    va, vc = fam.point_values(b, f, a), fam.point_values(b, f, c)
+    bd, b4 = fam.bound(b, f, a, c, 2), fam.bound(b, f, a, c, 4)
+    key = search._group_keys(None, B, F)
+    scale = np.abs(fam.w).sum(axis=2) + np.abs(fam.p).sum(axis=2)
+    start = np.full((B, F), -np.inf)
+    np.maximum.at(start, (b, f), np.maximum(va, vc))
+    shared, shared_t = start.copy(), np.zeros((B, F))
+    peaks.refine(fam, shared, shared_t, scale, key, b, f, a, c, va, vc, bd, b4, True, 1e-9, 1e-15, 200)
+    alone, alone_t = start.copy(), np.zeros((B, F))
+    peaks._refine(
+        *peaks.family_arrays(fam),
+        _real(fam.step),
+        alone,
+        alone_t,
+        _real(scale),
+        _index(key),
+        _index(b),
+        _index(f),
+        *(_real(x) for x in (a, c, va, vc, bd, b4)),
+        True,
+        np.zeros(0, np.int64),
+        1e-9,
+        1e-15,
+        200,
+    )
+    np.testing.assert_array_equal(shared, alone)
+    np.testing.assert_array_equal(shared_t, alone_t)
+    assert np.all(shared >= start) and np.any(shared > start)  # (the refinement did raise them)

@@ -22,7 +22,7 @@ import numpy as np
 from numba import njit
 
 from .._compiled import _JIT, _0, _1, _2, _index, _real, kernel, nested, pieces_before
-from .kernels import _key_count, _point, _top
+from .kernels import _exp, _key_count, _point, _poly, _top
 
 EXPPOLY, CUBICS = 0, 1
 
@@ -92,7 +92,35 @@ def _hermite_max(va, vc, da, dc, h):
     return out, where
 
 
-@kernel("i c2 c3 f3 f1 i1 f3 i1 f1 f2 f2 f2 i2 i1 i1 f1 f1 f1 f1 f1 f1 ? f f i")
+@nested
+def _shared_slopes(lam, w, p, b, f, a, c, ends, da, dc):
+    """g' at both ends of every interval into da and dc, the ends taken in the order ``ends``
+    (k < N: c[k], else a[k - N]): where the case and the time repeat, the products
+    exp(lambda_j t) lambda_j are those of the end before (each slope the same number, to the bit,
+    as :func:`hoistdyn.engine.kernels._point` gives)."""
+    N, m = len(b), lam.shape[1]
+    e1 = np.empty(m, np.complex128)
+    cur_b, cur_t = -1, 0.0
+    for k in range(2 * N):
+        end = ends[k]
+        i = end if end < N else end - N
+        bi = b[i]
+        t = c[i] if end < N else a[i]
+        if bi != cur_b or t != cur_t:
+            for j in range(m):
+                e1[j] = _exp(lam[bi, j] * t)
+                e1[j] *= lam[bi, j]
+            cur_b, cur_t = bi, t
+        g = _poly(p, bi, f[i], t, _1)
+        for j in range(m):
+            g += (w[bi, f[i], j] * e1[j]).real
+        if end < N:
+            dc[i] = g
+        else:
+            da[i] = g
+
+
+@kernel("i c2 c3 f3 f1 i1 f3 i1 f1 f2 f2 f2 i2 i1 i1 f1 f1 f1 f1 f1 f1 ? i1 f f i")
 def _refine(
     kind,
     lam,
@@ -116,13 +144,17 @@ def _refine(
     bd,
     b4,
     hermite,
+    ends,
     rtol,
     ttol,
     levels,
 ):
     """Split the candidate intervals (b, f, [a, c], g(a), g(c), sup|g''|, sup|g''''|) until none can
     hold a value above its group's best (key[b, f]) by rtol scale[b, f]; best and best_t are raised
-    in place. See :func:`hoistdyn.engine.search._refine_1d`."""
+    in place. See :func:`hoistdyn.engine.search._refine_1d`.
+
+    ends (2 N): the order in which to take the slopes at the intervals' ends (:func:`refine`;
+    empty: interval by interval, the kind of family's own way)."""
     gtop = np.empty(_key_count(key.reshape(-1)))
     gtop[:] = -np.inf
     for i in range(key.shape[0]):
@@ -133,7 +165,9 @@ def _refine(
     value, value_slope = _order_range(_0, _1), _order_range(_0, _2)
     N = len(b)
     da, dc = np.empty(N), np.empty(N)
-    if hermite:
+    if hermite and kind == EXPPOLY and len(ends) == 2 * N:
+        _shared_slopes(lam, w, p, b, f, a, c, ends, da, dc)
+    elif hermite:
         for i in range(N):
             _orders(kind, lam, w, p, kn, koff, cf, poff, b[i], f[i], c[i], value_slope, jet)
             dc[i] = jet[1, 0]
@@ -262,8 +296,18 @@ def family_arrays(fam) -> tuple:
 
 
 def refine(fam, best, best_t, scale, key, b, f, a, c, va, vc, bd, b4, hermite, rtol, ttol, levels):
-    """Compiled :func:`hoistdyn.engine.search._refine_1d` (best, best_t (B, F) raised in place)."""
+    """Compiled :func:`hoistdyn.engine.search._refine_1d` (best, best_t (B, F) raised in place).
+
+    An exponential polynomial's slopes at the intervals' ends are taken sorted by case and grid
+    point, so that the read-outs whose intervals meet at one instant share its exponentials (1.3 to
+    1.75 slopes per distinct instant in the built-in sweeps); the grid point only orders them, the
+    times themselves are compared."""
     arrays = family_arrays(fam)
+    ends = np.zeros(0, np.int64)
+    if hermite and arrays[0] == EXPPOLY and len(b):
+        rows = np.concatenate([b, b])
+        point = np.rint(np.concatenate([c, a]) / fam.step[rows])
+        ends = np.argsort(rows * 2.0**32 + point)
     _refine(
         *arrays,
         _real(fam.step),
@@ -276,6 +320,7 @@ def refine(fam, best, best_t, scale, key, b, f, a, c, va, vc, bd, b4, hermite, r
         *(_real(x) for x in (a, c, va, vc, bd)),
         _real(b4),
         bool(hermite),
+        _index(ends),
         float(rtol),
         float(ttol),
         int(levels),
