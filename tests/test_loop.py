@@ -218,7 +218,7 @@ def test_distinct_rows_are_the_first_of_each_set_of_equal_rows():
     # no rows: none (and settle of no cases is no regime, as before)
     assert [len(a) for a in loop.distinct_rows(np.zeros((0, 3)), np.zeros((0, 5), bool))] == [0, 0]
     model = _model("fast_hoist_plastic_landing", 2)
-    assert model.row_bytes(np.arange(0)).shape == (0, model.row_bytes(np.arange(1)).shape[1])
+    assert [len(a) for a in loop.distinct_rows(*model.case_arrays(np.arange(0)))] == [0, 0]
     none = np.arange(0)
     z = np.zeros((2, model.nz))
     reg = np.zeros((2, 5), bool)
@@ -226,13 +226,12 @@ def test_distinct_rows_are_the_first_of_each_set_of_equal_rows():
 
 
 @pytest.mark.parametrize("name", _MODELS)
-def test_a_models_row_bytes_tell_cases_apart_by_any_of_their_data(name):
+def test_a_models_case_arrays_tell_cases_apart_by_any_of_their_data(name):
     """Two rows of one case are equal; a change in any one number of any of the model's per-case
     arrays makes them differ (a field left out would merge cases that settle apart)."""
     model = _model(name, 2)
     rows = np.arange(2)
-    same = model.row_bytes(rows)
-    assert np.array_equal(same[0], same[1])
+    assert len(loop.distinct_rows(*model.case_arrays(rows))[0]) == 1
     fields = [f for f in model.__dataclass_fields__ if isinstance(getattr(model, f), np.ndarray)]
     assert {"M", "K", "omega", "rope_modes"} <= set(fields)
     for f in fields:
@@ -249,8 +248,7 @@ def test_a_models_row_bytes_tell_cases_apart_by_any_of_their_data(name):
                 if flat.dtype.kind == "f"
                 else old + 1
             )
-            got = changed.row_bytes(rows)
-            assert not np.array_equal(got[0], got[1]), (f, j)
+            assert len(loop.distinct_rows(*changed.case_arrays(rows))[0]) == 2, (f, j)
     # every other field is one value for the whole batch (a string, a flag, the memo)
     for f in model.__dataclass_fields__:
         v = getattr(model, f)

@@ -464,7 +464,7 @@ def settle(
     if len(first) < len(rows):
         extra = [] if at_root is None else [at_root]
         first, alike = distinct_rows(
-            model.row_bytes(rows), reg[rows], z[rows], zd[rows], D, lifted[rows], tied, *extra
+            *model.case_arrays(rows), reg[rows], z[rows], zd[rows], D, lifted[rows], tied, *extra
         )
     if len(first) < len(rows):
         some = None if at_root is None else at_root[first]
@@ -479,7 +479,7 @@ def distinct_rows(*arrays: NDArray) -> tuple[NDArray, NDArray]:
     if not R:
         return np.zeros(0, np.int64), np.zeros(0, np.int64)
     rows = np.concatenate([np.ascontiguousarray(a).reshape(R, -1).view(np.uint8) for a in arrays], axis=1)
-    as_one = np.ascontiguousarray(rows).view(np.dtype((np.void, rows.shape[1])))[:, 0]
+    as_one = rows.view(np.dtype((np.void, rows.shape[1])))[:, 0]
     _, first, inverse = np.unique(as_one, return_index=True, return_inverse=True)
     order = np.argsort(first)  # (the sets in the order of their first rows)
     rank = np.empty_like(order)

@@ -166,15 +166,14 @@ class CraneModel:
                 changes[name] = v[rows]
         return replace(self, **changes)
 
-    def row_bytes(self, rows: NDArray) -> NDArray:
-        """The data of the cases ``rows`` as bytes (R, bytes): two rows are equal exactly when the two
-        cases' data are, bit for bit (which of the batch's rows they are aside)."""
-        parts = [
-            np.ascontiguousarray(v[rows]).reshape(len(rows), int(np.prod(v.shape[1:]))).view(np.uint8)
+    def case_arrays(self, rows: NDArray) -> list[NDArray]:
+        """Every per-case array of the cases ``rows`` (each (R, ...)): two cases' data are equal
+        exactly when their rows of these are (which of the batch's rows they are aside)."""
+        return [
+            v[rows]
             for name in self.__dataclass_fields__
             if name != "root_rows" and isinstance(v := getattr(self, name), np.ndarray)
         ]
-        return np.concatenate(parts, axis=1)
 
     # -- geometry -------------------------------------------------------------------------------
     @cached_property
