@@ -143,12 +143,12 @@ def _rope_at_its_root(model):
     rng = np.random.default_rng(3)
     z = rng.normal(0.0, 1e-4, (1, model.nz))
     zd = rng.normal(0.0, 1e-3, (1, model.nz))
-    z[0, model.n :] = [1e-2, 0.0]
+    z[0, model.n :] = [1e-2, 0.0]  # the payload 1 cm up, level: both supports clear of the ground
     zd[0, model.n :] = [1e-3, 0.0]
-    S2 = model.stretch_rows[0, 1]
-    u0 = -S2 @ z[0] + 1e-7 * np.abs(S2 * z[0]).sum()
-    u1 = -S2 @ zd[0] - 1e-2 * np.abs(S2 * zd[0]).sum()
-    reg = np.array([[False, False, False, False, True]])
+    S2 = model.stretch_rows[0, 1]  # rope 2 (no slack): s = S2 . z + u
+    u0 = -S2 @ z[0] + 1e-7 * np.abs(S2 * z[0]).sum()  # the tension 1e-7 of its terms
+    u1 = -S2 @ zd[0] - 1e-2 * np.abs(S2 * zd[0]).sum()  # the stretch falling
+    reg = np.array([[False, False, False, False, True]])  # in the air, rope 1 slack, rope 2 taut
     return z, zd, np.array([[u0, u1, 0.0]]), reg, reg.copy()
 
 
@@ -373,19 +373,8 @@ def test_a_ropes_tension_at_its_located_root_counts_as_zero_and_elsewhere_as_a_v
     stretch decides, and the rope goes slack; both the taut rope's tension and the slack rope's
     stretch, the function that takes over, count as zero there."""
     model = _model("fast_hoist_plastic_landing", 1)  # (no dashpots: tension k s)
-    rng = np.random.default_rng(3)
-    z = rng.normal(0.0, 1e-4, (1, model.nz))
-    zd = rng.normal(0.0, 1e-3, (1, model.nz))
-    z[0, model.n :] = [1e-2, 0.0]  # the payload 1 cm up, level: both supports clear of the ground
-    zd[0, model.n :] = [1e-3, 0.0]
-    S2 = model.stretch_rows[0, 1]  # rope 2 (no slack): s = S2 . z + u
-    terms = np.abs(S2 * z[0]).sum()
-    u0 = -S2 @ z[0] + 1e-7 * terms  # the tension 1e-7 of its terms
-    u1 = -S2 @ zd[0] - 1e-2 * np.abs(S2 * zd[0]).sum()  # the stretch falling
-    D = np.array([[u0, u1, 0.0]])
-    reg = np.array([[False, False, False, False, True]])  # in the air, rope 1 slack, rope 2 taut
+    z, zd, D, reg, tied = _rope_at_its_root(model)  # (rope 2 tied)
     lifted = np.array([True])
-    tied = np.array([[False, False, False, False, True]])
     kept = loop.settle(model, np.array([0]), reg, z, zd, D, lifted, tied)
     assert kept[0].tolist() == [False, False, False, False, True]
     slack = loop.settle(model, np.array([0]), reg, z, zd, D, lifted, tied, at_root=tied)
