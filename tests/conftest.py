@@ -51,3 +51,20 @@ def edit(case, **sections):
 @pytest.fixture(scope=shared.session)
 def rng():
     return np.random.default_rng(20261213)
+
+
+def compiled_functions() -> dict:
+    """Every Numba-compiled function the package defines (the kernels Python calls and those only
+    kernels call), by name -> its Python source function."""
+    from numba.core.registry import CPUDispatcher
+
+    from hoistdyn import _compiled
+    from hoistdyn.engine import kernels, peaks, rise, taylor
+    from hoistdyn.model import beam
+
+    out = {}
+    for module in (_compiled, kernels, peaks, rise, taylor, beam):
+        for name, f in vars(module).items():
+            if isinstance(f, CPUDispatcher) and f.py_func.__module__ == module.__name__:
+                out[name] = f.py_func
+    return out

@@ -573,28 +573,19 @@ def test_no_kernel_allocates_or_grows_an_array_in_an_innermost_loop():
     import inspect
     import textwrap
 
-    from numba.core.registry import CPUDispatcher
-
-    from hoistdyn.engine import peaks, rise, taylor
-    from hoistdyn.model import beam
+    from conftest import compiled_functions
 
     makers = {"_grown", "empty", "zeros", "concatenate", "copy", "array"}
-    seen, found = 0, {}
-    for module in (_compiled, kernels, peaks, rise, taylor, beam):
-        for name, f in vars(module).items():
-            if not (isinstance(f, CPUDispatcher) and f.py_func.__module__ == module.__name__):
-                continue
-            seen += 1
-            tree = ast.parse(textwrap.dedent(inspect.getsource(f.py_func)))
-            for loop in _innermost_loops(tree):
-                for n in (n for b in loop.body for n in ast.walk(b)):
-                    if isinstance(n, ast.Call):
-                        called = (
-                            n.func.attr if isinstance(n.func, ast.Attribute) else getattr(n.func, "id", "")
-                        )
-                        if called in makers:
-                            found.setdefault(name, []).append((n.lineno, called))
-    assert seen >= 41
+    functions, found = compiled_functions(), {}
+    for name, f in functions.items():
+        tree = ast.parse(textwrap.dedent(inspect.getsource(f)))
+        for loop in _innermost_loops(tree):
+            for n in (n for b in loop.body for n in ast.walk(b)):
+                if isinstance(n, ast.Call):
+                    called = n.func.attr if isinstance(n.func, ast.Attribute) else getattr(n.func, "id", "")
+                    if called in makers:
+                        found.setdefault(name, []).append((n.lineno, called))
+    assert len(functions) >= 41
     assert found == {}
 
 

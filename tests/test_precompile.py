@@ -231,20 +231,14 @@ def test_no_kernel_calls_the_numpy_functions_that_cost_a_first_run_seconds():
     import inspect
     import re
 
-    from numba.core.registry import CPUDispatcher
-
-    from hoistdyn.engine import kernels, peaks, rise, taylor
-    from hoistdyn.model import beam
+    from conftest import compiled_functions
 
     costly = re.compile(r"np\.(zeros|ones|full|arange|searchsorted|max|min|sort|argsort)\b|\.(max|min)\(\)")
-    seen, found = 0, {}
-    for module in (_compiled, kernels, peaks, rise, taylor, beam):
-        for name, f in vars(module).items():
-            if isinstance(f, CPUDispatcher) and f.py_func.__module__ == module.__name__:
-                seen += 1
-                code = re.sub(r'"""(.|\n)*?"""|#.*', "", inspect.getsource(f.py_func))  # (not the prose)
-                hits = costly.findall(code)
-                if hits:
-                    found[name] = hits
-    assert seen >= 41  # the 20 kernels Python calls, the 21 only kernels call
+    functions, found = compiled_functions(), {}
+    for name, f in functions.items():
+        code = re.sub(r'"""(.|\n)*?"""|#.*', "", inspect.getsource(f))  # (not the prose)
+        hits = costly.findall(code)
+        if hits:
+            found[name] = hits
+    assert len(functions) >= 41  # the 20 kernels Python calls, the 21 only kernels call
     assert found == {}
