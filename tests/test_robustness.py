@@ -446,16 +446,18 @@ def test_ctrl_c_stops_a_sweep_at_once(tmp_path, long_sweep_case, how):
     reader = threading.Thread(target=read, daemon=True)
     reader.start()
     assert started.wait(timeout=120), "the sweep did not say that it started: " + "".join(lines)
-    # on Linux with two cores the sweep forks two workers (1,000 cases: two chunks) once it has
-    # loaded its table library; elsewhere the chunks run on threads
-    forks = sys.platform.startswith("linux") and (os.cpu_count() or 1) > 1
+    # on Linux the sweep runs a chunk in its own process and forks a worker for each other core
+    # (1,000 cases: a chunk per core, up to 4) once it has loaded its table library; elsewhere the
+    # other chunks run on threads
+    cores = min(4, os.cpu_count() or 1)
+    forked = cores - 1 if sys.platform.startswith("linux") else 0
     deadline = time.monotonic() + 60
-    while forks and len(_children(p.pid)) < 2 and time.monotonic() < deadline and p.poll() is None:
+    while len(_children(p.pid)) < forked and time.monotonic() < deadline and p.poll() is None:
         time.sleep(0.05)
     time.sleep(1.0)
     assert p.poll() is None, "".join(lines)
     workers = _children(p.pid)
-    assert len(workers) == (2 if forks else 0), workers
+    assert len(workers) == forked, workers
     sent = time.monotonic()
     if how == "killed":
         p.kill()

@@ -1,5 +1,6 @@
 """Design studies: sweep rows equal single runs, Dask equals in-process, errors are rows or clear messages."""
 
+import os
 import sys
 
 import numpy as np
@@ -412,19 +413,22 @@ def test_a_script_sweep_forks_its_workers_with_the_kernels_and_modes_loaded(tmp_
     assert got["loads"] == [0]
 
 
-_FAILURE = {"how": "raises"}  # (read in the forked worker, which inherits it)
+_FAILURE = {"how": "raises", "here": os.getpid()}  # (read in the forked worker, which inherits it)
 
 
 def _second_chunk_fails(base, paths, keys, combos, quantities="all"):
     """run_combinations in which every chunk but the first fails (each holds every fourth point of
-    the grid, and only the first starts at the grid's first centre, 2.6 m); at module level, so
-    that the pool can send it to a worker by name."""
-    import os
+    the grid, and only the first starts at the grid's first centre, 2.6 m). A chunk dies in a
+    forked worker only: in this process (which takes chunks too) it waits, so that the worker takes
+    one, then runs."""
+    import time
 
     if combos[0][1] > 2.6:
-        if _FAILURE["how"] == "dies":
+        if _FAILURE["how"] == "raises":
+            raise ZeroDivisionError("a chunk failed")
+        if os.getpid() != _FAILURE["here"]:
             os._exit(9)
-        raise ZeroDivisionError("a chunk failed")
+        time.sleep(1.0)
     return _run_combinations(base, paths, keys, combos, quantities)
 
 

@@ -20,8 +20,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 from pydantic import BaseModel
 
-from ..engine.pools import end_pool
 from ..model.case import Case, CaseError, case_from_dict
+from .workers import WorkerDied, run_tasks
 
 if TYPE_CHECKING:  # pandas loads on first use: `import hoistdyn` and a single run do without it
     import pandas as pd
@@ -35,9 +35,9 @@ CHUNK = 1000
 MIN_CHUNK = 250
 #: the cores a sweep's tasks are cut for (the machine's; fixed, so WORKERS does not change the rows)
 CORES = max(1, os.cpu_count() or 1)
-#: workers for in-process sweeps (the machine has 2 cores): forked processes where the platform
-#: forks (Linux; they start with the package, its kernels and the base case's girder modes, which
-#: the sweep loads before it forks them), threads elsewhere
+#: lanes for in-process sweeps (the machine has 2 cores): this process and WORKERS - 1 forked
+#: processes where the platform forks (Linux; they start with the package, its kernels and the base
+#: case's girder modes, which the sweep loads before it forks them), threads elsewhere
 WORKERS = max(1, min(4, os.cpu_count() or 1))
 #: "processes" (forked, where available) or "threads": threads share the interpreter lock, which a
 #: quarter of a case's work holds (the engine's regime loop, the metrics' peak searches)
@@ -272,23 +272,8 @@ def _run(
     return df[cols]
 
 
-def _start_worker(parent: int) -> None:
-    """A sweep worker leaves Ctrl-C to the parent, which ends the workers at once, and ends with the
-    parent should that be killed outright (else it would wait for work forever)."""
-    import ctypes
-    import signal
-
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    try:  # Linux prctl(PR_SET_PDEATHSIG, SIGKILL): the kernel ends the worker when the parent dies
-        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)
-    except (OSError, AttributeError):
-        pass
-    if os.getppid() != parent:  # the parent died before that took hold
-        os._exit(1)
-
-
 def _forks() -> bool:
-    """The in-process pool forks its workers (:data:`POOL`, and the platform can fork)."""
+    """The in-process workers are forked processes (:data:`POOL`, and the platform can fork)."""
     import multiprocessing
     import sys
 
@@ -314,74 +299,50 @@ def _before_forking(base: dict) -> None:
         pass
 
 
-def _local_pool(workers: int):
-    """The in-process pool: forked processes where the platform forks and :data:`POOL` asks for
-    them, else threads (NumPy releases the interpreter lock in its array kernels)."""
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
-
-    if _forks():
-        ctx = multiprocessing.get_context("fork")
-        return ProcessPoolExecutor(
-            workers, mp_context=ctx, initializer=_start_worker, initargs=(os.getpid(),)
-        )
-    return ThreadPoolExecutor(max_workers=workers)
-
-
 def _run_chunks(client, base, paths, keys, chunks, progress, quantities="all") -> list[pd.DataFrame]:
-    """The chunks' tables in chunk order: in this process (one chunk, or :data:`WORKERS` = 1), on a
-    local pool of :data:`WORKERS`, or as tasks on ``client``; the same rows every way."""
+    """The chunks' tables in chunk order: in this process alone (one chunk, or :data:`WORKERS` = 1),
+    in this process and :data:`WORKERS` - 1 forked workers or threads, or as tasks on ``client``;
+    the same rows every way."""
+
+    def run(i: int) -> pd.DataFrame:
+        return run_combinations(base, paths, keys, chunks[i], quantities)
+
+    def done(i: int) -> None:
+        if progress:
+            progress(len(chunks[i]))
+
     if client is None and (len(chunks) < 2 or WORKERS < 2):
         frames = []
-        for ch in chunks:
-            frames.append(run_combinations(base, paths, keys, ch, quantities))
-            if progress:
-                progress(len(ch))
+        for i in range(len(chunks)):
+            frames.append(run(i))
+            done(i)
         return frames
     if client is None:
-        from concurrent.futures import wait
-        from concurrent.futures.process import BrokenProcessPool
-
-        if _forks():
+        forks = _forks()
+        if forks:
             _before_forking(base)
-        pool = _local_pool(min(WORKERS, len(chunks)))
         try:
-            futures = [pool.submit(run_combinations, base, paths, keys, ch, quantities) for ch in chunks]
-            frames = []
-            for fut, ch in zip(futures, chunks):
-                # wake every 0.2 s so that a pending Ctrl-C gets to the main thread
-                while not fut.done():
-                    wait([fut], timeout=0.2)
-                frames.append(fut.result())
-                if progress:
-                    progress(len(ch))
-        except BrokenProcessPool:
-            end_pool(pool)  # (Ctrl-C, or a chunk that failed)
+            return run_tasks(run, len(chunks), WORKERS, forks, done)
+        except WorkerDied:
             raise RuntimeError(
                 "sweep: a worker process ended without its results (killed, or out of memory); "
                 "set hoistdyn.studies.sweeps.WORKERS = 1 to run the sweep in this process"
             ) from None
-        except BaseException:
-            end_pool(pool)
-            raise
-        end_pool(pool)  # (every result is in: the idle workers are ended, not waited for)
-        return frames
     from dask.distributed import as_completed
 
     futures = {
         client.submit(run_combinations, base, paths, keys, ch, quantities, pure=False): i
         for i, ch in enumerate(chunks)
     }
-    done = {}
+    frames = {}
     try:
         for fut in as_completed(futures):
-            done[futures[fut]] = fut.result()
-            if progress:
-                progress(len(chunks[futures[fut]]))
+            frames[futures[fut]] = fut.result()
+            done(futures[fut])
     except BaseException:  # Ctrl-C: cancel every task on the cluster
         client.cancel(list(futures))
         raise
-    return [done[i] for i in range(len(chunks))]
+    return [frames[i] for i in range(len(chunks))]
 
 
 def sweep(

@@ -1,0 +1,170 @@
+"""A sweep's tasks run side by side: this process takes tasks too, and forked workers (Linux) or
+threads take the others, each the next task not yet taken.
+
+The process that asks does its share. A 1,000-case sweep on two cores used to run its two chunks
+on a process pool's two forked workers while this process waited; the chunks started 22-30 ms
+after the sweep (the pool's threads, two forks, the tasks sent), and the results came back
+7-18 ms after the last chunk ended, together a tenth of a 0.3 s sweep. Now this process forks one
+worker (5 ms here) and starts its own chunk 6-11 ms after the sweep.
+"""
+
+from __future__ import annotations
+
+import os
+import threading
+from collections.abc import Callable
+from typing import Any
+
+#: how often the waiting process wakes to report progress and to let Ctrl-C through [s]
+POLL = 0.2
+
+
+class WorkerDied(RuntimeError):
+    """A forked worker ended without sending the results of the tasks it took."""
+
+
+def _start_worker(parent: int) -> None:
+    """A forked worker leaves Ctrl-C to the parent, which ends the workers at once, and ends with the
+    parent should that be killed outright (else it would be left computing for nobody)."""
+    import ctypes
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:  # Linux prctl(PR_SET_PDEATHSIG, SIGKILL): the kernel ends the worker when the parent dies
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)
+    except (OSError, AttributeError):
+        pass
+    if os.getppid() != parent:  # the parent died before that took hold
+        os._exit(1)
+
+
+class _Counter:
+    """The next task not yet taken, shared by every lane (a lock around an index)."""
+
+    def __init__(self, count: int, value, lock):
+        self.count, self._value, self._lock = count, value, lock
+
+    def take(self) -> int | None:
+        with self._lock:
+            i = self._value.value
+            if i >= self.count:
+                return None
+            self._value.value = i + 1
+            return i
+
+
+class _Box:
+    """A mutable int for the threads' counter (a forked worker's is in shared memory)."""
+
+    value = 0
+
+
+def _forked_lane(conn, task, counter: _Counter, parent: int) -> None:
+    """A forked worker: takes tasks until none is left, sending (i, ok, result or exception) each."""
+    _start_worker(parent)
+    try:
+        while (i := counter.take()) is not None:
+            try:
+                out = (i, True, task(i))
+            except Exception as exc:  # noqa: BLE001 (passed on to the parent, which raises it)
+                out = (i, False, exc)
+            try:
+                conn.send(out)
+            except Exception as exc:  # noqa: BLE001 (a result or an error that does not pickle)
+                conn.send((i, False, RuntimeError(f"task {i}: its result could not be sent back: {exc!r}")))
+            if not out[1]:
+                return
+    finally:
+        conn.close()
+
+
+def run_tasks(
+    task: Callable[[int], Any],
+    count: int,
+    workers: int,
+    fork: bool,
+    done: Callable[[int], None] | None = None,
+) -> list:
+    """``[task(0), ..., task(count - 1)]``, run on this process and ``workers - 1`` forked workers
+    (``fork``; the platform must fork) or threads, each lane taking the next task not yet taken.
+
+    ``done(i)`` is called in this process as each task's result comes in. A task that raises ends
+    the run with its exception; a forked worker that dies ends it with :class:`WorkerDied`; either,
+    or Ctrl-C, ends the forked workers at once (threads take no new task and are left to finish).
+    """
+    lanes = max(1, min(workers, count))
+    results: dict[int, Any] = {}
+    errors: list[BaseException] = []
+    reported: set[int] = set()
+    if fork:
+        import multiprocessing
+
+        ctx = multiprocessing.get_context("fork")
+        counter = _Counter(count, ctx.RawValue("q", 0), ctx.Lock())
+    else:
+        counter = _Counter(count, _Box(), threading.Lock())
+    processes, readers = [], []
+
+    def receive(conn) -> None:
+        """This process's reader of one forked worker's results, until the worker ends."""
+        try:
+            while True:
+                i, ok, value = conn.recv()
+                if ok:
+                    results[i] = value
+                else:
+                    errors.append(value)
+        except (EOFError, OSError):
+            pass
+        finally:
+            conn.close()
+
+    def lane_thread() -> None:
+        while not errors and (i := counter.take()) is not None:
+            try:
+                results[i] = task(i)
+            except BaseException as exc:  # noqa: BLE001 (raised in this process's thread)
+                errors.append(exc)
+
+    def report() -> None:
+        if errors:
+            raise errors[0]
+        dead = [p.exitcode for p in processes if p.exitcode not in (None, 0)]
+        if dead:
+            raise WorkerDied(f"a forked worker ended with exit code {dead[0]} before its tasks were done")
+        for i in sorted(set(results) - reported):
+            reported.add(i)
+            if done:
+                done(i)
+
+    try:
+        for _ in range(1, lanes):
+            if fork:
+                recv_end, send_end = ctx.Pipe(duplex=False)
+                p = ctx.Process(target=_forked_lane, args=(send_end, task, counter, os.getpid()), daemon=True)
+                p.start()
+                send_end.close()
+                processes.append(p)
+                readers.append(threading.Thread(target=receive, args=(recv_end,), daemon=True))
+            else:
+                readers.append(threading.Thread(target=lane_thread, daemon=True))
+        for r in readers:
+            r.start()
+        while (i := counter.take()) is not None:  # this process's lane
+            results[i] = task(i)
+            report()
+        for r in readers:
+            while r.is_alive():
+                r.join(POLL)
+                report()
+        report()
+        if len(results) < count:  # (a worker that ended without an exit code to tell)
+            raise WorkerDied(f"{count - len(results)} of {count} tasks were not done")
+        return [results[i] for i in range(count)]
+    except BaseException:
+        errors.append(RuntimeError("ended"))  # (threads: take no new task)
+        raise
+    finally:
+        for p in processes:
+            if p.exitcode is None:
+                p.terminate()

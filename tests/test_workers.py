@@ -1,0 +1,133 @@
+"""A sweep's tasks side by side: this process takes tasks too, every task runs once, results in order."""
+
+import multiprocessing
+import os
+import sys
+import time
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from hoistdyn.studies import sweeps
+from hoistdyn.studies.workers import WorkerDied, run_tasks
+
+linux = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="forked workers: Linux only")
+ways = [pytest.param(True, marks=linux, id="forked"), pytest.param(False, id="threads")]
+
+
+def _no_workers_left(timeout: float = 10.0) -> bool:
+    end = time.monotonic() + timeout
+    while multiprocessing.active_children() and time.monotonic() < end:
+        time.sleep(0.01)
+    return multiprocessing.active_children() == []
+
+
+def _slow_square(i: int) -> tuple[int, int, int]:
+    time.sleep(0.02)  # (long enough that every lane takes some)
+    return i * i, os.getpid(), i
+
+
+@pytest.mark.parametrize("fork", ways)
+def test_every_task_runs_once_and_the_results_come_in_order(fork):
+    done: list[int] = []
+    out = run_tasks(_slow_square, 12, 2, fork, done.append)
+    assert [r[0] for r in out] == [i * i for i in range(12)]
+    assert [r[2] for r in out] == list(range(12))
+    assert sorted(done) == list(range(12))  # (reported in this process, each once)
+    pids = {r[1] for r in out}
+    assert os.getpid() in pids  # this process took tasks too
+    assert len(pids) == (2 if fork else 1)  # (threads share the process)
+    assert _no_workers_left()
+
+
+@pytest.mark.parametrize("fork", ways)
+@pytest.mark.parametrize("count, workers", [(0, 2), (1, 2), (3, 1), (2, 8)])
+def test_few_tasks_or_one_worker(fork, count, workers):
+    assert [r[0] for r in run_tasks(_slow_square, count, workers, fork)] == [i * i for i in range(count)]
+    assert _no_workers_left()
+
+
+def _fails_in_worker(i: int):
+    if os.getpid() != _PARENT:
+        raise ZeroDivisionError(f"task {i} failed")
+    time.sleep(0.3)  # (this process waits, so that the worker takes a task)
+    return i
+
+
+_PARENT = os.getpid()
+
+
+@linux
+def test_a_workers_exception_is_raised_here_and_the_workers_are_ended():
+    with pytest.raises(ZeroDivisionError, match="failed"):
+        run_tasks(_fails_in_worker, 6, 2, True)
+    assert _no_workers_left()
+
+
+def _dies_in_worker(i: int):
+    if os.getpid() != _PARENT:
+        os._exit(9)
+    time.sleep(0.3)
+    return i
+
+
+@linux
+def test_a_worker_that_dies_is_reported_not_waited_for():
+    t = time.monotonic()
+    with pytest.raises(WorkerDied, match="exit code -?9"):
+        run_tasks(_dies_in_worker, 6, 2, True)
+    assert time.monotonic() - t < 5  # (not the 6 tasks' 1.8 s in this process, nor a hang)
+
+
+def _unpicklable(i: int):
+    return lambda: i
+
+
+@linux
+def test_a_result_that_cannot_be_sent_back_is_an_error_that_says_so():
+    with pytest.raises(RuntimeError, match="could not be sent back"):
+        run_tasks(lambda i: time.sleep(0.2) if os.getpid() == _PARENT else _unpicklable(i), 4, 2, True)
+    assert _no_workers_left()
+
+
+def _thread_fails(i: int):
+    if i == 1:
+        raise ValueError("task 1")
+    time.sleep(0.05)
+    return i
+
+
+def test_a_threads_exception_is_raised_here():
+    with pytest.raises(ValueError, match="task 1"):
+        run_tasks(_thread_fails, 6, 2, False)
+
+
+_run_combinations = sweeps.run_combinations
+
+
+def _tagged(*args):
+    """run_combinations, its rows tagged with the process that ran them (at module level: the pool
+    of the commit before sent it to its workers by name)."""
+    df = _run_combinations(*args)
+    df["pid"] = os.getpid()
+    return df
+
+
+@linux
+def test_a_sweep_runs_chunks_in_this_process_and_on_a_forked_worker(monkeypatch):
+    """The process that asks for a sweep takes chunks too (before, it waited while two forked workers
+    ran them, the first starting 22-30 ms after the sweep); the rows are those of one process."""
+    import hoistdyn as hd
+
+    monkeypatch.setattr(sweeps, "run_combinations", _tagged)
+    monkeypatch.setattr(sweeps, "CHUNK", 30)
+    monkeypatch.setattr(sweeps, "POOL", "processes")
+    vary = {"hoist.speed": [0.1, 0.3], "payload.centre": np.linspace(2.6, 5.4, 60)}
+    monkeypatch.setattr(sweeps, "WORKERS", 2)
+    two = sweeps.sweep(hd.paper_case(), vary)
+    assert os.getpid() in set(two["pid"]) and two["pid"].nunique() == 2
+    monkeypatch.setattr(sweeps, "WORKERS", 1)
+    one = sweeps.sweep(hd.paper_case(), vary)
+    assert set(one["pid"]) == {os.getpid()}
+    pd.testing.assert_frame_equal(two.drop(columns="pid"), one.drop(columns="pid"), check_exact=True)
