@@ -822,3 +822,66 @@ def test_the_refinement_shares_a_points_exponentials_and_finds_the_same_maxima(s
     np.testing.assert_array_equal(shared, alone)
     np.testing.assert_array_equal(shared_t, alone_t)
     assert np.all(shared >= start) and np.any(shared > start)  # (the refinement did raise them)
+
+
+@pytest.mark.parametrize("damped", [False, True])
+def test_the_1d_polish_ends_only_at_a_fixed_point(damped):
+    """The Newton polish of the 1-D maxima stops once a step leaves t where it is (no step, or one not
+    kept): its results are those of as many single steps taken one after the other, to the bit,
+    from points at the peaks (most stop after one step), near them and anywhere."""
+    from hoistdyn.engine.peaks import polish
+
+    rng = np.random.default_rng(31)
+    fam = random_family(rng, 12, 6, damped=damped)
+    val, tau = maximize(fam)
+    B, F = val.shape
+    b, f = np.repeat(np.arange(B), F), np.tile(np.arange(F), B)
+    starts = [
+        tau,
+        tau + rng.normal(0, 1e-3, tau.shape),
+        rng.uniform(0, 1, tau.shape) * fam.duration[:, None],
+    ]
+    moved_late = 0
+    for t0 in starts:
+        t0 = np.clip(t0, 0, fam.duration[:, None])
+        v0 = fam.point_values(b, f, t0.ravel(), 0).reshape(B, F)
+        best, best_t = v0.copy(), t0.copy()
+        polish(fam, best, best_t, fam.duration, b, f, 3)
+        one, one_t = v0.copy(), t0.copy()
+        for k in range(3):
+            before = one_t.copy()
+            polish(fam, one, one_t, fam.duration, b, f, 1)
+            if k:
+                moved_late += int(np.sum(one_t != before))
+        np.testing.assert_array_equal(best_t, one_t)
+        np.testing.assert_array_equal(best, one)
+    assert moved_late > 10  # (some points move at the second or third step: the test is not vacuous)
+
+
+def test_the_2d_newton_drops_only_the_points_at_a_fixed_point():
+    """The girder field's Newton takes no more steps at a point that a step left where it was: its
+    results are those of single steps taken one after the other, to the bit (on a kinked field, from
+    its maxima, near them and anywhere)."""
+    from hoistdyn.engine.search import _newton_2d
+
+    rng = np.random.default_rng(32)
+    fam, shapes, norms, L, a = _kinked_field(rng)
+    B = 16
+    x = np.union1d(np.linspace(0, L, 17), [a])
+    _, xs, ts = maximize_field(fam, shapes, norms, x, [False], kinks=[a])
+    b = np.tile(np.arange(B), 3)
+    x0 = np.r_[xs[:, 0], np.clip(xs[:, 0] + rng.normal(0, 0.05, B), 0, L), rng.uniform(0, L, B)]
+    t0 = np.r_[ts[:, 0], ts[:, 0] + rng.normal(0, 1e-3, B), rng.uniform(0, 1, B) * fam.duration]
+    t0 = np.clip(t0, 0, fam.duration[b])
+    args = (fam, shapes, None, np.zeros(len(b)), b)
+    got = _newton_2d(*args, x0, t0, (0.0, L), fam.duration, [a], 4)
+    xk, tk = x0, t0
+    moved_late = 0
+    for k in range(4):
+        x1, t1, v1 = _newton_2d(*args, xk, tk, (0.0, L), fam.duration, [a], 1)
+        if k:
+            moved_late += int(np.sum((x1 != xk) | (t1 != tk)))
+        xk, tk = x1, t1
+    for g, ref in zip(got, (xk, tk, v1)):
+        np.testing.assert_array_equal(g, ref)
+    assert moved_late > 5

@@ -233,13 +233,18 @@ def _refine(
 @kernel("i c2 c3 f3 f1 i1 f3 i1 f1 f2 f2 f1 i1 i1 i")
 def _polish(kind, lam, w, p, kn, koff, cf, poff, step, best, best_t, hi, b, f, steps):
     """Newton on g' = 0 from best_t[b, f] of each listed function, each step capped at the grid step
-    and kept within [0, hi[b]] if it does not lower g; best, best_t updated in place."""
+    and kept within [0, hi[b]] if it does not lower g, at most ``steps`` steps: one that leaves t
+    where it is (no step, or one not kept) ends it, a fixed point where the next would take the same
+    values; best, best_t updated in place."""
     d, v0 = np.empty((2, 1)), np.empty((1, 1))
     slope_curvature, value = _order_range(_1, _2), _order_range(_0, _1)
     for i in range(len(b)):
         bi, fi = b[i], f[i]
         t, v = best_t[bi, fi], best[bi, fi]
+        moving = True
         for _ in range(steps):
+            if not moving:  # (a fixed point: every further step would take the same values)
+                continue
             _orders(kind, lam, w, p, kn, koff, cf, poff, bi, fi, t, slope_curvature, d)
             g1, g2 = d[0, 0], d[1, 0]
             s = -g1 / g2 if g2 < 0 else 0.0
@@ -247,8 +252,10 @@ def _polish(kind, lam, w, p, kn, koff, cf, poff, step, best, best_t, hi, b, f, s
             tn = t + min(max(s, -cap), cap)
             tn = min(max(tn, 0.0), hi[bi])
             _orders(kind, lam, w, p, kn, koff, cf, poff, bi, fi, tn, value, v0)
+            t_was = t
             if v0[0, 0] >= v:
                 t, v = tn, v0[0, 0]
+            moving = t != t_was
         best[bi, fi], best_t[bi, fi] = v, t
 
 

@@ -522,14 +522,19 @@ def _field_jet(fam, shapes, static, ws, b, xs, ts, jet=True, size=False) -> list
 
 def _newton_2d(fam, shapes, static, ws, b, xs, ts, x_range, hi, knots, steps):
     """Newton on the gradient of |f| from (xs, ts), ``steps`` >= 1 steps, each kept unless it
-    lowers |f| by more than the roundoff of its sum: (xs, ts, |f|). Near the peak a step gains less
+    lowers |f| by more than the roundoff of its sum: (xs, ts, |f|); a point that a step leaves
+    where it is takes no more (a fixed point). Near the peak a step gains less
     than that roundoff, so a strict test would stop at a random point sqrt(eps) wide; this one
     converges on the gradient. A point on a knot (where f may have a kink in x, as the moment under
     a carriage has) moves in time along it; one at an end of the time, in x along that edge."""
     on_knot = np.isin(xs, knots) if knots is not None else np.zeros(len(xs), bool)
-    ws = np.asarray(ws, float)
+    ws = np.broadcast_to(np.asarray(ws, float), np.shape(xs))
     capx = (x_range[1] - x_range[0]) / 64
+    out_x, out_t, out_v = np.array(xs, float), np.array(ts, float), np.zeros(len(xs))
+    live = np.arange(len(xs))  # the points that moved at the last step
     for _ in range(steps):
+        if not len(live):
+            break
         f, fx, fxx, ft, ftt, fxt = _field_jet(fam, shapes, static, ws, b, xs, ts)
         val = np.abs(f)  # (on the path the trial points take: the test compares like with like)
         sg = np.where(f >= 0, 1.0, -1.0)
@@ -549,8 +554,13 @@ def _newton_2d(fam, shapes, static, ws, b, xs, ts, x_range, hi, knots, steps):
         vn, size = _field_jet(fam, shapes, static, ws, b, xn, tn, jet=False, size=True)
         vn = np.abs(vn)
         better = vn >= val - 8 * np.finfo(float).eps * size
-        xs, ts, val = np.where(better, xn, xs), np.where(better, tn, ts), np.where(better, vn, val)
-    return xs, ts, val
+        x1, t1 = np.where(better, xn, xs), np.where(better, tn, ts)
+        out_x[live], out_t[live], out_v[live] = x1, t1, np.where(better, vn, val)
+        # a point this step left where it was is a fixed point: every further step would take the
+        # same values there (f is evaluated point by point), so it leaves the iteration as it is
+        moved = (x1 != xs) | (t1 != ts)
+        live, b, xs, ts, ws, on_knot = (z[moved] for z in (live, b, x1, t1, ws, on_knot))
+    return out_x, out_t, out_v
 
 
 #: Newton steps from a point before a box is built around the maximum it reaches
