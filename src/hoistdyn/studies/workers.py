@@ -5,7 +5,8 @@ The process that asks does its share. A 1,000-case sweep on two cores used to ru
 on a process pool's two forked workers while this process waited; the chunks started 22-30 ms
 after the sweep (the pool's threads, two forks, the tasks sent), and the results came back
 7-18 ms after the last chunk ended, together a tenth of a 0.3 s sweep. Now this process forks one
-worker (5 ms here) and starts its own chunk 6-11 ms after the sweep.
+worker (3.5-6 ms here) and starts its own chunk 6-11 ms after the sweep (docs/speed.md, the seventh
+stop of 2026-12-24).
 """
 
 from __future__ import annotations
