@@ -91,16 +91,23 @@ def test_a_result_that_cannot_be_sent_back_is_an_error_that_says_so():
     assert _no_workers_left()
 
 
+_STARTED: list[int] = []
+
+
 def _thread_fails(i: int):
+    _STARTED.append(i)
     if i == 1:
         raise ValueError("task 1")
     time.sleep(0.05)
     return i
 
 
-def test_a_threads_exception_is_raised_here():
+def test_a_threads_exception_is_raised_here_and_no_new_task_starts():
+    _STARTED.clear()
     with pytest.raises(ValueError, match="task 1"):
-        run_tasks(_thread_fails, 6, 2, False)
+        run_tasks(_thread_fails, 40, 2, False)
+    time.sleep(0.3)  # (a thread left running would have taken several more by now)
+    assert len(_STARTED) <= 4, _STARTED
 
 
 _run_combinations = sweeps.run_combinations

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import os
 import threading
+import types
 from collections.abc import Callable
 from typing import Any
 
@@ -52,12 +53,6 @@ class _Counter:
                 return None
             self._value.value = i + 1
             return i
-
-
-class _Box:
-    """A mutable int for the threads' counter (a forked worker's is in shared memory)."""
-
-    value = 0
 
 
 def _forked_lane(conn, task, counter: _Counter, parent: int) -> None:
@@ -102,9 +97,10 @@ def run_tasks(
 
         ctx = multiprocessing.get_context("fork")
         counter = _Counter(count, ctx.RawValue("q", 0), ctx.Lock())
-    else:
-        counter = _Counter(count, _Box(), threading.Lock())
+    else:  # (the threads' index is a plain attribute; a forked worker's is in shared memory)
+        counter = _Counter(count, types.SimpleNamespace(value=0), threading.Lock())
     processes, readers = [], []
+    stop = threading.Event()  # (threads: take no new task)
 
     def receive(conn) -> None:
         """This process's reader of one forked worker's results, until the worker ends."""
@@ -121,11 +117,12 @@ def run_tasks(
             conn.close()
 
     def lane_thread() -> None:
-        while not errors and (i := counter.take()) is not None:
+        while not stop.is_set() and (i := counter.take()) is not None:
             try:
                 results[i] = task(i)
-            except BaseException as exc:  # noqa: BLE001 (raised in this process's thread)
+            except BaseException as exc:  # noqa: BLE001 (raised in this process's main thread)
                 errors.append(exc)
+                stop.set()
 
     def report() -> None:
         if errors:
@@ -163,7 +160,7 @@ def run_tasks(
             raise WorkerDied(f"{count - len(results)} of {count} tasks were not done")
         return [results[i] for i in range(count)]
     except BaseException:
-        errors.append(RuntimeError("ended"))  # (threads: take no new task)
+        stop.set()
         raise
     finally:
         for p in processes:
