@@ -75,9 +75,24 @@ def _dies_in_worker(i: int):
 @linux
 def test_a_worker_that_dies_is_reported_not_waited_for():
     t = time.monotonic()
-    with pytest.raises(WorkerDied, match="exit code -?9"):
+    with pytest.raises(WorkerDied, match="ended with exit code 9"):
         run_tasks(_dies_in_worker, 6, 2, True)
     assert time.monotonic() - t < 5  # (not the 6 tasks' 1.8 s in this process, nor a hang)
+
+
+def _killed_in_worker(i: int):
+    import signal
+
+    if os.getpid() != _PARENT:
+        os.kill(os.getpid(), signal.SIGKILL)  # (as the out-of-memory killer does)
+    time.sleep(0.3)
+    return i
+
+
+@linux
+def test_a_worker_killed_outright_is_reported_as_killed():
+    with pytest.raises(WorkerDied, match="killed by signal 9"):
+        run_tasks(_killed_in_worker, 6, 2, True)
 
 
 def _unpicklable(i: int):

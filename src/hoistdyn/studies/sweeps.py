@@ -323,9 +323,9 @@ def _run_chunks(client, base, paths, keys, chunks, progress, quantities="all") -
             _before_forking(base)
         try:
             return run_tasks(run, len(chunks), WORKERS, forks, done)
-        except WorkerDied:
+        except WorkerDied as exc:
             raise RuntimeError(
-                "sweep: a worker process ended without its results (killed, or out of memory); "
+                f"sweep: a worker process ended without its results (killed, or out of memory: {exc}); "
                 "set hoistdyn.studies.sweeps.WORKERS = 1 to run the sweep in this process"
             ) from None
     from dask.distributed import as_completed

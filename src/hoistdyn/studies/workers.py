@@ -129,7 +129,8 @@ def run_tasks(
             raise errors[0]
         dead = [p.exitcode for p in processes if p.exitcode not in (None, 0)]
         if dead:
-            raise WorkerDied(f"a forked worker ended with exit code {dead[0]} before its tasks were done")
+            how = f"was killed by signal {-dead[0]}" if dead[0] < 0 else f"ended with exit code {dead[0]}"
+            raise WorkerDied(f"a forked worker {how} before its tasks were done")
         for i in sorted(set(results) - reported):
             reported.add(i)
             if done:
