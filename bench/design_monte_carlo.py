@@ -6,7 +6,8 @@ The paper-on-ground case, drive class HD3 with a 0.3 m/s^2 drive, the issue's un
 slack of the left rope 0-5 cm, girder damping 0.5-3 %). Each envelope is one load combination:
 A1/B1 (creep 0.0133 m/s until lift-off) and C1 (the full-speed start). Side by side: the envelope
 with the hoist-load read-out alone (what ``design`` runs) and with every summary quantity (what
-``hoistdyn sweep`` reports), both on 2 threads, best of 2; the two give the same phi2.
+``hoistdyn sweep`` reports), both in-process with the defaults (this process and a forked worker
+on two cores), best of 2; the two give the same phi2.
 """
 
 from __future__ import annotations
