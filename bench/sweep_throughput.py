@@ -2,7 +2,7 @@
 
 Run:  python bench/sweep_throughput.py      (about two minutes)
 
-Side by side in one run: the batched closed form in-process (1 and 2 threads), on a 2-worker
+Side by side in one run: the batched closed form in-process (1 and 2 workers), on a 2-worker
 Dask LocalCluster, and the per-case baseline of the same engine with every regime integrated by
 scipy's solve_ivp (DOP853, events located by solve_ivp, the same read-outs) on 10 cases drawn from
 the same grid, with the baseline's accuracy against the closed form.
