@@ -53,6 +53,18 @@ def rng():
     return np.random.default_rng(20261213)
 
 
+def no_workers_left(timeout: float = 10.0) -> bool:
+    """No child process of this one is left running, waited for up to ``timeout`` s (a worker that
+    has been ended still takes a moment to exit)."""
+    import multiprocessing
+    import time
+
+    end = time.monotonic() + timeout
+    while multiprocessing.active_children() and time.monotonic() < end:
+        time.sleep(0.01)
+    return multiprocessing.active_children() == []
+
+
 def compiled_functions() -> dict:
     """Every Numba-compiled function the package defines (the kernels Python calls and those only
     kernels call), by name -> its Python source function."""

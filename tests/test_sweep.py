@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 
 import hoistdyn as hd
-from conftest import edit
+from conftest import edit, no_workers_left
 from hoistdyn.cli import main
 from hoistdyn.results.batch import summaries
 from hoistdyn.studies.codes import en13001_phi2
@@ -328,14 +328,8 @@ def test_worker_processes_threads_and_one_process_give_the_same_rows(paper, monk
 def test_a_sweeps_workers_are_ended_once_every_result_is_in(paper, monkeypatch):
     """The sweep does not wait for its idle workers to exit (Numba's teardown): it ends them. None
     is left behind, and the next sweep forks its own."""
-    import multiprocessing
-    import time
-
     first = _pool_sweep(paper, monkeypatch, "processes")
-    end = time.monotonic() + 10
-    while multiprocessing.active_children() and time.monotonic() < end:
-        time.sleep(0.01)
-    assert multiprocessing.active_children() == []
+    assert no_workers_left()
     pd.testing.assert_frame_equal(_pool_sweep(paper, monkeypatch, "processes"), first, check_exact=True)
 
 

@@ -1,6 +1,5 @@
 """A sweep's tasks side by side: this process takes tasks too, every task runs once, results in order."""
 
-import multiprocessing
 import os
 import sys
 import time
@@ -9,18 +8,12 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from conftest import no_workers_left
 from hoistdyn.studies import sweeps
 from hoistdyn.studies.workers import WorkerDied, run_tasks
 
 linux = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="forked workers: Linux only")
 ways = [pytest.param(True, marks=linux, id="forked"), pytest.param(False, id="threads")]
-
-
-def _no_workers_left(timeout: float = 10.0) -> bool:
-    end = time.monotonic() + timeout
-    while multiprocessing.active_children() and time.monotonic() < end:
-        time.sleep(0.01)
-    return multiprocessing.active_children() == []
 
 
 def _slow_square(i: int) -> tuple[int, int, int]:
@@ -38,14 +31,14 @@ def test_every_task_runs_once_and_the_results_come_in_order(fork):
     pids = {r[1] for r in out}
     assert os.getpid() in pids  # this process took tasks too
     assert len(pids) == (2 if fork else 1)  # (threads share the process)
-    assert _no_workers_left()
+    assert no_workers_left()
 
 
 @pytest.mark.parametrize("fork", ways)
 @pytest.mark.parametrize("count, workers", [(0, 2), (1, 2), (3, 1), (2, 8)])
 def test_few_tasks_or_one_worker(fork, count, workers):
     assert [r[0] for r in run_tasks(_slow_square, count, workers, fork)] == [i * i for i in range(count)]
-    assert _no_workers_left()
+    assert no_workers_left()
 
 
 def _fails_in_worker(i: int):
@@ -62,7 +55,7 @@ _PARENT = os.getpid()
 def test_a_workers_exception_is_raised_here_and_the_workers_are_ended():
     with pytest.raises(ZeroDivisionError, match="failed"):
         run_tasks(_fails_in_worker, 6, 2, True)
-    assert _no_workers_left()
+    assert no_workers_left()
 
 
 def _dies_in_worker(i: int):
@@ -103,7 +96,7 @@ def _unpicklable(i: int):
 def test_a_result_that_cannot_be_sent_back_is_an_error_that_says_so():
     with pytest.raises(RuntimeError, match="could not be sent back"):
         run_tasks(lambda i: time.sleep(0.2) if os.getpid() == _PARENT else _unpicklable(i), 4, 2, True)
-    assert _no_workers_left()
+    assert no_workers_left()
 
 
 _STARTED: list[int] = []

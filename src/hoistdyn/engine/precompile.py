@@ -44,6 +44,12 @@ def _compile(i: int) -> None:
     dispatcher.compile(types)
 
 
+def can_fork() -> bool:
+    """The platform forks processes that start with this one's memory (Linux; elsewhere a new
+    process starts empty, so helpers or sweep workers there would gain nothing)."""
+    return sys.platform == "linux" and "fork" in multiprocessing.get_all_start_methods()
+
+
 def _loaded(i: int) -> bool:
     """Kernel i is compiled, or loaded from the cache, in this process already."""
     dispatcher, types = _compiled.KERNELS[i]
@@ -88,8 +94,7 @@ def compile_kernels(workers: int | None = None) -> None:
     if not order:
         return
     workers = min(workers or os.cpu_count() or 1, len(order))
-    forks = sys.platform == "linux" and "fork" in multiprocessing.get_all_start_methods()
-    if workers < 2 or not forks:
+    if workers < 2 or not can_fork():
         for i in order:
             _compile(i)
         return

@@ -274,11 +274,9 @@ def _run(
 
 def _forks() -> bool:
     """The in-process workers are forked processes (:data:`POOL`, and the platform can fork)."""
-    import multiprocessing
-    import sys
+    from ..engine.precompile import can_fork
 
-    forkable = sys.platform == "linux" and "fork" in multiprocessing.get_all_start_methods()
-    return POOL == "processes" and forkable
+    return POOL == "processes" and can_fork()
 
 
 def _before_forking(base: dict) -> None:
