@@ -307,7 +307,7 @@ def test_readouts_of_a_closed_form_equal_the_numpy_products(B, F, nz, m, P, seed
     lam = -rng.uniform(0, 2, (B, m)) + 1j * rng.uniform(1, 100, (B, m))
     amp = rng.normal(size=(B, m)) + 1j * rng.normal(size=(B, m))
     poly = rng.normal(size=(B, nz, P))
-    w, p = kernels.readouts(E0, E1, E2, D, psi, lam, amp, poly)
+    w, p = kernels.readouts(np.concatenate((E0, E1, E2, D), axis=2), psi, lam, amp, poly)
     X = np.einsum("bfk,bkj->bfj", np.concatenate((E0, E1, E2), axis=1), psi)
     ref_w = (X[:, :F] + lam[:, None] * X[:, F : 2 * F] + lam[:, None] ** 2 * X[:, 2 * F :]) * amp[:, None]
     Pz = np.concatenate([poly_derivative(poly, k) for k in range(3)], axis=1)

@@ -133,7 +133,7 @@ def test_first_signs_equal_the_numpy_reductions(R, F, nz, K, zeros, seed):
         D[:, :, 0] = -g0
         series[rng.uniform(size=R) < 0.3] = 0.0
     tau = rng.uniform(0.01, 2.0, R)
-    got = taylor.first_signs(*E, D, series, K, tau, 1e-9)
+    got = taylor.first_signs(np.concatenate((*E, D), axis=2), series, K, tau, 1e-9)
     np.testing.assert_array_equal(got, _reference_signs(*E, D, series, K, tau, 1e-9))
 
 
@@ -159,7 +159,7 @@ def test_a_value_at_a_located_root_counts_as_zero_below_its_own_tolerance(R, F, 
     D[:, :, 0] = -g0 + residual
     tau = rng.uniform(0.01, 2.0, R)
     rtol0 = np.where(rng.uniform(size=(R, F)) < 0.5, 1e-6, 1e-9)
-    got = taylor.first_signs(*E, D, series, K, tau, 1e-9, rtol0)
+    got = taylor.first_signs(np.concatenate((*E, D), axis=2), series, K, tau, 1e-9, rtol0)
     np.testing.assert_array_equal(got, _reference_signs(*E, D, series, K, tau, 1e-9, rtol0))
     ordinary = rtol0 == 1e-9
     np.testing.assert_array_equal(got[ordinary], np.sign(residual)[ordinary])

@@ -43,7 +43,7 @@ class ClosedForm:
     def family(self, fn: Functional, duration: NDArray | None = None) -> ExpPolyFamily:
         """The closed form of the read-outs ``fn``: g = E0 z + E1 z' + E2 z'' + D(tau)."""
         # (compiled, one pass per case: the products are of a few coordinates each)
-        w, p = kernels.readouts(fn.E0, fn.E1, fn.E2, fn.D, self.Psi, self.lam, self.amp, self.poly)
+        w, p = kernels.readouts(fn.packed, self.Psi, self.lam, self.amp, self.poly)
         return ExpPolyFamily(self.lam, w, p, self.duration if duration is None else duration)
 
     def state(self, tau: NDArray, order: int = 0) -> NDArray:

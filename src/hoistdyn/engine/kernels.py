@@ -501,12 +501,20 @@ def _field_candidates(Y, Yxx, S, Sxx, Q, col, last, tol, gxx, Mtt, x4, xtt, hx, 
     return ints[:K], reals[:K]
 
 
-@kernel("f3 f3 f3 f3 c3 c2 c2 f3")
-def _readouts(E0, E1, E2, D, psi, lam, amp, poly):
+@kernel("f3 c3 c2 c2 f3")
+def _readouts(packed, psi, lam, amp, poly):
     """The closed form's read-outs g = E0 z + E1 z' + E2 z'' + D(tau) as exponential polynomials:
     w (B, F, m) = (E0 Psi + E1 Psi lam + E2 Psi lam^2) amp, p (B, F, max(P, 3)) = sum_d E_d poly^(d)
-    + D, for z = poly(tau) + Re(Psi (amp exp(lam tau))) (Psi (B, nz, m), poly (B, nz, P))."""
-    B, F, nz = E0.shape
+    + D, for z = poly(tau) + Re(Psi (amp exp(lam tau))) (Psi (B, nz, m), poly (B, nz, P)).
+    packed (B, F, 3 nz + 3): E0, E1, E2 and D side by side (a read-out's ``packed``)."""
+    B, F = packed.shape[0], packed.shape[1]
+    nz = psi.shape[1]
+    E0, E1, E2, D = (
+        packed[:, :, :nz],
+        packed[:, :, nz : 2 * nz],
+        packed[:, :, 2 * nz : 3 * nz],
+        packed[:, :, 3 * nz :],
+    )
     m, P = lam.shape[1], poly.shape[2]
     Pw = max(P, D.shape[2])
     w = np.empty((B, F, m), np.complex128)
@@ -587,10 +595,10 @@ def field_candidates(Y, Yxx, S, Sxx, Q, col, last, tol, gxx, Mtt, x4, xtt, hx, h
     )
 
 
-def readouts(E0, E1, E2, D, psi, lam, amp, poly) -> tuple[np.ndarray, np.ndarray]:
-    """(w, p) of the read-outs of a closed form, see :func:`_readouts`."""
-    args = [_real(a) for a in (E0, E1, E2, D)]
-    return _readouts(*args, *(_complex(a) for a in (psi, lam, amp)), _real(poly))
+def readouts(packed, psi, lam, amp, poly) -> tuple[np.ndarray, np.ndarray]:
+    """(w, p) of the read-outs (E0, E1, E2, D side by side, (B, F, 3 nz + 3)) of a closed form, see
+    :func:`_readouts`."""
+    return _readouts(_real(packed), *(_complex(a) for a in (psi, lam, amp)), _real(poly))
 
 
 def largest_by_key(keys, values) -> np.ndarray:

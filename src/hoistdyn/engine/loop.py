@@ -551,12 +551,10 @@ def violations(sys: RegimeSystem, z: NDArray, zd: NDArray, at_root: NDArray | No
             axis=1,
         )
     sign = first_signs(fn, series, K, time_scale(sys), rtol0)  # (R, parts)
-    out = np.zeros(len(z), int)
-    c = 0
-    for ev in events:
-        out += ~np.any(sign[:, c : c + ev.parts.F] <= 0, axis=1)
-        c += ev.parts.F
-    return out
+    # an event holds where any of its parts (one or two, the minimum of them) is <= 0
+    starts = np.cumsum([0] + [ev.parts.F for ev in events[:-1]])
+    held = np.logical_or.reduceat(sign <= 0, starts, axis=1)  # (R, events)
+    return np.sum(~held, axis=1)
 
 
 def time_scale(sys: RegimeSystem) -> NDArray:
@@ -576,4 +574,4 @@ def first_signs(fn: Functional, series: NDArray, K: int, tau: NDArray, rtol0=Non
     rtol0 (R, F): the cancellation tolerance of g^(0) per functional instead (default TIE_RTOL).
     g^(k) = sum_d E_d z^(k + d) + k! D_k (compiled: :func:`hoistdyn.engine.taylor.first_signs`).
     """
-    return taylor.first_signs(fn.E0, fn.E1, fn.E2, fn.D, series, K, tau, TIE_RTOL, rtol0)
+    return taylor.first_signs(fn.packed, series, K, tau, TIE_RTOL, rtol0)

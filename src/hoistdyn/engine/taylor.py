@@ -60,12 +60,18 @@ def _series(Minv, Kr, Cr, fr, r0, r1, t, order, T):
     return out
 
 
-@kernel("f3 f3 f3 f3 f3 f2 f f2")
-def _first_signs(E0, E1, E2, D, series, weight, rtol, rtol0):
+@kernel("f3 f3 f2 f f2")
+def _first_signs(packed, series, weight, rtol, rtol0):
     """Sign of the first non-zero g^(k)(0), k = 0 .. K, of each functional (R, F); see
     :func:`first_signs`. g^(k) = sum_d E_d z^(k + d) + k! D_k; weight (R, K + 1) = tau^k / k!;
-    rtol0 (R, F): the cancellation tolerance of g^(0)."""
-    R, F, nz = E0.shape
+    rtol0 (R, F): the cancellation tolerance of g^(0); packed (R, F, 3 nz + 3): E0, E1, E2, D."""
+    R, F, nz = packed.shape[0], packed.shape[1], series.shape[2]
+    E0, E1, E2, D = (
+        packed[:, :, :nz],
+        packed[:, :, nz : 2 * nz],
+        packed[:, :, 2 * nz : 3 * nz],
+        packed[:, :, 3 * nz :],
+    )
     K1 = weight.shape[1]
     out = np.empty((R, F))
     out[:] = 0
@@ -114,9 +120,10 @@ def regime_series(sys, z, zd, order: int, tau=0.0) -> np.ndarray:
     return series(sys.reduced_mass_inverse, Kr, Cr, fr, sys.project(z), sys.project(zd), t, order, sys.T)
 
 
-def first_signs(E0, E1, E2, D, series, K: int, tau, rtol: float, rtol0=None) -> np.ndarray:
+def first_signs(packed, series, K: int, tau, rtol: float, rtol0=None) -> np.ndarray:
     """Sign of the first non-zero Taylor coefficient g^(k)(0), k = 0..K, of functionals with
-    coefficients E_d (R, F, nz) and D (R, F, 3) on the series z^(k) (R, >= K + 3, nz) (R, F).
+    coefficients E_d (R, F, nz) and D (R, F, 3), side by side in ``packed`` (R, F, 3 nz + 3), on the
+    series z^(k) (R, >= K + 3, nz) (R, F).
 
     A coefficient is zero when it is below ``rtol`` of the magnitude of its own terms (cancellation)
     or when its contribution g^(k) tau^k / k! over the time scale tau (R,) is below ``rtol`` of the
@@ -125,6 +132,6 @@ def first_signs(E0, E1, E2, D, series, K: int, tau, rtol: float, rtol0=None) -> 
     """
     k = np.arange(K + 1)
     weight = np.asarray(tau, float)[:, None] ** k[None, :] / np.array([factorial(i) for i in k], float)
-    rtol0 = np.full(E0.shape[:2], float(rtol)) if rtol0 is None else np.asarray(rtol0, float)
-    real = [_real(a) for a in (E0, E1, E2, D, series, weight)]
+    rtol0 = np.full(np.shape(packed)[:2], float(rtol)) if rtol0 is None else np.asarray(rtol0, float)
+    real = [_real(a) for a in (packed, series, weight)]
     return _first_signs(*real, float(rtol), _real(rtol0))

@@ -175,6 +175,23 @@ class CraneModel:
             if name != "root_rows" and isinstance(v := getattr(self, name), np.ndarray)
         ]
 
+    @cached_property
+    def _shared(self) -> dict:
+        return {}
+
+    def shared(self, key: tuple, build):
+        """``build()`` once per model and ``key``: the read-outs that every regime of these cases
+        (and of one drive, where the key holds its bytes) has alike, such as the ropes' k s + c s'.
+        Settling a tie forms up to sixteen regimes from one state; they share these. Read-only,
+        as the geometry rows are: every read-out of a regime is a new array."""
+        store = self._shared
+        if key not in store:
+            value = build()
+            for part in value if isinstance(value, tuple) else (value,):
+                _frozen(part.packed if isinstance(part, Functional) else part)
+            store[key] = value
+        return store[key]
+
     # -- geometry -------------------------------------------------------------------------------
     @cached_property
     def payload_arms(self) -> NDArray:
@@ -311,7 +328,8 @@ class CraneModel:
         paper_lifting = np.zeros(B, bool) if lifted is None or self.formulation != "paper" else lifted
         f[:, n, 0] = -np.where(paper_lifting, 0.0, self.M * self.Omega2)
         S = self.stretch_rows
-        s0, s1 = self.rope_drive(drive)
+        drive = np.asarray(drive, float)
+        s0, s1 = self.shared(("stretch", drive.tobytes()), lambda: self.rope_drive(drive))
         rope_on_beam = self.ropes_load_girder(regime)
         for i in ROPES:
             if not self.taut(regime)[i]:
@@ -328,7 +346,7 @@ class CraneModel:
                     K += self.Kg[:, None, None] * Gs[:, :, None] * Gs[:, None, :]
                     f[:, :, 0] += (self.Kg * self.delta0[:, s])[:, None] * Gs
         C = self.damping(regime)
-        out = RegimeSystem(self, regime, m, K, C, f, self.basis(regime), np.asarray(drive, float))
+        out = RegimeSystem(self, regime, m, K, C, f, self.basis(regime), drive)
         out.__dict__["stretch_drive"] = (s0, s1)  # (the offsets its read-outs use: computed once)
         return out
 
@@ -347,50 +365,83 @@ class CraneModel:
         return s0, s1
 
 
-@dataclass(frozen=True)
 class Functional:
     """Linear read-outs ``g = E0 . z + E1 . z' + E2 . z'' + D(tau)`` of B cases, F of them.
 
-    E0, E1, E2 (B, F, nz); D (B, F, 3), polynomial in the segment time (ascending powers).
+    E0, E1, E2 (B, F, nz); D (B, F, 3), polynomial in the segment time (ascending powers). They are
+    views of one array side by side, ``packed`` (B, F, 3 nz + 3), so that each operation on a set of
+    read-outs is one NumPy operation, not four: settling a tie forms every candidate regime's event
+    functions, some twenty operations each (the values are the same, element by element).
     """
 
-    E0: NDArray
-    E1: NDArray
-    E2: NDArray
-    D: NDArray
+    __slots__ = ("packed", "nz")
+
+    def __init__(self, E0: NDArray, E1: NDArray, E2: NDArray, D: NDArray):
+        self.packed = np.concatenate((E0, E1, E2, D), axis=2).astype(float, copy=False)
+        self.nz = np.shape(E0)[2]
+
+    @classmethod
+    def _of(cls, packed: NDArray, nz: int) -> Functional:
+        """The read-outs of a packed array (B, F, 3 nz + 3), itself (not a copy)."""
+        out = object.__new__(cls)
+        out.packed, out.nz = packed, nz
+        return out
+
+    @property
+    def E0(self) -> NDArray:
+        return self.packed[:, :, : self.nz]
+
+    @property
+    def E1(self) -> NDArray:
+        return self.packed[:, :, self.nz : 2 * self.nz]
+
+    @property
+    def E2(self) -> NDArray:
+        return self.packed[:, :, 2 * self.nz : 3 * self.nz]
+
+    @property
+    def D(self) -> NDArray:
+        return self.packed[:, :, 3 * self.nz :]
 
     @classmethod
     def zeros(cls, B: int, F: int, nz: int) -> Functional:
-        z = np.zeros((B, F, nz))
-        return cls(z, z.copy(), z.copy(), np.zeros((B, F, 3)))
+        return cls._of(np.zeros((B, F, 3 * nz + 3)), nz)
 
     @classmethod
     def stack(cls, parts: list[Functional]) -> Functional:
-        return cls(*(np.concatenate([getattr(p, k) for p in parts], axis=1) for k in ("E0", "E1", "E2", "D")))
+        return cls._of(np.concatenate([p.packed for p in parts], axis=1), parts[0].nz)
 
     def __getitem__(self, sel) -> Functional:
         """Functionals ``sel`` (an index or slice on the F axis)."""
         sel = sel if isinstance(sel, slice | list | np.ndarray) else [sel]
-        return Functional(self.E0[:, sel], self.E1[:, sel], self.E2[:, sel], self.D[:, sel])
+        return Functional._of(self.packed[:, sel], self.nz)
 
     def rows(self, sel) -> Functional:
         """The same read-outs for the cases ``sel`` of the batch."""
-        return Functional(self.E0[sel], self.E1[sel], self.E2[sel], self.D[sel])
+        return Functional._of(self.packed[sel], self.nz)
 
     def scaled(self, factor) -> Functional:
+        """Every read-out times ``factor``: a scalar, (B,) per case or (B, F) per read-out (with
+        trailing axes of length 1)."""
         f = np.asarray(factor, float)
         f = f.reshape(f.shape + (1,) * (3 - f.ndim)) if f.ndim else f
-        return Functional(self.E0 * f, self.E1 * f, self.E2 * f, self.D * f)
+        if f.ndim and f.shape[2] != 1:
+            raise ValueError(f"a read-out's factor varies along the coordinates: shape {f.shape}")
+        return Functional._of(self.packed * f, self.nz)
+
+    def summed(self) -> Functional:
+        """The sum of the F read-outs, (B, 1)."""
+        return Functional._of(self.packed.sum(axis=1, keepdims=True), self.nz)
 
     def __add__(self, other: Functional) -> Functional:
-        return Functional(self.E0 + other.E0, self.E1 + other.E1, self.E2 + other.E2, self.D + other.D)
+        return Functional._of(self.packed + other.packed, self.nz)
 
     def __neg__(self) -> Functional:
         return self.scaled(-1.0)
 
     @property
     def F(self) -> int:
-        return self.E0.shape[1]
+        return self.packed.shape[1]
 
 
 @dataclass(frozen=True)
@@ -456,7 +507,7 @@ class RegimeSystem:
     def stretch_drive(self) -> tuple[NDArray, NDArray]:
         """The ropes' stretch offsets of this system's drive, s0 and s1 (B, 2, 3) each (see
         :meth:`CraneModel.rope_drive`; once per system: its events and read-outs all use them)."""
-        return self.model.rope_drive(self.drive)
+        return self.model.shared(("stretch", self.drive.tobytes()), lambda: self.model.rope_drive(self.drive))
 
     def rope_force(self) -> Functional:
         """F_i (B, 2) [N], tension positive; zero while slack (eq. 25; LIFT-OFF-PHYSICS "Ropes").
@@ -467,18 +518,32 @@ class RegimeSystem:
         return self.__dict__["_rope_force"]
 
     def rope_potential_force(self) -> Functional:
-        """k_i s_i + c_i s_i' (B, 2) [N] whether or not the rope is taut (built once per system)."""
-        if "_rope_potential_force" not in self.__dict__:
-            md = self.model
-            B, nz = md.B, md.nz
+        """k_i s_i + c_i s_i' (B, 2) [N] whether or not the rope is taut (built once per model and
+        drive: every regime's is the same)."""
+        md = self.model
+
+        def build():
             S = md.stretch_rows
             s0, s1 = self.stretch_drive
             fs = md.force[:, None, None]
             K, C = md.K[:, :, None], md.C[:, :, None]
-            self.__dict__["_rope_potential_force"] = Functional(
-                fs * K * S, fs * C * S, np.zeros((B, 2, nz)), fs * (K * s0 + C * s1)
+            return Functional(fs * K * S, fs * C * S, np.zeros((md.B, 2, md.nz)), fs * (K * s0 + C * s1))
+
+        return md.shared(("rope potential", self.drive.tobytes()), build)
+
+    def rope_spring_force(self) -> Functional:
+        """k_i s_i (B, 2) [N], the ropes' spring alone, its polynomial written directly (not
+        k s + c s' minus c s': no roundoff at 0); once per model and drive."""
+        md = self.model
+
+        def build():
+            pot = self.rope_potential_force()
+            s0, _ = self.stretch_drive
+            return Functional(
+                pot.E0, np.zeros_like(pot.E1), pot.E2, md.force[:, None, None] * md.K[:, :, None] * s0
             )
-        return self.__dict__["_rope_potential_force"]
+
+        return md.shared(("rope spring", self.drive.tobytes()), build)
 
     def girder_load(self) -> Functional:
         """Downward point loads of the ropes on the girder at the roped carriages (B, 2) [N].
@@ -510,12 +575,7 @@ class RegimeSystem:
         B, n, nz = md.B, md.n, md.nz
         out = Functional.zeros(B, 2, nz)
         F = self.rope_force().scaled(1.0 / md.force[:, None, None])  # non-dimensional
-        total = Functional(
-            F.E0.sum(1, keepdims=True),
-            F.E1.sum(1, keepdims=True),
-            F.E2.sum(1, keepdims=True),
-            F.D.sum(1, keepdims=True),
-        )
+        total = F.summed()
         weight = Functional.zeros(B, 1, nz)
         weight.D[:, 0, 0] = md.M * md.Omega2
         vertical = weight + (-total)  # m g - F1 - F2 (payload at rest)
@@ -525,9 +585,7 @@ class RegimeSystem:
         elif md.ground == "rigid":
             if md.fixed_payload(self.regime):
                 ath = md.payload_arms[:, :, 1]  # (B, 2): d p_i / d theta
-                moment = Functional(
-                    *(-np.einsum("bi,bik->bk", ath, getattr(F, k))[:, None] for k in ("E0", "E1", "E2", "D"))
-                )
+                moment = Functional._of(-np.einsum("bi,bik->bk", ath, F.packed)[:, None], F.nz)
                 da, db = md.support_arms[:, 0], md.support_arms[:, 1]
                 w = 1.0 / (db - da)
                 ra = vertical.scaled((db * w)[:, None, None]) + (-moment).scaled(w[:, None, None])
@@ -548,22 +606,32 @@ class RegimeSystem:
         return out.scaled(md.force[:, None, None])
 
     def ground_potential_force(self) -> Functional:
-        """Compliant supports' spring-dashpot force k_g delta + c_g delta' (B, 2) [N], contact or not."""
+        """Compliant supports' spring-dashpot force k_g delta + c_g delta' (B, 2) [N], contact or not
+        (once per model)."""
         md = self.model
-        G = md.support_rows
-        fs = md.force[:, None, None]
-        D = np.zeros((md.B, 2, 3))
-        D[:, :, 0] = md.Kg[:, None] * md.delta0
-        return Functional(
-            -fs * md.Kg[:, None, None] * G, -fs * md.Cg[:, None, None] * G, np.zeros_like(G), fs * D
-        )
+
+        def build():
+            G = md.support_rows
+            fs = md.force[:, None, None]
+            D = np.zeros((md.B, 2, 3))
+            D[:, :, 0] = md.Kg[:, None] * md.delta0
+            return Functional(
+                -fs * md.Kg[:, None, None] * G, -fs * md.Cg[:, None, None] * G, np.zeros_like(G), fs * D
+            )
+
+        return md.shared(("ground potential",), build)
 
     def support_gap(self) -> Functional:
-        """Rise of each support point above its rest position (B, 2) [m] (rigid ground: height above it)."""
+        """Rise of each support point above its rest position (B, 2) [m] (rigid ground: height above
+        it; once per model)."""
         md = self.model
-        G = md.support_rows * md.length[:, None, None]
-        z = np.zeros_like(G)
-        return Functional(G, z, z.copy(), np.zeros((md.B, 2, 3)))
+
+        def build():
+            G = md.support_rows * md.length[:, None, None]
+            z = np.zeros_like(G)
+            return Functional(G, z, z, np.zeros((md.B, 2, 3)))
+
+        return md.shared(("support gap",), build)
 
     def coordinate(self, index: int, derivative: int = 0, scale=1.0) -> Functional:
         """z_index (or its rate) times ``scale`` (B,) as a functional, (B, 1)."""
@@ -615,12 +683,7 @@ class RegimeSystem:
                 )
         if md.tension_only:
             F = self.rope_force()
-            pot = self.rope_potential_force()
-            s0, _ = self.stretch_drive
-            # k s alone, its polynomial written directly (not k s + c s' minus c s': no roundoff at 0)
-            spring = Functional(
-                pot.E0, np.zeros_like(pot.E1), pot.E2, md.force[:, None, None] * md.K[:, :, None] * s0
-            )
+            pot, spring = self.rope_potential_force(), self.rope_spring_force()
             for i, name in zip(ROPES, ("taut_1", "taut_2")):
                 # without a dashpot both are k s: the same function twice, so the search sees one
                 # function and may finish its root by Newton
@@ -628,12 +691,7 @@ class RegimeSystem:
                 if damped.all() or not damped.any():
                     second = pot[i] if damped.all() else spring[i]
                 else:
-                    second = Functional(
-                        *(
-                            np.where(damped, getattr(pot[i], k), getattr(spring[i], k))
-                            for k in ("E0", "E1", "E2", "D")
-                        )
-                    )
+                    second = Functional._of(np.where(damped, pot[i].packed, spring[i].packed), md.nz)
                 out.append(
                     EventFunction(name, -F[i] if rg.taut[i] else Functional.stack([spring[i], second]))
                 )

@@ -58,7 +58,7 @@ def _field_x(modes: BeamModes) -> NDArray:
 def _rope_force_sum(sys) -> Functional:
     """F1 + F2 (eq. 33's hoist load) as one read-out."""
     F = sys.rope_force()
-    return Functional(*(getattr(F, k).sum(axis=1, keepdims=True) for k in ("E0", "E1", "E2", "D")))
+    return F.summed()
 
 
 #: what ``quantities="phi2"`` reports: the hoist load alone (a Monte Carlo of phi2 needs no more)
