@@ -188,6 +188,7 @@ class CraneModel:
         if key not in store:
             value = build()
             for part in value if isinstance(value, tuple) else (value,):
+                part = part.parts if isinstance(part, EventFunction) else part
                 _frozen(part.packed if isinstance(part, Functional) else part)
             store[key] = value
         return store[key]
@@ -286,22 +287,55 @@ class CraneModel:
         rank = np.sum(sv > tol * np.maximum(np.abs(R).max(axis=(1, 2)), 1e-300)[:, None], axis=1)
         return free - rank
 
+    def _girder_terms(self) -> tuple[NDArray, NDArray]:
+        """diag(omega^2) and diag(2 zeta omega) (B, nz, nz): the girder's block of K and C, which
+        every regime has."""
+
+        def build():
+            B, n, nz = self.B, self.n, self.nz
+            K, C = np.zeros((B, nz, nz)), np.zeros((B, nz, nz))
+            idx = np.arange(n)
+            K[:, idx, idx] = self.omega**2
+            C[:, idx, idx] = 2 * self.zeta[:, None] * self.omega
+            return K, C
+
+        return self.shared(("girder",), build)
+
+    def _rope_terms(self, i: int) -> tuple[NDArray, NDArray]:
+        """k_i S_i S_i^T and c_i S_i S_i^T (B, nz, nz): rope i's spring and dashpot while taut."""
+
+        def build():
+            Si = self.stretch_rows[:, i]
+            return (
+                self.K[:, i, None, None] * Si[:, :, None] * Si[:, None, :],
+                self.C[:, i, None, None] * Si[:, :, None] * Si[:, None, :],
+            )
+
+        return self.shared(("rope", i), build)
+
+    def _contact_terms(self, s: int) -> tuple[NDArray, NDArray]:
+        """k_g G_s G_s^T and c_g G_s G_s^T (B, nz, nz): compliant support s's spring and dashpot."""
+
+        def build():
+            Gs = self.support_rows[:, s]
+            return (
+                self.Kg[:, None, None] * Gs[:, :, None] * Gs[:, None, :],
+                self.Cg[:, None, None] * Gs[:, :, None] * Gs[:, None, :],
+            )
+
+        return self.shared(("contact", s), build)
+
     def damping(self, regime: Regime) -> NDArray:
         """C (B, nz, nz) of ``regime``: the girder's modal damping, taut ropes' and contacts' dashpots."""
-        B, n, nz = self.B, self.n, self.nz
-        C = np.zeros((B, nz, nz))
-        idx = np.arange(n)
-        C[:, idx, idx] = 2 * self.zeta[:, None] * self.omega
+        C = self._girder_terms()[1].copy()
         if self.ropes_load_girder(regime):
-            S = self.stretch_rows
             for i in ROPES:
                 if self.taut(regime)[i]:
-                    C += self.C[:, i, None, None] * S[:, i, :, None] * S[:, i, None, :]
+                    C += self._rope_terms(i)[1]
         if self.ground == "compliant":
-            G = self.support_rows
             for s in SUPPORTS:
                 if regime.contact[s]:
-                    C += self.Cg[:, None, None] * G[:, s, :, None] * G[:, s, None, :]
+                    C += self._contact_terms(s)[1]
         return C
 
     def damped_rows(self, regime: Regime) -> NDArray:
@@ -321,34 +355,36 @@ class CraneModel:
         """
         B, n, nz = self.B, self.n, self.nz
         m = self.mass
-        K = np.zeros((B, nz, nz))
-        idx = np.arange(n)
-        K[:, idx, idx] = self.omega**2
+        K = self._girder_terms()[0].copy()
         f = np.zeros((B, nz, 3))
         paper_lifting = np.zeros(B, bool) if lifted is None or self.formulation != "paper" else lifted
         f[:, n, 0] = -np.where(paper_lifting, 0.0, self.M * self.Omega2)
-        S = self.stretch_rows
         drive = np.asarray(drive, float)
-        s0, s1 = self.shared(("stretch", drive.tobytes()), lambda: self.rope_drive(drive))
+        key = drive.tobytes()
+        s0, s1 = self.shared(("stretch", key), lambda: self.rope_drive(drive))
         rope_on_beam = self.ropes_load_girder(regime)
         for i in ROPES:
             if not self.taut(regime)[i]:
                 continue
-            Si = S[:, i]
             if rope_on_beam:
-                K += self.K[:, i, None, None] * Si[:, :, None] * Si[:, None, :]
-            f -= (self.K[:, i, None] * s0[:, i] + self.C[:, i, None] * s1[:, i])[:, None, :] * Si[:, :, None]
+                K += self._rope_terms(i)[0]
+            f -= self.shared(("rope load", i, key), lambda i=i: self._rope_load(i, s0, s1))
         if self.ground == "compliant":
             G = self.support_rows
             for s in SUPPORTS:
                 if regime.contact[s]:
-                    Gs = G[:, s]
-                    K += self.Kg[:, None, None] * Gs[:, :, None] * Gs[:, None, :]
-                    f[:, :, 0] += (self.Kg * self.delta0[:, s])[:, None] * Gs
+                    K += self._contact_terms(s)[0]
+                    f[:, :, 0] += (self.Kg * self.delta0[:, s])[:, None] * G[:, s]
         C = self.damping(regime)
         out = RegimeSystem(self, regime, m, K, C, f, self.basis(regime), drive)
         out.__dict__["stretch_drive"] = (s0, s1)  # (the offsets its read-outs use: computed once)
         return out
+
+    def _rope_load(self, i: int, s0: NDArray, s1: NDArray) -> NDArray:
+        """(k_i s0_i + c_i s1_i) S_i (B, nz, 3): rope i's load of the drive's stretch offsets."""
+        return (self.K[:, i, None] * s0[:, i] + self.C[:, i, None] * s1[:, i])[
+            :, None, :
+        ] * self.stretch_rows[:, i][:, :, None]
 
     def ropes_load_girder(self, regime: Regime) -> bool:
         """Whether the rope stretch loads the girder (eq. 21 as printed leaves it out during the hold)."""
@@ -511,11 +547,13 @@ class RegimeSystem:
 
     def rope_force(self) -> Functional:
         """F_i (B, 2) [N], tension positive; zero while slack (eq. 25; LIFT-OFF-PHYSICS "Ropes").
-        (Built once per system, as :meth:`events`; a read-out is never changed in place.)"""
-        if "_rope_force" not in self.__dict__:
-            on = np.array(self.model.taut(self.regime), float)
-            self.__dict__["_rope_force"] = self.rope_potential_force().scaled(on[None, :])
-        return self.__dict__["_rope_force"]
+        (Built once per model, drive and pair of rope states; a read-out is never changed in place.)"""
+        taut = self.model.taut(self.regime)
+        on = np.array(taut, float)
+        return self.model.shared(
+            ("rope force", taut, self.drive.tobytes()),
+            lambda: self.rope_potential_force().scaled(on[None, :]),
+        )
 
     def rope_potential_force(self) -> Functional:
         """k_i s_i + c_i s_i' (B, 2) [N] whether or not the rope is taut (built once per model and
@@ -574,8 +612,9 @@ class RegimeSystem:
         md = self.model
         B, n, nz = md.B, md.n, md.nz
         out = Functional.zeros(B, 2, nz)
-        F = self.rope_force().scaled(1.0 / md.force[:, None, None])  # non-dimensional
-        total = F.summed()
+        F, total = md.shared(
+            ("rope force nd", md.taut(self.regime), self.drive.tobytes()), self._rope_force_nd
+        )  # non-dimensional, and F1 + F2
         weight = Functional.zeros(B, 1, nz)
         weight.D[:, 0, 0] = md.M * md.Omega2
         vertical = weight + (-total)  # m g - F1 - F2 (payload at rest)
@@ -604,6 +643,10 @@ class RegimeSystem:
                 )
             return Functional.stack(parts)
         return out.scaled(md.force[:, None, None])
+
+    def _rope_force_nd(self) -> tuple[Functional, Functional]:
+        F = self.rope_force().scaled(1.0 / self.model.force[:, None, None])
+        return F, F.summed()
 
     def ground_potential_force(self) -> Functional:
         """Compliant supports' spring-dashpot force k_g delta + c_g delta' (B, 2) [N], contact or not
@@ -669,30 +712,51 @@ class RegimeSystem:
         if md.ground == "release":
             if rg.hold:
                 out.append(EventFunction("hold", -self.support_reaction()[0]))
-        elif md.ground == "rigid":
-            R, gap = self.support_reaction(), self.support_gap()
+        elif md.ground in ("rigid", "compliant"):
+            R = self.support_reaction() if any(rg.contact) else None
             for s, name in zip(SUPPORTS, ("contact_a", "contact_b")):
-                out.append(EventFunction(name, -(R[s] if rg.contact[s] else gap[s])))
-        else:
-            R, pot = self.support_reaction(), self.ground_potential_force()
-            spring = self.ground_potential_force()
-            spring = Functional(spring.E0, np.zeros_like(spring.E1), spring.E2, spring.D)
-            for s, name in zip(SUPPORTS, ("contact_a", "contact_b")):
-                out.append(
-                    EventFunction(name, -R[s] if rg.contact[s] else Functional.stack([spring[s], pot[s]]))
-                )
-        if md.tension_only:
-            F = self.rope_force()
-            pot, spring = self.rope_potential_force(), self.rope_spring_force()
-            for i, name in zip(ROPES, ("taut_1", "taut_2")):
-                # without a dashpot both are k s: the same function twice, so the search sees one
-                # function and may finish its root by Newton
-                damped = (md.C[:, i] > 0)[:, None, None]
-                if damped.all() or not damped.any():
-                    second = pot[i] if damped.all() else spring[i]
+                # a closed support's reaction is the regime's own; an open one's event is the
+                # model's (every regime with the support open has it)
+                if rg.contact[s]:
+                    out.append(EventFunction(name, -R[s]))
                 else:
-                    second = Functional._of(np.where(damped, pot[i].packed, spring[i].packed), md.nz)
+                    out.append(
+                        md.shared(
+                            ("open support", s), lambda s=s, name=name: self._open_support_event(s, name)
+                        )
+                    )
+        if md.tension_only:
+            key = self.drive.tobytes()
+            for i, name in zip(ROPES, ("taut_1", "taut_2")):
+                # a rope's event depends on its own state alone: a taut rope's is -F_i (F_i = k s + c s'
+                # in any regime it is taut in), a slack rope's the drive's
                 out.append(
-                    EventFunction(name, -F[i] if rg.taut[i] else Functional.stack([spring[i], second]))
+                    md.shared(
+                        ("rope event", i, rg.taut[i], key), lambda i=i, name=name: self._rope_event(i, name)
+                    )
                 )
         return out
+
+    def _open_support_event(self, s: int, name: str) -> EventFunction:
+        """An open support's event: rigid ground, its gap falling to 0; compliant, the least of its
+        spring's force k_g delta and its spring-dashpot force rising through 0."""
+        if self.model.ground == "rigid":
+            return EventFunction(name, -self.support_gap()[s])
+        pot = self.ground_potential_force()
+        spring = Functional(pot.E0, np.zeros_like(pot.E1), pot.E2, pot.D)
+        return EventFunction(name, Functional.stack([spring[s], pot[s]]))
+
+    def _rope_event(self, i: int, name: str) -> EventFunction:
+        """Rope i's event in this regime (see :meth:`_build_events`)."""
+        md = self.model
+        if self.regime.taut[i]:
+            return EventFunction(name, -self.rope_force()[i])
+        pot, spring = self.rope_potential_force(), self.rope_spring_force()
+        # without a dashpot both are k s: the same function twice, so the search sees one function
+        # and may finish its root by Newton
+        damped = (md.C[:, i] > 0)[:, None, None]
+        if damped.all() or not damped.any():
+            second = pot[i] if damped.all() else spring[i]
+        else:
+            second = Functional._of(np.where(damped, pot[i].packed, spring[i].packed), md.nz)
+        return EventFunction(name, Functional.stack([spring[i], second]))
