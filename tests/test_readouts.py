@@ -100,18 +100,41 @@ def test_the_regimes_of_one_drive_share_their_rope_read_outs_and_another_drive_h
         taut.support_gap().packed[0, 0, 0] = 1.0
 
 
-def test_a_regimes_events_are_the_same_after_other_regimes_of_its_model_and_drive():
-    """The event functions of a regime formed after every other regime of the same model and drive
-    (which share their read-outs) equal those of the regime formed alone on a fresh model."""
+#: a ground model of each kind, damped ropes among them (tests/test_lift_off_reference.py)
+_GROUNDS = ["fast_hoist_plastic_landing", "compliant_recontact_before_lift_off", "release_timed_creep_damped"]
+
+
+def _reference_model(name: str, rows: int):
+    from test_lift_off_reference import CASES
+
+    case = hd.loads_case(CASES[name])
+    return crane_model([case] * rows, beam_modes(case))
+
+
+@pytest.mark.parametrize("name", _GROUNDS)
+def test_a_regimes_equations_and_events_are_the_same_after_other_regimes_of_its_model_and_drive(name):
+    """A regime formed after every other regime of the same model and drive (which share what
+    none of them changes) has the equations, event functions and read-outs of the regime formed
+    alone on a fresh model, to the bit: rigid, compliant and release ground."""
     rng = np.random.default_rng(2)
     drive = rng.normal(0, 1e-3, (2, 3))
-    shared = _model(2)
-    regimes = [Regime(False, a, b, t1, t2) for a in (0, 1) for b in (0, 1) for t1 in (0, 1) for t2 in (0, 1)]
+    shared = _reference_model(name, 2)
+    flags = (False, True)
+    if shared.ground == "release":
+        regimes = [Regime(h, False, False, t1, t2) for h in flags for t1 in flags for t2 in flags]
+    else:
+        regimes = [Regime(False, a, b, t1, t2) for a in flags for b in flags for t1 in flags for t2 in flags]
     for rg in regimes:
         shared.system(rg, drive).events()
     for rg in regimes:
-        alone = _model(2).system(rg, drive).events()
-        again = shared.system(rg, drive).events()
-        assert [e.element for e in again] == [e.element for e in alone]
-        for e, f in zip(again, alone):
+        alone = _reference_model(name, 2).system(rg, drive)
+        again = shared.system(rg, drive)
+        for k in ("mass", "K", "C", "f", "T"):
+            np.testing.assert_array_equal(getattr(again, k), getattr(alone, k), err_msg=f"{rg} {k}")
+        for read in ("rope_force", "support_reaction", "rope_potential_force"):
+            np.testing.assert_array_equal(
+                getattr(again, read)().packed, getattr(alone, read)().packed, err_msg=f"{rg} {read}"
+            )
+        assert [e.element for e in again.events()] == [e.element for e in alone.events()]
+        for e, f in zip(again.events(), alone.events()):
             np.testing.assert_array_equal(e.parts.packed, f.parts.packed, err_msg=f"{rg} {e.element}")
