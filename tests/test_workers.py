@@ -146,3 +146,38 @@ def test_a_sweep_runs_chunks_in_this_process_and_on_a_forked_worker(monkeypatch)
     one = sweeps.sweep(hd.paper_case(), vary)
     assert set(one["pid"]) == {os.getpid()}
     pd.testing.assert_frame_equal(two.drop(columns="pid"), one.drop(columns="pid"), check_exact=True)
+
+
+def _frozen_count(*args):
+    """run_combinations, its rows tagged with how many objects the collector had frozen meanwhile."""
+    import gc
+
+    df = _run_combinations(*args)
+    df["frozen"] = gc.get_freeze_count()
+    return df
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_a_sweep_leaves_the_older_objects_out_of_the_collector_while_it_runs(monkeypatch, workers):
+    """While a sweep's chunks run (here and in forked workers), the objects that existed before it
+    are frozen out of the garbage collector's passes; after it, none is (gc.unfreeze), also after an
+    error, and a sweep inside another leaves them frozen until the outer one ends."""
+    import gc
+
+    import hoistdyn as hd
+    from hoistdyn.studies.workers import collector_frozen
+
+    monkeypatch.setattr(sweeps, "run_combinations", _frozen_count)
+    monkeypatch.setattr(sweeps, "CHUNK", 30)
+    monkeypatch.setattr(sweeps, "WORKERS", workers)
+    assert gc.get_freeze_count() == 0
+    rows = sweeps.sweep(hd.paper_case(), {"payload.centre": np.linspace(2.6, 5.4, 60)})
+    assert (rows["frozen"] > 1000).all()  # (the modules' objects, at least)
+    assert gc.get_freeze_count() == 0
+    with collector_frozen():
+        sweeps.sweep(hd.paper_case(), {"payload.centre": [3.0]})
+        assert gc.get_freeze_count() > 1000
+    assert gc.get_freeze_count() == 0
+    with pytest.raises(RuntimeError, match="a task's error"), collector_frozen():
+        raise RuntimeError("a task's error")
+    assert gc.get_freeze_count() == 0

@@ -21,7 +21,7 @@ import numpy as np
 from pydantic import BaseModel
 
 from ..model.case import Case, CaseError, case_from_dict
-from .workers import WorkerDied, run_tasks
+from .workers import WorkerDied, collector_frozen, run_tasks
 
 if TYPE_CHECKING:  # pandas loads on first use: `import hoistdyn` and a single run do without it
     import pandas as pd
@@ -260,7 +260,11 @@ def _run(
     chunks, order = _chunks(combos)
     client = _client(scheduler)
     try:
-        frames = _run_chunks(client, base, paths, keys, chunks, progress, quantities)
+        if client is None:
+            with collector_frozen():
+                frames = _run_chunks(client, base, paths, keys, chunks, progress, quantities)
+        else:
+            frames = _run_chunks(client, base, paths, keys, chunks, progress, quantities)
     finally:
         if client is not None and client is not scheduler:  # we opened it from an address
             client.close()

@@ -11,6 +11,8 @@ stop of 2026-12-24).
 
 from __future__ import annotations
 
+import contextlib
+import gc
 import os
 import threading
 import types
@@ -23,6 +25,33 @@ POLL = 0.2
 
 class WorkerDied(RuntimeError):
     """A forked worker ended without sending the results of the tasks it took."""
+
+
+_frozen_depth = 0
+
+
+@contextlib.contextmanager
+def collector_frozen():
+    """Leave the objects that exist now out of the garbage collector's passes while the tasks run
+    (``gc.freeze``; ``gc.unfreeze`` after the outermost such block).
+
+    A sweep creates many objects that live for a chunk (regime systems, solutions), so the collector
+    runs its full pass over every object of the process during a long sweep: 130-150 ms once in a
+    2,000-case paper sweep here, 4 % of it. Frozen, the old objects (modules, compiled kernels, the
+    caller's data) are not scanned, and a forked worker's collections no longer write to the
+    headers of the objects it shares with this process (each write a copy-on-write page fault); the
+    Python documentation of ``gc.freeze`` names both. Nothing is lost: a cycle among the frozen
+    objects is collected after the block, as before it."""
+    global _frozen_depth
+    if _frozen_depth == 0:
+        gc.freeze()
+    _frozen_depth += 1
+    try:
+        yield
+    finally:
+        _frozen_depth -= 1
+        if _frozen_depth == 0:
+            gc.unfreeze()
 
 
 def _start_worker(parent: int) -> None:
