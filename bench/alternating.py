@@ -140,6 +140,16 @@ def _baseline_package(tree: Path):
     return importlib.import_module("hoistdyn_baseline")
 
 
+def _commit(tree: Path) -> str:
+    """The checkout's commit (short), or its path where it is none."""
+    import subprocess
+
+    out = subprocess.run(
+        ["git", "-C", str(tree), "rev-parse", "--short", "HEAD"], capture_output=True, text=True
+    )
+    return out.stdout.strip() if out.returncode == 0 else str(tree)
+
+
 def _cpu(call) -> float:
     t = time.process_time()
     call()
@@ -162,6 +172,7 @@ def main() -> None:
         "this tree": importlib.import_module("hoistdyn"),
     }
     print(_timing.machine(f"{opt.n} rounds in one process, the two packages alternately, CPU time per call"))
+    print(f"baseline: {_commit(opt.baseline)}; this tree: {_commit(Path(__file__).resolve().parents[1])}")
     print(f"{'job':44} {'baseline (s)':>13} {'this tree (s)':>14} {'ratio (median, range)':>24}")
     for job in opt.jobs or JOBS:
         make, calls = JOBS[job]
