@@ -66,35 +66,16 @@ def _calibration(hd):
     """bench/calibration_fit.py's fit: EI, both ropes' stiffness and the damping ratio, 30 % off."""
     import pandas as pd
 
-    def crane(ei, k1, k2, zeta):
-        c = hd.builtin_case("paper-on-ground")
-        ropes = []
-        for car, k in zip(c.carriage, (k1, k2)):
-            d = car.model_dump(exclude_none=True)
-            d["rope"] = dict(d["rope"], stiffness=k, damping=1.0e4)
-            ropes.append(d)
-        return c.replace(
-            beam={"second_moment": ei, "damping_ratio": zeta}, carriage=ropes, analysis={"duration": 3.0}
-        )
+    from calibration_fit import NAMES, PATHS, channels, crane
 
     truth = np.array([9.0e-3, 2.5e6, 2.5e6, 0.03])
     t = np.arange(0.0, 3.0, 1e-3)
-    channels = importlib.import_module(hd.__name__ + ".model.channels")
-    values_at = importlib.import_module(hd.__name__ + ".results.channels").channel_values
-    names = ["rope_force_1", "rope_force_2"]
-    case = crane(*truth)
-    clean = values_at(hd.simulate(case).trajectory, [channels.parse_channel(n, case) for n in names], t)
+    clean = channels(crane(*truth), t)  # (the record: this tree's, the same data for both)
     noise = 0.01 * np.ptp(clean, axis=0)
     values = clean + np.random.default_rng(0).normal(0.0, 1.0, clean.shape) * noise
-    record = pd.DataFrame({"time": t, **{n: values[:, k] for k, n in enumerate(names)}})
-    start = crane(*(truth * np.array([1.3, 1 / 1.3, 1 / 1.3, 1.3])))
-    paths = [
-        "beam.second_moment",
-        "carriage[0].rope.stiffness",
-        "carriage[1].rope.stiffness",
-        "beam.damping_ratio",
-    ]
-    return lambda: hd.calibrate(start, record, paths)
+    record = pd.DataFrame({"time": t, **{n: values[:, k] for k, n in enumerate(NAMES)}})
+    start = crane(*(truth * np.array([1.3, 1 / 1.3, 1 / 1.3, 1.3])), package=hd)
+    return lambda: hd.calibrate(start, record, PATHS)
 
 
 def _sweep(name, changes, grid):

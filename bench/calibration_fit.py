@@ -37,8 +37,10 @@ PATHS = [
 NAMES = ["rope_force_1", "rope_force_2"]
 
 
-def crane(ei: float, k1: float, k2: float, zeta: float) -> hd.Case:
-    c = hd.builtin_case("paper-on-ground")
+def crane(ei: float, k1: float, k2: float, zeta: float, package=hd) -> hd.Case:
+    """The paper-on-ground crane with these values, damped ropes, 3 s (``package``: the hoistdyn
+    to build it with, for bench/alternating.py's baseline)."""
+    c = package.builtin_case("paper-on-ground")
     ropes = []
     for car, k in zip(c.carriage, (k1, k2)):
         d = car.model_dump(exclude_none=True)
