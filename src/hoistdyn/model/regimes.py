@@ -382,9 +382,8 @@ class CraneModel:
 
     def _rope_load(self, i: int, s0: NDArray, s1: NDArray) -> NDArray:
         """(k_i s0_i + c_i s1_i) S_i (B, nz, 3): rope i's load of the drive's stretch offsets."""
-        return (self.K[:, i, None] * s0[:, i] + self.C[:, i, None] * s1[:, i])[
-            :, None, :
-        ] * self.stretch_rows[:, i][:, :, None]
+        load = self.K[:, i, None] * s0[:, i] + self.C[:, i, None] * s1[:, i]  # (B, 3)
+        return load[:, None, :] * self.stretch_rows[:, i][:, :, None]
 
     def ropes_load_girder(self, regime: Regime) -> bool:
         """Whether the rope stretch loads the girder (eq. 21 as printed leaves it out during the hold)."""
@@ -542,7 +541,8 @@ class RegimeSystem:
     @cached_property
     def stretch_drive(self) -> tuple[NDArray, NDArray]:
         """The ropes' stretch offsets of this system's drive, s0 and s1 (B, 2, 3) each (see
-        :meth:`CraneModel.rope_drive`; once per system: its events and read-outs all use them)."""
+        :meth:`CraneModel.rope_drive`; once per model and drive: every regime's events and
+        read-outs use them)."""
         return self.model.shared(("stretch", self.drive.tobytes()), lambda: self.model.rope_drive(self.drive))
 
     def rope_force(self) -> Functional:

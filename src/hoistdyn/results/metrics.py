@@ -57,8 +57,7 @@ def _field_x(modes: BeamModes) -> NDArray:
 
 def _rope_force_sum(sys) -> Functional:
     """F1 + F2 (eq. 33's hoist load) as one read-out."""
-    F = sys.rope_force()
-    return F.summed()
+    return sys.rope_force().summed()
 
 
 #: what ``quantities="phi2"`` reports: the hoist load alone (a Monte Carlo of phi2 needs no more)
