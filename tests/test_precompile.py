@@ -219,8 +219,9 @@ def test_a_helper_stops_when_its_parent_is_gone():
     after = [line.split() for line in run.stdout]  # (to the end: the helper holds the pipe open)
     run.wait()
     assert time.monotonic() - t < 3.0  # not the 10 or so kernels left at 0.3 s each
-    # (a line of the parent's may have come out between the helper's and the kill: it logs too)
-    assert sum(int(pid) == helper for pid, _ in after) <= 1
+    # (a line of the parent's may have come out between the helper's and the kill: it logs too; one
+    # the kill cut short has fewer words, so a line counts by its first word alone)
+    assert sum(parts[:1] == [str(helper)] for parts in after) <= 1
 
 
 def test_no_kernel_calls_the_numpy_functions_that_cost_a_first_run_seconds():
