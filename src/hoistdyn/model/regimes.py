@@ -376,9 +376,7 @@ class CraneModel:
                     K += self._contact_terms(s)[0]
                     f[:, :, 0] += (self.Kg * self.delta0[:, s])[:, None] * G[:, s]
         C = self.damping(regime)
-        out = RegimeSystem(self, regime, m, K, C, f, self.basis(regime), drive)
-        out.__dict__["stretch_drive"] = (s0, s1)  # (the offsets its read-outs use: computed once)
-        return out
+        return RegimeSystem(self, regime, m, K, C, f, self.basis(regime), drive)
 
     def _rope_load(self, i: int, s0: NDArray, s1: NDArray) -> NDArray:
         """(k_i s0_i + c_i s1_i) S_i (B, nz, 3): rope i's load of the drive's stretch offsets."""
@@ -539,20 +537,24 @@ class RegimeSystem:
 
     # -- read-outs ------------------------------------------------------------------------------
     @cached_property
+    def drive_key(self) -> bytes:
+        """The drive's bytes: the key of what the model keeps for each drive (:meth:`CraneModel.shared`)."""
+        return self.drive.tobytes()
+
+    @cached_property
     def stretch_drive(self) -> tuple[NDArray, NDArray]:
         """The ropes' stretch offsets of this system's drive, s0 and s1 (B, 2, 3) each (see
         :meth:`CraneModel.rope_drive`; once per model and drive: every regime's events and
         read-outs use them)."""
-        return self.model.shared(("stretch", self.drive.tobytes()), lambda: self.model.rope_drive(self.drive))
+        return self.model.shared(("stretch", self.drive_key), lambda: self.model.rope_drive(self.drive))
 
     def rope_force(self) -> Functional:
         """F_i (B, 2) [N], tension positive; zero while slack (eq. 25; LIFT-OFF-PHYSICS "Ropes").
         (Built once per model, drive and pair of rope states; a read-out is never changed in place.)"""
         taut = self.model.taut(self.regime)
-        on = np.array(taut, float)
         return self.model.shared(
-            ("rope force", taut, self.drive.tobytes()),
-            lambda: self.rope_potential_force().scaled(on[None, :]),
+            ("rope force", taut, self.drive_key),
+            lambda: self.rope_potential_force().scaled(np.array(taut, float)[None, :]),
         )
 
     def rope_potential_force(self) -> Functional:
@@ -567,7 +569,7 @@ class RegimeSystem:
             K, C = md.K[:, :, None], md.C[:, :, None]
             return Functional(fs * K * S, fs * C * S, np.zeros((md.B, 2, md.nz)), fs * (K * s0 + C * s1))
 
-        return md.shared(("rope potential", self.drive.tobytes()), build)
+        return md.shared(("rope potential", self.drive_key), build)
 
     def rope_spring_force(self) -> Functional:
         """k_i s_i (B, 2) [N], the ropes' spring alone, its polynomial written directly (not
@@ -581,7 +583,7 @@ class RegimeSystem:
                 pot.E0, np.zeros_like(pot.E1), pot.E2, md.force[:, None, None] * md.K[:, :, None] * s0
             )
 
-        return md.shared(("rope spring", self.drive.tobytes()), build)
+        return md.shared(("rope spring", self.drive_key), build)
 
     def girder_load(self) -> Functional:
         """Downward point loads of the ropes on the girder at the roped carriages (B, 2) [N].
@@ -613,7 +615,7 @@ class RegimeSystem:
         B, n, nz = md.B, md.n, md.nz
         out = Functional.zeros(B, 2, nz)
         F, total = md.shared(
-            ("rope force nd", md.taut(self.regime), self.drive.tobytes()), self._rope_force_nd
+            ("rope force nd", md.taut(self.regime), self.drive_key), self._rope_force_nd
         )  # non-dimensional, and F1 + F2
         weight = Functional.zeros(B, 1, nz)
         weight.D[:, 0, 0] = md.M * md.Omega2
@@ -726,7 +728,7 @@ class RegimeSystem:
                         )
                     )
         if md.tension_only:
-            key = self.drive.tobytes()
+            key = self.drive_key
             for i, name in zip(ROPES, ("taut_1", "taut_2")):
                 # a rope's event depends on its own state alone: a taut rope's is -F_i (F_i = k s + c s'
                 # in any regime it is taut in), a slack rope's the drive's

@@ -7,6 +7,7 @@ carriage indices: ``"hoist.speed"``, ``"payload.centre"``, ``"carriage[1].positi
 
 from __future__ import annotations
 
+import contextlib
 import itertools
 import math
 import os
@@ -260,10 +261,8 @@ def _run(
     chunks, order = _chunks(combos)
     client = _client(scheduler)
     try:
-        if client is None:
-            with collector_frozen():
-                frames = _run_chunks(client, base, paths, keys, chunks, progress, quantities)
-        else:
+        # (in-process lanes only: a Dask cluster's workers are processes of their own)
+        with collector_frozen() if client is None else contextlib.nullcontext():
             frames = _run_chunks(client, base, paths, keys, chunks, progress, quantities)
     finally:
         if client is not None and client is not scheduler:  # we opened it from an address
