@@ -143,6 +143,8 @@ def main() -> None:
     ap.add_argument("-n", type=int, default=10, help="rounds (default 10)")
     ap.add_argument("jobs", nargs="*", help="the jobs to run (default: all)")
     opt = ap.parse_args()
+    if not (opt.baseline / "src" / "hoistdyn").is_dir():
+        ap.error(f"--baseline {opt.baseline}: no src/hoistdyn there (a checkout of hoistdyn is wanted)")
     unknown = [j for j in opt.jobs if j not in JOBS]
     if unknown:
         ap.error(f"no job {unknown[0]!r}; the jobs are: " + "; ".join(JOBS))
