@@ -37,24 +37,25 @@ from _timing import best_of, machine  # noqa: E402
 from lift_off_throughput import VARY  # noqa: E402
 
 
-def kernel_times(stats: pstats.Stats) -> dict[str, float]:
-    """Own time [s] of each compiled kernel in a profile (the functions that are Numba dispatchers)."""
+def kernel_times(stats: pstats.Stats, by_module: bool = False) -> dict[str, float]:
+    """Own time [s] of each compiled kernel in a profile (the functions that are Numba dispatchers),
+    or of each module's kernels together (``by_module``: keys as ``engine.rise``)."""
     out: dict[str, float] = {}
     for (path, _, name), (_, _, own, _, _) in stats.stats.items():
         if "/hoistdyn/" not in path or not path.endswith(".py"):
             continue
         module = "hoistdyn." + path.split("/hoistdyn/")[-1][:-3].replace("/", ".")
         if isinstance(getattr(importlib.import_module(module), name, None), CPUDispatcher):
-            out[name] = out.get(name, 0.0) + own
+            key = module.removeprefix("hoistdyn.") if by_module else name
+            out[key] = out.get(key, 0.0) + own
     return out
 
 
-def main():
-    warnings.simplefilter("ignore", hd.AssumptionWarning)
-    cases = len(VARY["hoist.speed"]) * len(VARY["hoist.acceleration"])
-    print(machine(f"paper-on-ground, {cases} cases (hoist.speed x hoist.acceleration)"))
-    base = hd.builtin_case("paper-on-ground")
-    picks = np.random.default_rng(1).choice(cases, 4, replace=False)
+def ivp_time(base: hd.Case) -> float:
+    """solve_ivp's time per case [s] on the grid's physics: the mean over 4 cases drawn from the grid,
+    each the best of 2 runs."""
+    grid = len(VARY["hoist.speed"]) * len(VARY["hoist.acceleration"])
+    picks = np.random.default_rng(1).choice(grid, 4, replace=False)
     ivp = []
     for i in picks:
         c = base.replace(
@@ -64,7 +65,35 @@ def main():
             }
         )
         ivp.append(best_of(lambda c=c: simulate_ivp(c, 1e-8), 2)[1])
-    t_ivp = float(np.mean(ivp))
+    return float(np.mean(ivp))
+
+
+def least_kernel_times(case: hd.Case, rounds: int = 3, by_module: bool = False) -> dict[str, float]:
+    """Each compiled kernel's own time [s] in a 1-worker sweep of the grid (or each module's, see
+    :func:`kernel_times`), from the profiled sweep of ``rounds`` whose kernels took least in all
+    (the machine drifts)."""
+    workers, sw.WORKERS = sw.WORKERS, 1
+    own: dict[str, float] = {}
+    try:
+        for _ in range(rounds):
+            prof = cProfile.Profile()
+            prof.enable()
+            sw.sweep(case, VARY)
+            prof.disable()
+            run = kernel_times(pstats.Stats(prof), by_module)
+            if not own or sum(run.values()) < sum(own.values()):
+                own = run
+    finally:
+        sw.WORKERS = workers
+    return own
+
+
+def main():
+    warnings.simplefilter("ignore", hd.AssumptionWarning)
+    cases = len(VARY["hoist.speed"]) * len(VARY["hoist.acceleration"])
+    print(machine(f"paper-on-ground, {cases} cases (hoist.speed x hoist.acceleration)"))
+    base = hd.builtin_case("paper-on-ground")
+    t_ivp = ivp_time(base)
     print(f"solve_ivp DOP853 rtol 1e-8, same engine and read-outs: {1e3 * t_ivp:.1f} ms per case")
     for modes in (3, 6):
         case = base.replace(analysis={"modes": modes})
@@ -73,16 +102,7 @@ def main():
         for workers in (1, 2):
             sw.WORKERS = workers
             _, times[workers] = best_of(lambda case=case: sw.sweep(case, VARY))
-        sw.WORKERS = 1
-        own = {}
-        for _ in range(3):  # the least kernel time of 3 profiled sweeps (the machine drifts)
-            prof = cProfile.Profile()
-            prof.enable()
-            sw.sweep(case, VARY)
-            prof.disable()
-            run = kernel_times(pstats.Stats(prof))
-            if not own or sum(run.values()) < sum(own.values()):
-                own = run
+        own = least_kernel_times(case)
         kern = sum(own.values())
         gain = times[1] / times[2]
         floor = kern / 2  # s per sweep with only the kernels left, both cores fully used

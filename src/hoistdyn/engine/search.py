@@ -28,6 +28,8 @@ PEAK_RTOL = 1e-9
 #: grids on which the interval bound is this fraction of a function's size: coarser grids cost less
 #: to scan and leave more intervals to split (the results do not depend on them)
 PEAK_EPS = 2e-2
+#: the same for a field's time grid (its x lines add the rest; bench/search_settings.py measures both)
+FIELD_EPS = 1e-2
 #: relative time tolerance of a located root
 TTOL = 1e-15
 MAX_LEVELS = 200
@@ -117,11 +119,12 @@ def _blocks(key: NDArray, cells_per_row: int) -> list[NDArray]:
 
 
 def maximize(
-    fam, hi: NDArray | None = None, eps: float = PEAK_EPS, groups: NDArray | None = None
+    fam, hi: NDArray | None = None, eps: float | None = None, groups: NDArray | None = None
 ) -> tuple[NDArray, NDArray]:
     """Global maximum of every function on [0, hi] (default: duration): (value, tau), each (B, F).
 
-    The grid is the coarsest on which the interval bound stays below ``eps`` of each function's size.
+    The grid is the coarsest on which the interval bound stays below ``eps`` (default
+    :data:`PEAK_EPS`) of each function's size.
     ``groups`` (B,) or (B, F): rows that are parts of one quantity (the segments of one case), -1 for
     a row whose function is not wanted (left at -inf). Only the group's maximum is certified: the
     tolerance is relative to the group's largest size, and a row's interval is dropped as soon as it
@@ -129,6 +132,7 @@ def maximize(
     the other rows' values are the lower values their own search reached. The scan runs in blocks
     of whole groups (:func:`_scan_windows`), so that a window's arrays stay in the processor's cache.
     """
+    eps = PEAK_EPS if eps is None else eps
     if hasattr(fam, "curvature_step"):
         fam = fam.with_step(fam.curvature_step(eps))
     B, F = fam.shape
@@ -253,7 +257,7 @@ def maximize_field(
     objectives,
     static=None,
     hi: NDArray | None = None,
-    eps: float = 1e-2,
+    eps: float | None = None,
     groups: NDArray | None = None,
     kinks: NDArray | None = None,
 ):
@@ -270,8 +274,8 @@ def maximize_field(
     bound (hx^2 sup|f_xx| + ht^2 sup|f_tt|) / 8, with |f_tt| <= sum_j sup|Y_j| sup|Q_j''| over the
     time interval and |f_xx| bounded the same way from its own corner values (Y is smooth between
     the carriages); a rectangle is split across whichever term is larger. The time grid is the
-    coarsest on which the time term stays below ``eps`` of the field's size. ``groups`` as in
-    :func:`maximize`, (B,) or (B, len(objectives)).
+    coarsest on which the time term stays below ``eps`` (default :data:`FIELD_EPS`) of the field's
+    size. ``groups`` as in :func:`maximize`, (B,) or (B, len(objectives)).
     Returns (value, x, tau), each (B, len(objectives)).
     """
     B, n = fam.shape
@@ -280,6 +284,7 @@ def maximize_field(
     with_s = np.asarray(objectives, bool)
     x = np.asarray(x, float)
     Y0, _, Y2, _, Y4 = norms  # sup |Y_j|, |Y_j''|, |Y_j^(4)| (the last between carriages)
+    eps = FIELD_EPS if eps is None else eps
     if hasattr(fam, "curvature_step"):
         fam = fam.with_step(fam.curvature_step(eps, weights=Y0))
     Yx, Yxx = shapes(x, (0, 2))  # (nx, n)

@@ -50,9 +50,15 @@ class _Peak:
         return np.where(np.isfinite(self.value), v, np.nan)
 
 
+#: the girder's peak search starts from x lines this many per mode, at least FIELD_LINES (and the
+#: carriages): they set its cost, not its result (bench/search_settings.py)
+FIELD_LINES_PER_MODE, FIELD_LINES = 4, 17
+
+
 def _field_x(modes: BeamModes) -> NDArray:
-    """Initial x lines for the girder's peak search: ends, carriages, and a grid of 4 per mode."""
-    return np.union1d(np.linspace(0.0, modes.span, max(17, 4 * modes.n + 1)), modes.carriage_positions)
+    """Initial x lines for the girder's peak search: ends, carriages, and an even grid."""
+    lines = max(FIELD_LINES, FIELD_LINES_PER_MODE * modes.n + 1)
+    return np.union1d(np.linspace(0.0, modes.span, lines), modes.carriage_positions)
 
 
 def _rope_force_sum(sys) -> Functional:
