@@ -51,9 +51,9 @@ def kernel_times(stats: pstats.Stats, by_module: bool = False) -> dict[str, floa
     return out
 
 
-def ivp_time(base: hd.Case) -> float:
+def ivp_time(base: hd.Case, runs: int = 2) -> float:
     """solve_ivp's time per case [s] on the grid's physics: the mean over 4 cases drawn from the grid,
-    each the best of 2 runs."""
+    each the best of ``runs`` runs."""
     grid = len(VARY["hoist.speed"]) * len(VARY["hoist.acceleration"])
     picks = np.random.default_rng(1).choice(grid, 4, replace=False)
     ivp = []
@@ -64,14 +64,13 @@ def ivp_time(base: hd.Case) -> float:
                 "acceleration": float(np.tile(VARY["hoist.acceleration"], 40)[i]),
             }
         )
-        ivp.append(best_of(lambda c=c: simulate_ivp(c, 1e-8), 2)[1])
+        ivp.append(best_of(lambda c=c: simulate_ivp(c, 1e-8), runs)[1])
     return float(np.mean(ivp))
 
 
-def least_kernel_times(case: hd.Case, rounds: int = 3, by_module: bool = False) -> dict[str, float]:
-    """Each compiled kernel's own time [s] in a 1-worker sweep of the grid (or each module's, see
-    :func:`kernel_times`), from the profiled sweep of ``rounds`` whose kernels took least in all
-    (the machine drifts)."""
+def least_kernel_times(case: hd.Case, rounds: int = 3) -> dict[str, float]:
+    """Each compiled kernel's own time [s] in a 1-worker sweep of the grid, from the profiled sweep of
+    ``rounds`` whose kernels took least in all (the machine drifts)."""
     workers, sw.WORKERS = sw.WORKERS, 1
     own: dict[str, float] = {}
     try:
@@ -80,7 +79,7 @@ def least_kernel_times(case: hd.Case, rounds: int = 3, by_module: bool = False) 
             prof.enable()
             sw.sweep(case, VARY)
             prof.disable()
-            run = kernel_times(pstats.Stats(prof), by_module)
+            run = kernel_times(pstats.Stats(prof))
             if not own or sum(run.values()) < sum(own.values()):
                 own = run
     finally:

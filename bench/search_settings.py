@@ -8,19 +8,31 @@ set how many points they evaluate: the 1-D scan's and the girder field's time gr
 the event search's), the field's x lines (``metrics.FIELD_LINES``), the Newton steps before a peak's
 box and the level at which boxes are built for the rectangles still alive (``search.NEWTON_STEPS``,
 ``search.BOX_LEVEL``). Each is moved alone, on either side of its value, on the paper-on-ground
-sweep of ``bench/lift_off_throughput.py`` (1,000 cases, 3 modes, 1 worker). For each setting: the
-compiled kernels' time (the least of 3 profiled sweeps, ``kernel_share.least_kernel_times``), the
-sweep's CPU time (the median of 3) and the largest change of any summary value (peak times apart,
-which move by up to ~1e-9 s with the grid: Newton's stopping point on a flat top) against the
-default. The bound printed for each is ``bench/kernel_share.py``'s: the kernels alone on 2 cores
-that share them perfectly, against ``solve_ivp`` on the same physics.
+sweep of ``bench/lift_off_throughput.py`` (1,000 cases, 3 modes, 1 worker).
+
+This machine's speed drifts by up to 1.5x within minutes, and the interpreter-bound ``solve_ivp``
+and the compiled kernels do not drift alike, so everything is measured next to what it is compared
+with, in each of ``-n`` rounds:
+
+* the bound: ``solve_ivp`` on 4 cases of the grid (``kernel_share.ivp_time``'s, one run each), a
+  profiled sweep with the defaults, ``solve_ivp`` again; the bound is ``bench/kernel_share.py``'s,
+  the kernels alone on 2 cores that share them perfectly, against the mean of the two
+  ``solve_ivp`` times (the median and the range over the rounds);
+* each setting: a profiled sweep with the defaults, then one with the setting: the ratio of their
+  kernels' own time (``kernel_share.kernel_times``; the median over the rounds), and the largest
+  change of any summary value against the defaults' (relative to the column's largest; peak times
+  apart, which move by up to ~1e-9 s with the grid: Newton's stopping point on a flat top).
+
+A setting's bound is the defaults' divided by its ratio.
 """
 
 from __future__ import annotations
 
+import argparse
+import cProfile
 import os
+import pstats
 import sys
-import time
 import warnings
 
 import numpy as np
@@ -32,7 +44,7 @@ import hoistdyn.engine.search as search  # noqa: E402
 import hoistdyn.results.metrics as metrics  # noqa: E402
 import hoistdyn.studies.sweeps as sw  # noqa: E402
 from _timing import machine  # noqa: E402
-from kernel_share import ivp_time, least_kernel_times  # noqa: E402
+from kernel_share import ivp_time, kernel_times  # noqa: E402
 from lift_off_throughput import VARY  # noqa: E402
 
 #: (module, name, values tried); the module's own value is the default
@@ -52,67 +64,87 @@ def _values(df) -> np.ndarray:
     return df[cols].to_numpy(float)
 
 
-def _measure(case, ref, by_module=False):
-    """(kernel s (or per module), median sweep CPU s, largest change of a summary value against
-    ``ref`` relative to its column's largest magnitude, the sweep's rows)."""
-    kern = least_kernel_times(case, by_module=by_module)
-    kern = kern if by_module else sum(kern.values())
-    cpu = []
-    for _ in range(3):
-        t = time.process_time()
-        df = sw.sweep(case, VARY)
-        cpu.append(time.process_time() - t)
-    if ref is None:
-        return kern, float(np.median(cpu)), 0.0, df
-    scale = np.maximum(np.nanmax(np.abs(ref), axis=0), 1e-300)
-    return kern, float(np.median(cpu)), float(np.nanmax(np.abs(_values(df) - ref) / scale)), df
+def _change(df, ref) -> float:
+    """The largest change of a summary value against ``ref``, relative to its column's largest."""
+    scale = np.maximum(np.where(np.isnan(ref), 0.0, np.abs(ref)).max(axis=0), 1e-300)
+    return float(np.nanmax(np.abs(_values(df) - ref) / scale))
+
+
+def _profiled(case, by_module=False) -> tuple[float | dict, object]:
+    """(the kernels' own time of one profiled 1-worker sweep [s], or per module; its rows)."""
+    prof = cProfile.Profile()
+    prof.enable()
+    df = sw.sweep(case, VARY)
+    prof.disable()
+    own = kernel_times(pstats.Stats(prof), by_module)
+    return (own if by_module else sum(own.values())), df
 
 
 def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("-n", type=int, default=3, help="rounds (default 3)")
+    rounds = ap.parse_args().n
     warnings.simplefilter("ignore", hd.AssumptionWarning)
     cases = len(VARY["hoist.speed"]) * len(VARY["hoist.acceleration"])
-    print(machine(f"paper-on-ground, {cases} cases, 3 modes, 1 worker"))
+    print(machine(f"paper-on-ground, {cases} cases, 3 modes, 1 worker, {rounds} rounds"))
     case = hd.builtin_case("paper-on-ground")
-    t_ivp = ivp_time(case)
-    print(f"solve_ivp DOP853 rtol 1e-8, same engine and read-outs: {1e3 * t_ivp:.1f} ms per case")
-    print(
-        f"{TARGET}x needs {1e6 * t_ivp / TARGET:.0f} us per case on 2 cores: "
-        f"{2e6 * t_ivp / TARGET:.0f} us of each core\n"
-    )
     sw.WORKERS = 1
     sw.sweep(case, {"hoist.speed": [0.1]})  # the kernels and the girder modes loaded
-    stages, cpu0, _, df0 = _measure(case, None, by_module=True)
-    kern0 = sum(stages.values())
+    stages, df0 = _profiled(case, by_module=True)
     ref = _values(df0)
-    print("compiled work per case with the defaults, by module:")
+    print("compiled work per case with the defaults, by module (one sweep):")
     for name, t in sorted(stages.items(), key=lambda kv: -kv[1]):
         print(f"  {name:<22} {1e6 * t / cases:6.0f} us")
-    print()
-
-    def line(label, kern, cpu, change):
-        bound = t_ivp / (kern / 2 / cases)
-        print(
-            f"{label:<26} kernels {1e6 * kern / cases:6.0f} us/case   sweep {1e6 * cpu / cases:6.0f} us/case"
-            f"   bound {bound:6.0f}x   change {change:.1e}"
-        )
-
-    line("defaults", kern0, cpu0, 0.0)
-    best = (kern0, "defaults")
-    for module, name, values in SETTINGS:
-        default = getattr(module, name)
-        try:
-            for v in values:
-                setattr(module, name, v)
-                kern, cpu, change, _ = _measure(case, ref)
-                line(f"{name} = {v:g} ({default:g})", kern, cpu, change)
-                best = min(best, (kern, f"{name} = {v:g}"))
-        finally:
-            setattr(module, name, default)
-    kern, label = best
+    trials = [(f"{name} = {v:g} ({getattr(m, name):g})", m, name, v) for m, name, vs in SETTINGS for v in vs]
+    ivp, base, bound = [], [], []
+    kern = {label: [] for label, *_ in trials}
+    ratio = {label: [] for label, *_ in trials}
+    change = {}
+    for r in range(rounds):
+        before = ivp_time(case, runs=1)
+        k, _ = _profiled(case)
+        after = ivp_time(case, runs=1)
+        ivp += [before, after]
+        base.append(k)
+        bound.append(0.5 * (before + after) / (k / 2 / cases))
+        for label, module, name, value in trials if r % 2 == 0 else trials[::-1]:
+            k0, _ = _profiled(case)
+            default = getattr(module, name)
+            try:
+                setattr(module, name, value)
+                k, df = _profiled(case)
+            finally:
+                setattr(module, name, default)
+            kern[label].append(k)
+            ratio[label].append(k / k0)
+            change[label] = max(change.get(label, 0.0), _change(df, ref))
+    ivp, bound = np.array(ivp), np.array(bound)
     print(
-        f"\nleast kernel time: {label}, {1e6 * kern / cases:.0f} us per case: with every line of Python gone "
-        f"and both cores shared perfectly, at most {t_ivp / (kern / 2 / cases):.0f}x against solve_ivp "
-        f"({TARGET}x asked)"
+        f"\nsolve_ivp DOP853 rtol 1e-8, same engine and read-outs: {1e3 * np.median(ivp):.1f} ms per case "
+        f"({1e3 * ivp.min():.1f}-{1e3 * ivp.max():.1f}); {TARGET}x needs "
+        f"{2e6 * np.median(ivp) / TARGET:.0f} us of each core per case"
+    )
+    print(
+        f"the defaults' kernels: {1e6 * min(base) / cases:.0f} us per case (least); with every line of "
+        f"Python gone, on 2 cores shared perfectly: {np.median(bound):.0f}x against solve_ivp "
+        f"(rounds {bound.min():.0f}-{bound.max():.0f}x)"
+    )
+    print(
+        f"\n{'setting (default)':<28} {'kernels (us/case)':>17} {'vs defaults':>12} "
+        f"{'bound':>7} {'change':>8}"
+    )
+    best = 1.0
+    for label, *_ in trials:
+        q = float(np.median(ratio[label]))
+        best = min(best, q)
+        print(
+            f"{label:<28} {1e6 * min(kern[label]) / cases:17.0f} {q:11.2f}x "
+            f"{np.median(bound) / q:6.0f}x {change[label]:8.1e}"
+        )
+    print(
+        f"\nthe best setting's kernels {best:.2f}x the defaults': at most {np.median(bound) / best:.0f}x "
+        f"against solve_ivp (the median round; {bound.max() / best:.0f}x in the most favourable), "
+        f"{TARGET}x asked"
     )
 
 
