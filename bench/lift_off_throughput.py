@@ -7,6 +7,12 @@ through the batched engine in-process with 1 and 2 workers (forked processes on 
 with 6 girder modes, and the same engine with every regime integrated by scipy's solve_ivp (DOP853,
 events located by solve_ivp, rtol 1e-8) on 8 cases drawn from the grid, with that baseline's
 accuracy against the closed form. Times are the best of 3 runs (the baseline: the mean over its cases).
+
+The ratio against ``solve_ivp`` is taken in 3 rounds, each the 8 cases by ``solve_ivp``, the
+fastest sweep (3 modes, 2 workers) once, and the 8 cases again: this machine's speed drifts by up to
+1.5x within minutes, and the interpreter-bound baseline and the engine do not drift alike, so each
+round's sweep is compared with the baseline timed on either side of it (the median and the range of
+the rounds' ratios are printed).
 """
 
 from __future__ import annotations
@@ -49,21 +55,38 @@ def main():
     df = frames[3]
     case = hd.builtin_case("paper-on-ground")
     picks = np.random.default_rng(1).choice(len(df), 8, replace=False)
-    times, errs = [], []
-    for i in picks:
-        c = case.replace(
+    picked = [
+        case.replace(
             hoist={"speed": float(df["hoist.speed"][i]), "acceleration": float(df["hoist.acceleration"][i])}
         )
-        t = time.perf_counter()
+        for i in picks
+    ]
+    errs = []
+    for i, c in zip(picks, picked):
         s = simulate_ivp(c, 1e-8).summary
-        times.append(time.perf_counter() - t)
         errs.append(max(abs(s[k] / df[k][i] - 1) for k in KEYS))
-    t_ivp = float(np.mean(times))
-    fast = min(t / n for label, t, n in rows if " 3 modes" in label)
+
+    def ivp_per_case() -> float:
+        t = time.perf_counter()
+        for c in picked:
+            simulate_ivp(c, 1e-8)
+        return (time.perf_counter() - t) / len(picked)
+
+    sw.WORKERS = 2
+    fast_case = hd.builtin_case("paper-on-ground").replace(analysis={"modes": 3})
+    ivp, ratios = [], []
+    for _ in range(3):
+        before = ivp_per_case()
+        t0 = time.perf_counter()
+        sw.sweep(fast_case, VARY)
+        per_case = (time.perf_counter() - t0) / cases
+        after = ivp_per_case()
+        ivp += [before, after]
+        ratios.append(0.5 * (before + after) / per_case)
     print(
-        f"solve_ivp DOP853 rtol 1e-8 on the same engine and read-outs: {1e3 * t_ivp:8.1f} ms per case "
-        f"(largest summary error vs closed form {max(errs):.1e}); "
-        f"closed form {t_ivp / fast:6.0f}x faster per case"
+        f"solve_ivp DOP853 rtol 1e-8 on the same engine and read-outs: {1e3 * np.median(ivp):8.1f} ms "
+        f"per case (largest summary error vs closed form {max(errs):.1e}); closed form (3 modes, 2 workers) "
+        f"{np.median(ratios):6.0f}x faster per case (rounds {min(ratios):.0f}-{max(ratios):.0f}x)"
     )
 
 
