@@ -3,8 +3,9 @@
 Every grid and count the searches use (the 1-D and field time grids, the finest step, the field's
 x lines, the Newton steps before a peak box, the level at which boxes are built) only decides how
 many points are evaluated: the bounds prove what a coarse grid skips. So each, moved well to
-either side of its value, must give every summary value of real lifts (the paper case with its
-slack ropes and release, paper-on-ground with its supports) to the searches' certified tolerance.
+either side of its value, must give every summary value of real lifts (the paper case, whose
+off-centre load slackens a rope nine times, and paper-on-ground, whose supports leave the ground
+one after the other) to the searches' certified tolerance.
 ``bench/search_settings.py`` measures what the same settings cost.
 """
 
