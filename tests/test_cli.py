@@ -113,3 +113,30 @@ def test_the_first_run_says_it_compiles(tmp_path, monkeypatch, capsys):
     assert compiled == [True]  # (side by side on the cores, before the command)
     assert cli.main(["case", "paper"]) == 0
     assert "compiling" not in capsys.readouterr().err
+
+
+def test_a_ctrl_c_inside_compiled_code_ends_as_an_interruption(monkeypatch, capsys):
+    """A Ctrl-C that lands while compiled code calls back into Python leaves the compiled call as a
+    SystemError caused by the KeyboardInterrupt; a clean-clone CI run's sweep printed it as a
+    traceback and ended with 1, not with "interrupted" and 130. Another SystemError still raises."""
+    import hoistdyn.cli as cli
+
+    def interrupted_command(args):
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt as ki:
+            raise SystemError(
+                "CPUDispatcher(<function _readouts>) returned a result with an exception set"
+            ) from ki
+
+    monkeypatch.setattr(cli, "_cmd_modes", interrupted_command)
+    assert cli.main(["modes", "-n", "2"]) == 130
+    err = capsys.readouterr().err
+    assert "hoistdyn: interrupted" in err and "Traceback" not in err
+
+    def broken_command(args):
+        raise SystemError("a kernel's own fault")
+
+    monkeypatch.setattr(cli, "_cmd_modes", broken_command)
+    with pytest.raises(SystemError, match="own fault"):
+        cli.main(["modes", "-n", "2"])

@@ -10,7 +10,7 @@ import pytest
 
 from conftest import no_workers_left
 from hoistdyn.studies import sweeps
-from hoistdyn.studies.workers import WorkerDied, run_tasks
+from hoistdyn.studies.workers import WorkerDied, interrupted, run_tasks
 
 linux = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="forked workers: Linux only")
 ways = [pytest.param(True, marks=linux, id="forked"), pytest.param(False, id="threads")]
@@ -181,3 +181,44 @@ def test_a_sweep_leaves_the_older_objects_out_of_the_collector_while_it_runs(mon
     with pytest.raises(RuntimeError, match="a task's error"), collector_frozen():
         raise RuntimeError("a task's error")
     assert gc.get_freeze_count() == 0
+
+
+def _ctrl_c_in_compiled_code() -> SystemError:
+    """The exception a Ctrl-C inside a compiled call leaves (as a clean-clone CI run met it in a
+    sweep's kernels.readouts): a SystemError, caused by Numba's callback's SystemError, caused by
+    the KeyboardInterrupt."""
+    try:
+        try:
+            try:
+                raise KeyboardInterrupt
+            except KeyboardInterrupt as ki:
+                raise SystemError(
+                    "<function _numba_unpickle> returned a result with an exception set"
+                ) from ki
+        except SystemError as inner:
+            raise SystemError(
+                "CPUDispatcher(<function _readouts>) returned a result with an exception set"
+            ) from inner
+    except SystemError as outer:
+        return outer
+
+
+def _interrupted_task(i: int):
+    raise _ctrl_c_in_compiled_code()
+
+
+@pytest.mark.parametrize("fork", ways)
+def test_a_ctrl_c_inside_compiled_code_stops_the_tasks_as_a_ctrl_c(fork):
+    with pytest.raises(KeyboardInterrupt) as caught:
+        run_tasks(_interrupted_task, 4, 2, fork)
+    assert isinstance(caught.value.__cause__, SystemError)  # (what happened is kept)
+    assert no_workers_left()
+
+
+def test_only_an_error_a_ctrl_c_caused_counts_as_an_interruption():
+    assert interrupted(KeyboardInterrupt()) and interrupted(_ctrl_c_in_compiled_code())
+    assert not interrupted(None) and not interrupted(SystemError("a kernel's own fault"))
+    loop = ValueError("one")
+    loop.__context__ = ValueError("two")
+    loop.__context__.__context__ = loop  # (a cycle of contexts ends the walk)
+    assert not interrupted(loop)

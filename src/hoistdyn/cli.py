@@ -906,6 +906,13 @@ def main(argv: list[str] | None = None) -> int:
         except KeyboardInterrupt:
             print("hoistdyn: interrupted", file=sys.stderr)
             return 130
+        except SystemError as exc:  # a Ctrl-C inside a compiled call comes out as one
+            from .studies.workers import interrupted
+
+            if not interrupted(exc):
+                raise
+            print("hoistdyn: interrupted", file=sys.stderr)
+            return 130
         except CaseError as exc:
             print(f"hoistdyn: error: {exc}", file=sys.stderr)
             code = 2

@@ -27,6 +27,22 @@ class WorkerDied(RuntimeError):
     """A forked worker ended without sending the results of the tasks it took."""
 
 
+def interrupted(exc: BaseException | None) -> bool:
+    """Whether ``exc`` is a Ctrl-C or was caused by one.
+
+    Compiled code calls back into Python (Numba unpickles a kernel's constants so). A Ctrl-C that
+    lands in such a callback leaves the compiled call as a SystemError, "returned a result with an
+    exception set", whose cause is the KeyboardInterrupt: a clean-clone CI run met one in a
+    sweep's `kernels.readouts`."""
+    seen: set[int] = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, KeyboardInterrupt):
+            return True
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return False
+
+
 _frozen_depth = 0
 
 
@@ -189,8 +205,10 @@ def run_tasks(
         if len(results) < count:  # (a worker that ended without an exit code to tell)
             raise WorkerDied(f"{count - len(results)} of {count} tasks were not done")
         return [results[i] for i in range(count)]
-    except BaseException:
+    except BaseException as exc:
         stop.set()
+        if not isinstance(exc, KeyboardInterrupt) and interrupted(exc):
+            raise KeyboardInterrupt from exc  # (a Ctrl-C inside a compiled call: see interrupted)
         raise
     finally:
         for p in processes:
