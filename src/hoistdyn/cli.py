@@ -903,10 +903,7 @@ def main(argv: list[str] | None = None) -> int:
             devnull = os.open(os.devnull, os.O_WRONLY)
             os.dup2(devnull, sys.stdout.fileno())
             return 1
-        except KeyboardInterrupt:
-            print("hoistdyn: interrupted", file=sys.stderr)
-            return 130
-        except SystemError as exc:  # a Ctrl-C inside a compiled call comes out as one
+        except (KeyboardInterrupt, SystemError) as exc:  # (a Ctrl-C inside a compiled call: the latter)
             from .studies.workers import interrupted
 
             if not interrupted(exc):

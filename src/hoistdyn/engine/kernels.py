@@ -501,20 +501,21 @@ def _field_candidates(Y, Yxx, S, Sxx, Q, col, last, tol, gxx, Mtt, x4, xtt, hx, 
     return ints[:K], reals[:K]
 
 
+@nested
+def _parts(packed, nz):
+    """E0, E1, E2 and D of read-outs side by side in ``packed`` (B, F, 3 nz + 3), as
+    :class:`hoistdyn.model.regimes.Functional` holds them: views, not copies."""
+    return packed[:, :, :nz], packed[:, :, nz : 2 * nz], packed[:, :, 2 * nz : 3 * nz], packed[:, :, 3 * nz :]
+
+
 @kernel("f3 c3 c2 c2 f3")
 def _readouts(packed, psi, lam, amp, poly):
     """The closed form's read-outs g = E0 z + E1 z' + E2 z'' + D(tau) as exponential polynomials:
     w (B, F, m) = (E0 Psi + E1 Psi lam + E2 Psi lam^2) amp, p (B, F, max(P, 3)) = sum_d E_d poly^(d)
     + D, for z = poly(tau) + Re(Psi (amp exp(lam tau))) (Psi (B, nz, m), poly (B, nz, P)).
     packed (B, F, 3 nz + 3): E0, E1, E2 and D side by side (a read-out's ``packed``)."""
-    B, F = packed.shape[0], packed.shape[1]
-    nz = psi.shape[1]
-    E0, E1, E2, D = (
-        packed[:, :, :nz],
-        packed[:, :, nz : 2 * nz],
-        packed[:, :, 2 * nz : 3 * nz],
-        packed[:, :, 3 * nz :],
-    )
+    B, F, nz = packed.shape[0], packed.shape[1], psi.shape[1]
+    E0, E1, E2, D = _parts(packed, nz)
     m, P = lam.shape[1], poly.shape[2]
     Pw = max(P, D.shape[2])
     w = np.empty((B, F, m), np.complex128)

@@ -14,6 +14,7 @@ from math import factorial
 import numpy as np
 
 from .._compiled import _real, kernel
+from .kernels import _parts
 
 
 @kernel("f3 f3 f3 f3 f2 f2 f1 i f3")
@@ -66,12 +67,7 @@ def _first_signs(packed, series, weight, rtol, rtol0):
     :func:`first_signs`. g^(k) = sum_d E_d z^(k + d) + k! D_k; weight (R, K + 1) = tau^k / k!;
     rtol0 (R, F): the cancellation tolerance of g^(0); packed (R, F, 3 nz + 3): E0, E1, E2, D."""
     R, F, nz = packed.shape[0], packed.shape[1], series.shape[2]
-    E0, E1, E2, D = (
-        packed[:, :, :nz],
-        packed[:, :, nz : 2 * nz],
-        packed[:, :, 2 * nz : 3 * nz],
-        packed[:, :, 3 * nz :],
-    )
+    E0, E1, E2, D = _parts(packed, nz)
     K1 = weight.shape[1]
     out = np.empty((R, F))
     out[:] = 0

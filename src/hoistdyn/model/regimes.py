@@ -361,7 +361,7 @@ class CraneModel:
         f[:, n, 0] = -np.where(paper_lifting, 0.0, self.M * self.Omega2)
         drive = np.asarray(drive, float)
         key = drive.tobytes()
-        s0, s1 = self.shared(("stretch", key), lambda: self.rope_drive(drive))
+        s0, s1 = self.rope_drive(drive, key)
         rope_on_beam = self.ropes_load_girder(regime)
         for i in ROPES:
             if not self.taut(regime)[i]:
@@ -387,15 +387,20 @@ class CraneModel:
         """Whether the rope stretch loads the girder (eq. 21 as printed leaves it out during the hold)."""
         return not (self.formulation == "paper" and regime.hold)
 
-    def rope_drive(self, drive: NDArray) -> tuple[NDArray, NDArray]:
-        """Rope stretch offsets: sigma_i = S_i z + s0_i(tau), its rate S_i z' + s1_i(tau); (B, 2, 3) each."""
+    def rope_drive(self, drive: NDArray, key: bytes | None = None) -> tuple[NDArray, NDArray]:
+        """Rope stretch offsets: sigma_i = S_i z + s0_i(tau), its rate S_i z' + s1_i(tau); (B, 2, 3)
+        each, read-only, once per model and drive (``key``: the drive's bytes, if known)."""
         d = np.asarray(drive, float)
-        s0 = np.repeat(d[:, None, :], 2, axis=1).copy()
-        s0[:, :, 0] -= self.slack
-        s1 = np.zeros_like(s0)
-        s1[:, :, 0] = d[:, None, 1]
-        s1[:, :, 1] = 2 * d[:, None, 2]
-        return s0, s1
+
+        def build():
+            s0 = np.repeat(d[:, None, :], 2, axis=1).copy()
+            s0[:, :, 0] -= self.slack
+            s1 = np.zeros_like(s0)
+            s1[:, :, 0] = d[:, None, 1]
+            s1[:, :, 1] = 2 * d[:, None, 2]
+            return s0, s1
+
+        return self.shared(("stretch", d.tobytes() if key is None else key), build)
 
 
 class Functional:
@@ -546,7 +551,7 @@ class RegimeSystem:
         """The ropes' stretch offsets of this system's drive, s0 and s1 (B, 2, 3) each (see
         :meth:`CraneModel.rope_drive`; once per model and drive: every regime's events and
         read-outs use them)."""
-        return self.model.shared(("stretch", self.drive_key), lambda: self.model.rope_drive(self.drive))
+        return self.model.rope_drive(self.drive, self.drive_key)
 
     def rope_force(self) -> Functional:
         """F_i (B, 2) [N], tension positive; zero while slack (eq. 25; LIFT-OFF-PHYSICS "Ropes").
