@@ -68,22 +68,28 @@ def ivp_time(base: hd.Case, runs: int = 2) -> float:
     return float(np.mean(ivp))
 
 
+def profiled_sweep(case: hd.Case, by_module: bool = False):
+    """(each compiled kernel's own time [s] in one profiled 1-worker sweep of the grid, or each
+    module's (:func:`kernel_times`); the sweep's rows)."""
+    workers, sw.WORKERS = sw.WORKERS, 1
+    try:
+        prof = cProfile.Profile()
+        prof.enable()
+        df = sw.sweep(case, VARY)
+        prof.disable()
+    finally:
+        sw.WORKERS = workers
+    return kernel_times(pstats.Stats(prof), by_module), df
+
+
 def least_kernel_times(case: hd.Case, rounds: int = 3) -> dict[str, float]:
     """Each compiled kernel's own time [s] in a 1-worker sweep of the grid, from the profiled sweep of
     ``rounds`` whose kernels took least in all (the machine drifts)."""
-    workers, sw.WORKERS = sw.WORKERS, 1
     own: dict[str, float] = {}
-    try:
-        for _ in range(rounds):
-            prof = cProfile.Profile()
-            prof.enable()
-            sw.sweep(case, VARY)
-            prof.disable()
-            run = kernel_times(pstats.Stats(prof))
-            if not own or sum(run.values()) < sum(own.values()):
-                own = run
-    finally:
-        sw.WORKERS = workers
+    for _ in range(rounds):
+        run, _ = profiled_sweep(case)
+        if not own or sum(run.values()) < sum(own.values()):
+            own = run
     return own
 
 

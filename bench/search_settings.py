@@ -19,7 +19,7 @@ with, in each of ``-n`` rounds:
   the kernels alone on 2 cores that share them perfectly, against the mean of the two
   ``solve_ivp`` times (the median and the range over the rounds);
 * each setting: a profiled sweep with the defaults, then one with the setting: the ratio of their
-  kernels' own time (``kernel_share.kernel_times``; the median over the rounds), and the largest
+  kernels' own time (``kernel_share.profiled_sweep``; the median over the rounds), and the largest
   change of any summary value against the defaults' (relative to the column's largest; peak times
   apart, which move by up to ~1e-9 s with the grid: Newton's stopping point on a flat top).
 
@@ -29,9 +29,7 @@ A setting's bound is the defaults' divided by its ratio.
 from __future__ import annotations
 
 import argparse
-import cProfile
 import os
-import pstats
 import sys
 import warnings
 
@@ -44,7 +42,7 @@ import hoistdyn.engine.search as search  # noqa: E402
 import hoistdyn.results.metrics as metrics  # noqa: E402
 import hoistdyn.studies.sweeps as sw  # noqa: E402
 from _timing import machine  # noqa: E402
-from kernel_share import ivp_time, kernel_times  # noqa: E402
+from kernel_share import ivp_time, profiled_sweep  # noqa: E402
 from lift_off_throughput import VARY  # noqa: E402
 
 #: (module, name, values tried); the module's own value is the default
@@ -70,16 +68,6 @@ def _change(df, ref) -> float:
     return float(np.nanmax(np.abs(_values(df) - ref) / scale))
 
 
-def _profiled(case, by_module=False) -> tuple[float | dict, object]:
-    """(the kernels' own time of one profiled 1-worker sweep [s], or per module; its rows)."""
-    prof = cProfile.Profile()
-    prof.enable()
-    df = sw.sweep(case, VARY)
-    prof.disable()
-    own = kernel_times(pstats.Stats(prof), by_module)
-    return (own if by_module else sum(own.values())), df
-
-
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("-n", type=int, default=3, help="rounds (default 3)")
@@ -90,7 +78,7 @@ def main():
     case = hd.builtin_case("paper-on-ground")
     sw.WORKERS = 1
     sw.sweep(case, {"hoist.speed": [0.1]})  # the kernels and the girder modes loaded
-    stages, df0 = _profiled(case, by_module=True)
+    stages, df0 = profiled_sweep(case, by_module=True)
     ref = _values(df0)
     print("compiled work per case with the defaults, by module (one sweep):")
     for name, t in sorted(stages.items(), key=lambda kv: -kv[1]):
@@ -102,17 +90,18 @@ def main():
     change = {}
     for r in range(rounds):
         before = ivp_time(case, runs=1)
-        k, _ = _profiled(case)
+        k = sum(profiled_sweep(case)[0].values())
         after = ivp_time(case, runs=1)
         ivp += [before, after]
         base.append(k)
         bound.append(0.5 * (before + after) / (k / 2 / cases))
         for label, module, name, value in trials if r % 2 == 0 else trials[::-1]:
-            k0, _ = _profiled(case)
+            k0 = sum(profiled_sweep(case)[0].values())
             default = getattr(module, name)
             try:
                 setattr(module, name, value)
-                k, df = _profiled(case)
+                own, df = profiled_sweep(case)
+                k = sum(own.values())
             finally:
                 setattr(module, name, default)
             kern[label].append(k)
